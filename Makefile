@@ -1,0 +1,35 @@
+# Two commands do all set-up on a fresh machine:
+#   make demo   creates .venv/, installs lmpsed and its dependencies, builds the plugin, runs the default case
+#   make test   the same set-up, then the default test suite
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+PYTHON ?= python3
+
+.PHONY: setup demo test test-all liggghts clean
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	touch $@
+
+# LIGGGHTS (second, independent DEM engine) from Debian; needs root or sudo.
+liggghts:
+	@command -v liggghts >/dev/null 2>&1 || { \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -q && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -q liggghts; }
+
+setup: $(VENV)/.installed liggghts
+	$(VENV)/bin/lmpsed build-plugin
+
+demo: setup
+	$(VENV)/bin/lmpsed run cases/demo/settling_2d.toml --out runs/demo
+
+test: setup
+	$(PY) -m pytest -q
+
+test-all: setup
+	$(PY) -m pytest -q -m ''
+
+clean:
+	rm -rf runs build *.egg-info

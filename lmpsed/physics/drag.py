@@ -1,0 +1,97 @@
+"""Drag and settling of Vetsch (2012), sections 3.4.2 and 5.3: drag laws, terminal velocity, wall effect."""
+import math
+
+import numpy as np
+
+from ._check import check, check_dim, result
+
+__all__ = [
+    "archimedes_number", "karamanev_drag_coefficient", "reynolds_number", "stokes_drag_coefficient",
+    "stokes_drag_force", "newton_drag_coefficient", "cylinder_drag_coefficient", "drag_force",
+    "terminal_velocity", "wall_correction",
+]
+
+
+def archimedes_number(d, rho_s, rho_f, mu, g=9.81):
+    """Archimedes number Ar = d^3 g |rho_s - rho_f| rho_f / mu^2 [-] of a solid sphere, Eq. (3.48).
+
+    d > 0 [m] diameter; rho_s >= 0, rho_f > 0 [kg/m^3]; mu > 0 [Pa s] dynamic viscosity.
+    """
+    drho = abs(check("rho_s", rho_s, ge=0.0) - check("rho_f", rho_f, gt=0.0))
+    return check("d", d, gt=0.0) ** 3 * check("g", g, gt=0.0) * drho * rho_f / check("mu", mu, gt=0.0) ** 2
+
+
+def karamanev_drag_coefficient(archimedes):
+    """Sphere drag coefficient of Karamanev (1996) after Turton and Levenspiel (1986), Eq. (3.47).
+
+    C_D = 432/Ar (1 + 0.047 Ar^(2/3)) + 0.517 / (1 + 154 Ar^(-1/3)); archimedes Ar > 0 from
+    :func:`archimedes_number`. Section 5.3: r = 0.015 m, rho_s = 2800 in water -> C_D = 0.458.
+    """
+    ar = np.asarray(check("archimedes", archimedes, gt=0.0))
+    return result(432.0 / ar * (1.0 + 0.047 * ar ** (2.0 / 3.0)) + 0.517 / (1.0 + 154.0 * ar ** (-1.0 / 3.0)))
+
+
+def reynolds_number(velocity, d, nu=1.0e-6):
+    """Particle Reynolds number Re = |w| d / nu [-]; d > 0 [m] diameter, nu > 0 [m^2/s] kinematic viscosity."""
+    return result(np.abs(check("velocity", velocity)) * check("d", d, gt=0.0) / check("nu", nu, gt=0.0))
+
+
+def stokes_drag_coefficient(reynolds):
+    """Stokes drag coefficient C_D = 24 / Re [-] of a sphere, valid for 0 < Re < 0.2 (section 3.4.2.1)."""
+    return result(24.0 / np.asarray(check("reynolds", reynolds, gt=0.0, lt=0.2)))
+
+
+def stokes_drag_force(radius, velocity, mu):
+    """Stokes drag F = 6 pi mu r_s u_f [N] on a sphere in creeping flow (Re < 0.2), section 3.4.2.1.
+
+    radius > 0 [m]; velocity [m/s] free-stream velocity (signed); mu > 0 [Pa s].
+    """
+    return result(6.0 * math.pi * check("mu", mu, gt=0.0) * check("radius", radius, gt=0.0) * np.asarray(check("velocity", velocity)))
+
+
+def newton_drag_coefficient(reynolds):
+    """Constant sphere drag coefficient C_D = 0.44 of the Newton regime 500 < Re < 1e5 (section 3.4.2.1)."""
+    check("reynolds", reynolds, gt=500.0, lt=1.0e5)
+    return 0.44
+
+
+def cylinder_drag_coefficient(reynolds):
+    """Constant cylinder drag coefficient C_D = 1.2 for 2e4 < Re < 1e5 after Roshko (1961), section 5.3."""
+    check("reynolds", reynolds, gt=2.0e4, lt=1.0e5)
+    return 1.2
+
+
+def drag_force(velocity, area, rho_f, drag_coefficient):
+    """Drag force F_dr = C_D A_perp rho_f |u_f| u_f / 2 [N] (signed along u_f), Eq. (3.46).
+
+    area A_perp > 0 [m^2] projected area (r_s^2 pi for a sphere, d_c per unit length for a cylinder);
+    rho_f > 0 [kg/m^3]; drag_coefficient > 0 [-].
+    """
+    u = np.asarray(check("velocity", velocity))
+    return result(check("drag_coefficient", drag_coefficient, gt=0.0) * check("area", area, gt=0.0)
+                  * check("rho_f", rho_f, gt=0.0) * 0.5 * np.abs(u) * u)
+
+
+def terminal_velocity(radius, rho_s, rho_f, drag_coefficient, dim=3, g=9.81):
+    """Terminal settling velocity w_s [m/s] of a sphere (dim=3) or cylinder (dim=2), Eqs. (5.2)-(5.5).
+
+    Drag (3.46) balances the submerged weight (3.43): sphere w_s = sqrt(8 r |rho_s - rho_f| g / (3 rho_f C_D))
+    (5.3); cylinder w_s = sqrt(pi r |rho_s - rho_f| g / (rho_f C_D)) (5.5). radius > 0 [m]; rho_s >= 0,
+    rho_f > 0 [kg/m^3]; drag_coefficient > 0 [-]. The magnitude is returned (rising for rho_s < rho_f).
+    Section 5.3: r = 0.015 m, rho_s = 2800: 1.27 m/s (sphere, C_D = 0.44), 0.83 m/s (cylinder, C_D = 1.2).
+    """
+    dim = check_dim(dim)
+    r, cd = check("radius", radius, gt=0.0), check("drag_coefficient", drag_coefficient, gt=0.0)
+    rho_f = check("rho_f", rho_f, gt=0.0)
+    drho = abs(check("rho_s", rho_s, ge=0.0) - rho_f)
+    factor = 8.0 / 3.0 if dim == 3 else math.pi
+    return math.sqrt(factor * r * drho * check("g", g, gt=0.0) / (rho_f * cd))
+
+
+def wall_correction(diameter_to_width):
+    """Wall factor gamma_w = w_hat / w = 1 - lambda^1.5 [-] after Di Felice (1996), Eq. (5.6).
+
+    diameter_to_width lambda_w = 2 r / l_f in [0, 1). Section 5.3: lambda = 0.2 -> 0.91, giving 0.76 m/s
+    (cylinder) and 1.16 m/s (sphere).
+    """
+    return result(1.0 - np.asarray(check("diameter_to_width", diameter_to_width, ge=0.0, lt=1.0)) ** 1.5)

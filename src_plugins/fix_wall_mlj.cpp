@@ -1,0 +1,326 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: fix wall/mlj
+
+   Fluid-wall interaction of Vetsch (2012), section 4.4, with the wall given
+   by a LAMMPS region (plane, block, cylinder, prism, union, intersect, ...).
+   The wall distance and normal of each particle are the region's own,
+   region->surface() / region->contact[], as in fix wall/region; several
+   contacts (corners) each add their force.
+     law mlj   k d_w0 D_w            MLJ wall force (4.118), repulsive-only
+                                     (4.120) when D_w = d_w0; energy
+                                     V = int_delta^D_w F (consistent with 4.119)
+     law kgrad m_w rho_f rho_w h c_s kernel-gradient force (4.130-4.131)
+     friction mu_v eta               viscous friction (4.133) at the contact
+     damping d                       normal damping (4.49)
+   delta = (distance of the particle centre from the wall) - radius; fluid
+   particles carry radius 0, so delta is the wall distance delta_w.
+   The wall is at rest (its velocity is not used for friction/damping).
+------------------------------------------------------------------------- */
+
+#include "fix_wall_mlj.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "pair_mlj.h"
+#include "region.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), idregion(nullptr), region(nullptr)
+{
+  const char *usage =
+      "fix ID group wall/mlj REGION law mlj k d_w0 D_w | law kgrad m_w rho_f rho_w h c_s "
+      "[friction mu_v eta] [damping d] [outside error|ignore]";
+  if (narg < 5) error->all(FLERR, "Illegal fix wall/mlj command: {}", usage);
+
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 8;
+  global_freq = 1;
+  extscalar = 1;
+  extvector = 1;
+  energy_global_flag = 1;
+  virial_global_flag = virial_peratom_flag = 1;
+  dynamic_group_allow = 1;
+
+  region = domain->get_region_by_id(arg[3]);
+  if (!region) error->all(FLERR, "Region {} for fix wall/mlj does not exist", arg[3]);
+  idregion = utils::strdup(arg[3]);
+
+  kstiff = d0 = dcut = 0.0;
+  m_w = rho_f = rho_w = hsm = c_s = kgA = 0.0;
+  muv = eta = damp = 0.0;
+  outside_error = 1;
+  law = -1;
+
+  int iarg = 4;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "law") == 0) {
+      if (iarg + 2 > narg) error->all(FLERR, "Illegal fix wall/mlj law: {}", usage);
+      if (strcmp(arg[iarg + 1], "mlj") == 0) {
+        if (iarg + 5 > narg) error->all(FLERR, "fix wall/mlj law mlj needs k d_w0 D_w");
+        law = MLJ;
+        kstiff = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        d0 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+        dcut = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+        if (kstiff < 0.0) error->all(FLERR, "fix wall/mlj: k must be >= 0");
+        if (d0 <= 0.0) error->all(FLERR, "fix wall/mlj: d_w0 must be > 0");
+        if (dcut < d0) error->all(FLERR, "fix wall/mlj: D_w must be >= d_w0");
+        cutoff = dcut;
+        iarg += 5;
+      } else if (strcmp(arg[iarg + 1], "kgrad") == 0) {
+        if (iarg + 7 > narg) error->all(FLERR, "fix wall/mlj law kgrad needs m_w rho_f rho_w h c_s");
+        law = KGRAD;
+        m_w = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        rho_f = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+        rho_w = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+        hsm = utils::numeric(FLERR, arg[iarg + 5], false, lmp);
+        c_s = utils::numeric(FLERR, arg[iarg + 6], false, lmp);
+        if (m_w <= 0.0 || rho_f <= 0.0 || rho_w <= 0.0 || hsm <= 0.0 || c_s <= 0.0)
+          error->all(FLERR, "fix wall/mlj: law kgrad parameters must be > 0");
+        const double alpha = rho_f / rho_w;    // alpha_g of (4.130)
+        kgA = alpha / (1.0 + alpha) * m_w * 0.02 * c_s * c_s;
+        cutoff = 2.0 * hsm;
+        iarg += 7;
+      } else
+        error->all(FLERR, "fix wall/mlj: unknown law {}", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "friction") == 0) {
+      if (iarg + 3 > narg) error->all(FLERR, "fix wall/mlj: friction needs mu_v eta");
+      muv = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      eta = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (muv < 0.0 || eta < 0.0) error->all(FLERR, "fix wall/mlj: mu_v and eta must be >= 0");
+      iarg += 3;
+    } else if (strcmp(arg[iarg], "damping") == 0) {
+      if (iarg + 2 > narg) error->all(FLERR, "fix wall/mlj: damping needs a coefficient");
+      damp = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (damp < 0.0) error->all(FLERR, "fix wall/mlj: damping must be >= 0");
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "outside") == 0) {
+      if (iarg + 2 > narg) error->all(FLERR, "fix wall/mlj: outside needs error or ignore");
+      if (strcmp(arg[iarg + 1], "error") == 0)
+        outside_error = 1;
+      else if (strcmp(arg[iarg + 1], "ignore") == 0)
+        outside_error = 0;
+      else
+        error->all(FLERR, "fix wall/mlj: outside needs error or ignore");
+      iarg += 2;
+    } else
+      error->all(FLERR, "Illegal fix wall/mlj keyword {}: {}", arg[iarg], usage);
+  }
+  if (law < 0) error->all(FLERR, "fix wall/mlj needs a law: {}", usage);
+
+  eflag = 0;
+  for (int m = 0; m < 9; m++) ewall[m] = ewall_all[m] = 0.0;
+}
+
+FixWallMLJ::~FixWallMLJ()
+{
+  delete[] idregion;
+}
+
+int FixWallMLJ::setmask()
+{
+  return POST_FORCE | MIN_POST_FORCE;
+}
+
+void FixWallMLJ::init()
+{
+  region = domain->get_region_by_id(idregion);
+  if (!region) error->all(FLERR, "Region {} for fix wall/mlj does not exist", idregion);
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "fix wall/mlj does not support run_style respa");
+  if ((muv > 0.0 || damp > 0.0) && !atom->v) error->all(FLERR, "fix wall/mlj needs velocities");
+}
+
+void FixWallMLJ::setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixWallMLJ::min_setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void FixWallMLJ::min_post_force(int vflag)
+{
+  post_force(vflag);
+}
+
+/* Gamma_g of (4.131) times delta / beta_k' : the shape function g(q) */
+static inline double kgrad_shape(double q)
+{
+  if (q <= 2.0 / 3.0) return 2.0 / 3.0;
+  if (q <= 1.0) return 2.0 * q - 1.5 * q * q;
+  if (q < 2.0) return 0.5 * (2.0 - q) * (2.0 - q);
+  return 0.0;
+}
+
+double FixWallMLJ::kgrad_force(double delta, double h, double A)
+{
+  if (delta <= 0.0) return 0.0;
+  return A * kgrad_shape(delta / h) / delta;
+}
+
+/* G(q) = int_q^2 g(s)/s ds, so that V(delta) = A G(delta/h) and F = -dV/ddelta */
+double FixWallMLJ::kgrad_energy(double delta, double h, double A)
+{
+  if (delta <= 0.0) return 0.0;
+  const double q = delta / h;
+  const double ln2 = log(2.0);
+  double G;
+  if (q >= 2.0)
+    G = 0.0;
+  else if (q >= 1.0)
+    G = 2.0 * ln2 - 3.0 - 2.0 * log(q) + 2.0 * q - 0.25 * q * q;
+  else if (q > 2.0 / 3.0)
+    G = 2.0 * ln2 - 2.0 * q + 0.75 * q * q;
+  else
+    G = 2.0 * ln2 - 1.0 + (2.0 / 3.0) * (log(2.0 / 3.0) - log(q));
+  return A * G;
+}
+
+void FixWallMLJ::post_force(int vflag)
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int sphere = (radius && omega && torque) ? 1 : 0;
+
+  region->prematch();
+  v_init(vflag);
+  eflag = 0;
+  for (int m = 0; m < 9; m++) ewall[m] = 0.0;
+  int noutside = 0;
+  double vir[6];
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (!region->match(x[i][0], x[i][1], x[i][2])) {
+      noutside++;
+      continue;
+    }
+    const double rad = sphere ? radius[i] : 0.0;
+    const int n = region->surface(x[i][0], x[i][1], x[i][2], cutoff + rad);
+    for (int m = 0; m < n; m++) {
+      const double r = region->contact[m].r;
+      if (r <= 0.0) {    // on the surface: no normal
+        noutside++;
+        continue;
+      }
+      const double delta = r - rad;
+      if (delta >= cutoff) continue;
+      const double rinv = 1.0 / r;
+      const double nx = region->contact[m].delx * rinv;
+      const double ny = region->contact[m].dely * rinv;
+      const double nz = region->contact[m].delz * rinv;
+
+      double fn, eng;
+      if (law == MLJ) {
+        // (4.118) in x = delta: R = D_w, r0 = d_w0 (no sphere radius)
+        fn = PairMLJ::mlj_force(delta, dcut, d0, kstiff);
+        eng = PairMLJ::mlj_energy(delta, dcut, d0, kstiff);
+      } else {
+        if (delta <= 0.0) {
+          noutside++;
+          continue;
+        }
+        fn = kgrad_force(delta, hsm, kgA);
+        eng = kgrad_energy(delta, hsm, kgA);
+      }
+
+      const double vn = v[i][0] * nx + v[i][1] * ny + v[i][2] * nz;
+      const double fnormal = fn - damp * vn;
+      double fx = fnormal * nx, fy = fnormal * ny, fz = fnormal * nz;
+      double fsx = 0.0, fsy = 0.0, fsz = 0.0;
+
+      if (muv > 0.0) {
+        // velocity of the particle's contact point x - rad n: v - rad (omega x n)
+        double vtx = v[i][0] - vn * nx;
+        double vty = v[i][1] - vn * ny;
+        double vtz = v[i][2] - vn * nz;
+        if (sphere && rad > 0.0) {
+          vtx -= rad * (omega[i][1] * nz - omega[i][2] * ny);
+          vty -= rad * (omega[i][2] * nx - omega[i][0] * nz);
+          vtz -= rad * (omega[i][0] * ny - omega[i][1] * nx);
+        }
+        const double vt = sqrt(vtx * vtx + vty * vty + vtz * vtz);
+        if (vt > 0.0) {
+          // (4.133): -mu_v |F_n| tanh(eta v_t) e_t
+          const double ft = muv * fabs(fn) * tanh(eta * vt) / vt;
+          fsx = -ft * vtx;
+          fsy = -ft * vty;
+          fsz = -ft * vtz;
+          fx += fsx;
+          fy += fsy;
+          fz += fsz;
+          if (sphere && rad > 0.0) {
+            // torque = (-rad n) x f_s
+            torque[i][0] -= rad * (ny * fsz - nz * fsy);
+            torque[i][1] -= rad * (nz * fsx - nx * fsz);
+            torque[i][2] -= rad * (nx * fsy - ny * fsx);
+          }
+        }
+      }
+
+      f[i][0] += fx;
+      f[i][1] += fy;
+      f[i][2] += fz;
+      ewall[0] += eng;
+      ewall[1] -= fx;
+      ewall[2] -= fy;
+      ewall[3] -= fz;
+      ewall[4] -= fsx;
+      ewall[5] -= fsy;
+      ewall[6] -= fsz;
+      ewall[7] += 1.0;
+
+      if (evflag) {
+        vir[0] = fx * region->contact[m].delx;
+        vir[1] = fy * region->contact[m].dely;
+        vir[2] = fz * region->contact[m].delz;
+        vir[3] = fx * region->contact[m].dely;
+        vir[4] = fx * region->contact[m].delz;
+        vir[5] = fy * region->contact[m].delz;
+        v_tally(i, vir);
+      }
+    }
+  }
+  ewall[8] = noutside;
+
+  if (outside_error && noutside)
+    error->one(FLERR, "{} particle(s) outside the surface of region {} used in fix wall/mlj (use 'outside ignore' to skip them)",
+               noutside, idregion);
+}
+
+double FixWallMLJ::compute_scalar()
+{
+  if (eflag == 0) {
+    MPI_Allreduce(ewall, ewall_all, 9, MPI_DOUBLE, MPI_SUM, world);
+    eflag = 1;
+  }
+  return ewall_all[0];
+}
+
+/* 1-3 total force on the wall (minus the force on the group), 4-6 its
+   friction part, 7 number of particle-wall contacts, 8 particles outside */
+double FixWallMLJ::compute_vector(int n)
+{
+  if (eflag == 0) {
+    MPI_Allreduce(ewall, ewall_all, 9, MPI_DOUBLE, MPI_SUM, world);
+    eflag = 1;
+  }
+  return ewall_all[n + 1];
+}

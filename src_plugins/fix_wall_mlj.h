@@ -1,0 +1,57 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   lmpsed plugin: fluid-wall interaction of Vetsch (2012), section 4.4,
+   on a LAMMPS region: MLJ wall force (4.118/4.120) or kernel-gradient
+   wall force (4.130-4.131), viscous friction (4.133), normal damping (4.49).
+   Documentation: fix_wall_mlj.md
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(wall/mlj,FixWallMLJ);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_WALL_MLJ_H
+#define LMP_FIX_WALL_MLJ_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixWallMLJ : public Fix {
+ public:
+  FixWallMLJ(class LAMMPS *, int, char **);
+  ~FixWallMLJ() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void min_setup(int) override;
+  void post_force(int) override;
+  void min_post_force(int) override;
+  double compute_scalar() override;
+  double compute_vector(int) override;
+
+  // kernel-gradient wall law (4.130-4.131) with A = alpha_g/(1+alpha_g) m_w 0.02 c_s^2:
+  // F(delta) = A Gamma(q)/delta, q = delta/h; energy V = int_delta^{2h} F = A G(q)
+  static double kgrad_force(double delta, double h, double A);
+  static double kgrad_energy(double delta, double h, double A);
+
+ protected:
+  enum { MLJ, KGRAD };
+  int law;
+  char *idregion;
+  class Region *region;
+  double kstiff, d0, dcut;                    // law mlj: k [N], d_w0 [m], D_w [m]
+  double m_w, rho_f, rho_w, hsm, c_s, kgA;    // law kgrad
+  double muv, eta, damp;                      // friction mu_v [-], eta [s/m]; damping d [N s/m]
+  double cutoff;                              // interaction range from the wall [m]
+  int outside_error;
+
+  int eflag;
+  double ewall[9], ewall_all[9];
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -58,14 +58,14 @@ def mlj_potential_thesis(delta, k, d_w0, D_w, r_s=0.0):
     """MLJ potential U(delta) [J, J/m in 2D] as printed, Eqs. (4.119), (4.121) (wall) and (8.22), (8.24) (sphere).
 
     U is the integral of :func:`mlj_force` from r_ij = 0 (delta = -r_s; delta = 0 for the wall), so
-    dU/d(delta) = +F, and U = 0 for delta >= D_w as the thesis states (a jump at the cut-off). Checks:
-    U(d_w0) = k (d_w0 + r_s)/5 (4.122, 8.25) for the repulsive law. Note: Eq. (8.22) is printed with a minus
+    dU/d(delta) = +F, and U = 0 for delta > D_w as the thesis states (a jump at the cut-off; at delta = D_w
+    the polynomial value is kept, so that U(d_w0) = k (d_w0 + r_s)/5 for the repulsive law, Eqs. 4.122, 8.25). Note: Eq. (8.22) is printed with a minus
     sign before its cubic term; the integral of (8.21) and the wall form (4.119, 8.34) have a plus sign,
     which is implemented here. Arguments as for :func:`mlj_force`.
     """
     delta, k, x0, xr, r_s = _mlj_args(delta, k, d_w0, D_w, r_s)
     x = delta + r_s
-    return result(np.where(x < xr, _u_poly(x, k, x0, xr), 0.0))
+    return result(np.where(x <= xr, _u_poly(x, k, x0, xr), 0.0))
 
 
 def mlj_energy(delta, k, d_w0, D_w, r_s=0.0):

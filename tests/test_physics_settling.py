@@ -1,0 +1,94 @@
+"""Settling (section 5.3, Tab. 5-4 F_g*) and hydrostatic forces (section 3.4.1) from lmpsed.physics."""
+import csv
+import math
+from pathlib import Path
+
+import pytest
+
+import lmpsed.physics as ph
+
+REF = Path(__file__).resolve().parents[2] / "shared" / "reference"
+R_S, RHO_S, RHO_F, MU = 0.015, 2800.0, 1000.0, 1.0e-3
+
+
+def read_reference(name):
+    path = REF / name
+    if not path.exists():
+        pytest.skip(f"reference table {path} not available")
+    with path.open() as fh:
+        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
+
+
+def test_karamanev_estimate_and_regime():
+    ar = ph.archimedes_number(2 * R_S, RHO_S, RHO_F, MU)
+    cd = ph.karamanev_drag_coefficient(ar)
+    assert abs(cd - 0.458) < 0.001
+    w = ph.terminal_velocity(R_S, RHO_S, RHO_F, cd)
+    assert abs(w - 1.24) < 0.01
+    re = ph.reynolds_number(w, 2 * R_S, MU / RHO_F)
+    assert abs(re - 3.7e4) / 3.7e4 < 0.02
+    assert ph.newton_drag_coefficient(re) == 0.44  # Newton regime, as the thesis concludes
+
+
+def test_terminal_velocities_sphere_and_cylinder():
+    w_sphere = ph.terminal_velocity(R_S, RHO_S, RHO_F, 0.44, dim=3)
+    w_cyl = ph.terminal_velocity(R_S, RHO_S, RHO_F, 1.2, dim=2)
+    assert abs(w_sphere - 1.27) < 0.005
+    assert abs(w_cyl - 0.83) < 0.005
+    re_cyl = ph.reynolds_number(w_cyl, 2 * R_S, MU / RHO_F)
+    assert abs(re_cyl - 2.5e4) / 2.5e4 < 0.01
+    assert ph.cylinder_drag_coefficient(re_cyl) == 1.2
+
+
+def test_force_balance_of_terminal_velocity():
+    # (5.2) and (5.4): drag at w_s equals the submerged weight
+    w = ph.terminal_velocity(R_S, RHO_S, RHO_F, 0.44, dim=3)
+    assert math.isclose(ph.drag_force(w, math.pi * R_S ** 2, RHO_F, 0.44), ph.submerged_weight(R_S, RHO_S, RHO_F, 3))
+    w = ph.terminal_velocity(R_S, RHO_S, RHO_F, 1.2, dim=2)
+    assert math.isclose(ph.drag_force(w, 2 * R_S, RHO_F, 1.2), ph.submerged_weight(R_S, RHO_S, RHO_F, 2))
+
+
+def test_wall_corrected_targets():
+    lam = 2 * R_S / 0.15
+    gamma = ph.wall_correction(lam)
+    assert abs(gamma - 0.91) < 0.001
+    assert abs(gamma * ph.terminal_velocity(R_S, RHO_S, RHO_F, 1.2, dim=2) - 0.76) / 0.76 < 0.01
+    assert abs(gamma * ph.terminal_velocity(R_S, RHO_S, RHO_F, 0.44, dim=3) - 1.16) / 1.16 < 0.01
+    # tank lengths 0.2 and 0.3 m of the preliminary tests: gamma_w = 0.94 and 0.97
+    assert abs(ph.wall_correction(2 * R_S / 0.2) - 0.94) < 0.005
+    assert abs(ph.wall_correction(2 * R_S / 0.3) - 0.97) < 0.005
+
+
+def test_stokes_regime():
+    assert ph.stokes_drag_coefficient(0.1) == 240.0
+    # F = 6 pi mu r u equals C_D A rho u^2 / 2 with C_D = 24 / Re
+    r, u, nu = 1e-5, 1e-3, 1e-6
+    re = ph.reynolds_number(u, 2 * r, nu)
+    f = ph.drag_force(u, math.pi * r * r, RHO_F, ph.stokes_drag_coefficient(re))
+    assert math.isclose(f, ph.stokes_drag_force(r, u, MU))
+
+
+def test_submerged_weight_matches_tab_5_4():
+    rows = read_reference("thesis_buoyancy_caseA.csv")
+    assert rows
+    for row in rows:
+        f = ph.submerged_weight(R_S, float(row["rho_s"]), RHO_F, dim=int(row["dim"]))
+        assert abs(abs(f) - float(row["F_gstar_N"])) <= 0.0015, row
+
+
+def test_submerged_weight_sign():
+    assert ph.submerged_weight(R_S, 500.0, RHO_F) < 0.0 < ph.submerged_weight(R_S, 2800.0, RHO_F)
+
+
+def test_hydrostatic_ratio_example():
+    ratio = ph.hydrostatic_force_ratio(0.03, 0.5, RHO_S, RHO_F)
+    assert abs(ratio - 15.0) < 0.25
+    # (3.45) follows from (3.40)-(3.44)
+    d, h = 0.03, 0.5
+    v = math.pi * d ** 3 / 6
+    f_g = RHO_S * 9.81 * v
+    f_gh = f_g + ph.hydrostatic_bed_force(d, h, RHO_F)
+    f_gstar = f_g - ph.buoyancy_force(v, RHO_F)
+    assert math.isclose(f_gh / f_gstar, ratio)
+    assert math.isclose(f_gstar, ph.submerged_weight(d / 2, RHO_S, RHO_F))
+    assert math.isclose(f_gh - f_gstar, ph.hydrostatic_force_difference(d, h, RHO_F))

@@ -137,7 +137,8 @@ def incline(mat: GrainMaterial, radius: float, theta_deg: float, t_end: float = 
     e.command(fix_wall_gran("w", "all", mat, radius, "zplane 0.0 NULL", rolling=rolling))
     e.commands([f"fix g all gravity 9.81 vector {math.sin(th):.15g} 0 {-math.cos(th):.15g}",
                 "fix nve all nve/sphere", f"timestep {dt}",
-                "variable vx equal vx[1]", f"variable wr equal omegay[1]*{radius}",
+                "variable vx equal vx[1]", "compute om all property/atom omegay",
+                "compute oms all reduce sum c_om", f"variable wr equal c_oms*{radius}",
                 ])
     s = _sample(e, 10, ["vx", "wr"], int(round(t_end / dt)))
     if engine is None:

@@ -8,7 +8,7 @@ __all__ = ["body_volume", "buoyancy_force", "submerged_weight", "hydrostatic_bed
 
 
 def body_volume(radius, dim=3):
-    """Volume V_s [m^3] of a sphere (dim=3, 4/3 pi r^3) or area [m^2] of a cylinder per unit length (dim=2, pi r^2)."""
+    """Volume V_s of Eqs. (3.42)-(3.43): sphere 4/3 pi r^3 [m^3] (dim=3), cylinder pi r^2 [m^2 per m] (dim=2)."""
     dim = check_dim(dim)
     r = check("radius", radius, gt=0.0)
     return 4.0 / 3.0 * math.pi * r ** 3 if dim == 3 else math.pi * r * r

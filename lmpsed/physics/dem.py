@@ -19,7 +19,7 @@ __all__ = [
 
 
 def sphere_mass(radius, density):
-    """Mass m = 4/3 pi r^3 rho [kg] of a solid sphere; radius > 0 [m], density > 0 [kg/m^3]."""
+    """Mass m = 4/3 pi r^3 rho [kg] of a solid sphere, as in Eq. (4.114); radius > 0 [m], density > 0 [kg/m^3]."""
     return 4.0 / 3.0 * math.pi * check("radius", radius, gt=0.0) ** 3 * check("density", density, gt=0.0)
 
 
@@ -103,7 +103,7 @@ def hertz_maximum_penetration(radius, density, impact_velocity, youngs_modulus, 
 
 
 def stiffness_for_penetration(mass, delta_max, impact_velocity, g=9.81):
-    """Linear stiffness c = 2 m (g delta_max + v_c^2) / delta_max^2 [N/m] giving delta_max, from Eq. (4.87).
+    """Linear stiffness c = 2 m (g delta_max + v_c^2) / delta_max^2 [N/m] giving delta_max, Eqs. (4.110), (4.87).
 
     Note: the thesis prints Eq. (4.110) as c = 2 m / delta_max (g delta_max + v_c^2), which lacks one factor
     1/delta_max (it is not a stiffness dimensionally); Tab. 4-1 follows the form implemented here, which is
@@ -163,7 +163,7 @@ def contact_time(mass, stiffness, impact_velocity, g=9.81):
 
 
 def hertz_contact_time(radius, density, impact_velocity, youngs_modulus, poisson, g=9.81):
-    """Contact time [s] of the sphere-triangle impact (case B) with Hertz law, as estimated for Tab. 4-1.
+    """Contact time [s] of the sphere-triangle Hertz impact (case B) of Tab. 4-1, Eqs. (4.51), (4.70), (4.107)-(4.108).
 
     Oscillator used: reduced mass mu_m = m_s / 2 of the sphere and its mirrored counterpart (Eq. 4.51, two
     equal masses, as section 4.3.6.1 prescribes for sphere-triangle contacts) with the frequency-equivalent

@@ -22,7 +22,7 @@ def archimedes_number(d, rho_s, rho_f, mu, g=9.81):
 
 
 def karamanev_drag_coefficient(archimedes):
-    """Sphere drag coefficient of Karamanev (1996) after Turton and Levenspiel (1986), Eq. (3.47).
+    """Sphere drag coefficient [-] of Karamanev (1996) after Turton and Levenspiel (1986), Eq. (3.47).
 
     C_D = 432/Ar (1 + 0.047 Ar^(2/3)) + 0.517 / (1 + 154 Ar^(-1/3)); archimedes Ar > 0 from
     :func:`archimedes_number`. Section 5.3: r = 0.015 m, rho_s = 2800 in water -> C_D = 0.458.
@@ -32,7 +32,10 @@ def karamanev_drag_coefficient(archimedes):
 
 
 def reynolds_number(velocity, d, nu=1.0e-6):
-    """Particle Reynolds number Re = |w| d / nu [-]; d > 0 [m] diameter, nu > 0 [m^2/s] kinematic viscosity."""
+    """Particle Reynolds number Re = |w| d / nu [-] of the settling body (section 5.3).
+
+    d > 0 [m] diameter, nu > 0 [m^2/s] kinematic viscosity.
+    """
     return result(np.abs(check("velocity", velocity)) * check("d", d, gt=0.0) / check("nu", nu, gt=0.0))
 
 
@@ -50,13 +53,13 @@ def stokes_drag_force(radius, velocity, mu):
 
 
 def newton_drag_coefficient(reynolds):
-    """Constant sphere drag coefficient C_D = 0.44 of the Newton regime 500 < Re < 1e5 (section 3.4.2.1)."""
+    """Constant sphere drag coefficient C_D = 0.44 [-] of the Newton regime 500 < Re < 1e5 (section 3.4.2.1)."""
     check("reynolds", reynolds, gt=500.0, lt=1.0e5)
     return 0.44
 
 
 def cylinder_drag_coefficient(reynolds):
-    """Constant cylinder drag coefficient C_D = 1.2 for 2e4 < Re < 1e5 after Roshko (1961), section 5.3."""
+    """Constant cylinder drag coefficient C_D = 1.2 [-] for 2e4 < Re < 1e5 after Roshko (1961), section 5.3."""
     check("reynolds", reynolds, gt=2.0e4, lt=1.0e5)
     return 1.2
 

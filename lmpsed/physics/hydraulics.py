@@ -83,7 +83,7 @@ def dimensionless_grain_diameter(grain_diameter, rho_s, rho_f=1000.0, nu=1.0e-6,
 
 
 def van_rijn_critical_shields(d_star):
-    """Critical Shields parameter of van Rijn (1984, 2007) as a function of D* > 0, Eq. (2.7).
+    """Critical Shields parameter [-] of van Rijn (1984, 2007) as a function of D* > 0, Eq. (2.7).
 
     0.115 D*^-0.5 (D* < 4), 0.14 D*^-0.64 (4 <= D* < 10), 0.04 D*^-0.1 (10 <= D* < 20),
     0.013 D*^0.29 (20 <= D* <= 150), 0.055 (D* > 150).
@@ -95,7 +95,7 @@ def van_rijn_critical_shields(d_star):
 
 
 def yalin_da_silva_critical_shields(xi):
-    """Critical Shields parameter of Yalin and da Silva (2001), Eq. (2.9), Xi = D* > 0 (2.8).
+    """Critical Shields parameter [-] of Yalin and da Silva (2001), Eq. (2.9), Xi = D* > 0 (2.8).
 
     Y_cr = 0.13 Xi^-0.392 exp(-0.015 Xi^2) + 0.045 (1 - exp(-0.068 Xi)).
     """
@@ -107,7 +107,7 @@ _PAPHITIS = {"mean": (0.188, 1.0, 0.0475), "lower": (0.075, 0.5, 0.03), "upper":
 
 
 def paphitis_critical_shields(re_star, curve="mean"):
-    """Critical Shields parameter of Paphitis (2001) vs Re* (0.01 < Re* < 1e5), Eqs. (2.10)-(2.12).
+    """Critical Shields parameter [-] of Paphitis (2001) vs Re* (0.01 < Re* < 1e5), Eqs. (2.10)-(2.12).
 
     tau*_c = a / (b + Re*) + c (1 - 0.699 exp(-0.015 Re*)) with (a, b, c) = (0.188, 1, 0.0475) for the mean
     curve (2.10), (0.075, 0.5, 0.03) for the lower (2.11) and (0.28, 1.2, 0.075) for the upper limit (2.12).

@@ -69,7 +69,7 @@ def mlj_potential_thesis(delta, k, d_w0, D_w, r_s=0.0):
 
 
 def mlj_energy(delta, k, d_w0, D_w, r_s=0.0):
-    """MLJ potential energy V(delta) = U(D_w) - U(delta) [J, J/m in 2D], zero at and beyond the cut-off D_w.
+    """MLJ potential energy V(delta) = U(D_w) - U(delta) [J, J/m in 2D] with U of Eqs. (4.119), (8.22), zero beyond D_w.
 
     Consistent with the force: F = -dV/d(delta) (:func:`mlj_force`); U from Eqs. (4.119) / (8.22) (see
     :func:`mlj_potential_thesis`). For the repulsive law (D_w = d_w0) V(0) = k d_w0 / 5 at the wall (4.122).
@@ -81,7 +81,7 @@ def mlj_energy(delta, k, d_w0, D_w, r_s=0.0):
 
 
 def mlj_potential_approx(delta, k, d_w0):
-    """Approximation U(d_w) ~ tanh(4.1 d_w / d_w0) U(d_w0) of the repulsive wall potential (4.121), Eq. (8.41).
+    """Approximation U(d_w) ~ tanh(4.1 d_w / d_w0) U(d_w0) [J] of the repulsive wall potential (4.121), Eq. (8.41).
 
     U(d_w0) = k d_w0 / 5 (4.122); valid for 0 <= delta <= d_w0.
     """

@@ -30,7 +30,7 @@ def gaussian_kernel_derivative(r, h, dim=3):
 
 
 def neighbour_count(h_over_ds=1.5, cutoff_over_h=2.0, dim=3, include_self=True):
-    """Number of particles of a regular lattice inside the kernel support (section 5.1).
+    """Number of particles [-] of a regular lattice inside the kernel support (section 5.1).
 
     Definition: the points of a square (2D) or cubic (3D) lattice of spacing ds whose distance from a lattice
     point is at most the cut-off radius ``cutoff_over_h * h_over_ds * ds`` (closed disc/ball, boundary points

@@ -143,3 +143,31 @@ def test_printed_8_22_has_a_sign_typo():
     f = ph.mlj_force(delta, k, d0, dw, r_s)
     assert not math.isclose(numeric_derivative(printed, delta), f, rel_tol=1e-3)
     assert math.isclose(numeric_derivative(lambda x: ph.mlj_potential_thesis(x, k, d0, dw, r_s), delta), f, rel_tol=1e-5)
+
+
+def test_mlj_wall_law_in_particle_distance_is_4_116():
+    k, r0, big_r = 100.0, 0.004, 0.02
+    for r in (0.0, 0.002, 0.01):
+        f = k / (big_r ** 2 * (2 * big_r - r0) * r0) * ((big_r - r) ** 4 - (big_r - r0) ** 2 * (big_r - r) ** 2)
+        assert math.isclose(ph.mlj_force(r, k, r0, big_r), f, abs_tol=1e-12)
+    # (8.37)-(8.39): r_eq = r0 / 2 for k = 16 F, U(r0) = k r0 / 5, U(r_eq) = 31/160 k r0
+    assert math.isclose(ph.mlj_equilibrium_distance(1.0, 16.0, r0), r0 / 2)
+    assert math.isclose(ph.mlj_potential_thesis(r0, 16.0, r0, r0), 16.0 * r0 / 5)
+
+
+def test_lennard_jones_forms_4_74_4_76_8_31():
+    eps, sigma = 0.5, 1.0
+    assert math.isclose(ph.lennard_jones_potential(2 ** (1 / 6) * sigma, eps, sigma), -eps)  # depth eps at r0 (alpha = 4)
+    r0 = 2 ** (1 / 6) * sigma                                                                  # (4.76)
+    for r in (0.9, 1.1, 1.5, 2.5):
+        num = -numeric_derivative(lambda x: ph.lennard_jones_potential(x, eps, sigma), r, 1e-7)
+        assert math.isclose(ph.lennard_jones_force(r, eps, r0), num, rel_tol=1e-6)
+    assert abs(ph.lennard_jones_force(r0, eps, r0)) < 1e-12
+
+
+def test_monaghan_wall_law_8_32_8_33():
+    k, r0 = 2.0, 0.01
+    assert ph.monaghan_wall_force(0.5 * r0, r0, k) > 0 and abs(ph.monaghan_wall_force(r0, r0, k)) < 1e-12
+    for r in (0.004, 0.008, 0.012):
+        du = numeric_derivative(lambda x: ph.monaghan_wall_potential(x, r0, k), r, 1e-10)
+        assert math.isclose(du, ph.monaghan_wall_force(r, r0, k), rel_tol=1e-5)

@@ -62,6 +62,10 @@ CASES = {
                                    [("delta", -0.0075), ("m_w", 0.0), ("rho_f", 0.0), ("rho_w", -1.0)]),
     "kernel_gradient_wall_density": (dict(force=9.81, delta_eq=0.0075, m_w=0.1, rho_f=1000.0, h=0.015, c_s=14.0),
                                      [("force", 0.0), ("force", 100.0), ("delta_eq", 0.0), ("m_w", -0.1), ("rho_f", 0.0)]),
+    "lennard_jones_potential": (dict(r=1.0, epsilon=0.5, sigma=1.0), [("r", 0.0), ("epsilon", 0.0), ("sigma", -1.0), ("n", 5.0)]),
+    "lennard_jones_force": (dict(r=1.0, epsilon=0.5, r0=1.1), [("r", -1.0), ("epsilon", -0.5), ("r0", 0.0)]),
+    "monaghan_wall_force": (dict(r=0.005, r0=0.01, k=2.0), [("r", 0.0), ("r0", 0.0), ("k", 0.0), ("p1", 1.0)]),
+    "monaghan_wall_potential": (dict(r=0.005, r0=0.01, k=2.0), [("r", -0.005), ("k", -2.0), ("p2", 0.0)]),
     # friction
     "tanh_friction_force": (dict(normal_force=50.0, mu=0.7, eta=10.0, v_t=0.1), [("normal_force", -50.0), ("mu", -0.7), ("eta", 0.0)]),
     "friction_terminal_velocity": (dict(tangential_force=5.0, normal_force=50.0, mu_v=1.0033, eta=1.0),

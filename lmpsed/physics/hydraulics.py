@@ -125,6 +125,8 @@ def einstein_pickup_probability(tau_star, b_star=1.0 / 7.0, eta_0=0.5):
     p_e = 1 - 1/sqrt(pi) int_{-B* Psi* - 1/eta_0}^{B* Psi* - 1/eta_0} exp(-t^2) dt
         = 1 - (erf(B* Psi* - 1/eta_0) + erf(B* Psi* + 1/eta_0)) / 2,
     Psi* = 1 / tau* the flow intensity; tau_star > 0 [-], b_star = 1/7 > 0, eta_0 = 0.5 > 0.
+    For tau* = 0.05 this gives 11 %; the thesis quotes "approximately 13 %" for Einstein's theory with
+    C_L = 0.178 after Cheng and Chiew (1998), a lift-based evaluation not reproduced by (2.13) as printed.
     """
     psi = 1.0 / np.asarray(check("tau_star", tau_star, gt=0.0))
     b, e = check("b_star", b_star, gt=0.0), 1.0 / check("eta_0", eta_0, gt=0.0)

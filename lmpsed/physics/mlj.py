@@ -22,7 +22,8 @@ from ._check import check, result
 __all__ = [
     "mlj_force", "mlj_potential_thesis", "mlj_energy", "mlj_potential_approx", "mlj_equilibrium_distance",
     "mlj_stiffness", "mlj_stiffness_for_ratio", "mlj_min_stiffness", "kernel_gradient_function",
-    "kernel_gradient_wall_force", "kernel_gradient_wall_density",
+    "kernel_gradient_wall_force", "kernel_gradient_wall_density", "lennard_jones_potential", "lennard_jones_force",
+    "monaghan_wall_force", "monaghan_wall_potential",
 ]
 
 
@@ -40,6 +41,8 @@ def mlj_force(delta, k, d_w0, D_w, r_s=0.0):
     delta [m]: distance of the fluid particle from the wall (r_s = 0) or from the surface of a sphere of radius
     r_s [m], delta >= -r_s; k > 0 [N] force at r_ij = 0 (at delta = 0 for the wall); d_w0 > 0 [m] distance of
     zero force; D_w >= d_w0 [m] cut-off (D_w = d_w0: repulsive only). Vectorised over delta.
+    With r_s = 0 and (delta, d_w0, D_w) = (r_ij, r_0, R) the same expression is Mueller's law in the particle
+    distance itself, Eqs. (4.116), (8.35).
     """
     delta, k, x0, xr, r_s = _mlj_args(delta, k, d_w0, D_w, r_s)
     u = xr - (delta + r_s)
@@ -169,3 +172,49 @@ def kernel_gradient_wall_density(force, delta_eq, m_w, rho_f, h, c_s):
     gamma = check("m_w", m_w, gt=0.0) * kernel_gradient_function(check("delta_eq", delta_eq, gt=0.0), h, c_s)
     f = check("force", force, gt=0.0, lt=gamma, hint="(0, m_w Gamma_g(delta_eq))")
     return check("rho_f", rho_f, gt=0.0) * (gamma - f) / f
+
+
+def lennard_jones_potential(r, epsilon, sigma, n=12, m=6):
+    """Lennard-Jones potential U = alpha eps ((sigma/r)^n - (sigma/r)^m) [J], Eq. (4.74).
+
+    alpha = (n^n / m^m)^(1/(n-m)) / (n - m) (4 for n = 12, m = 6); r > 0 [m]; epsilon > 0 [J] depth;
+    sigma > 0 [m]; n > m > 0.
+    """
+    m = check("m", m, gt=0.0)
+    n = check("n", n, gt=m, hint="(m, inf)")
+    alpha = (n ** n / m ** m) ** (1.0 / (n - m)) / (n - m)
+    x = check("sigma", sigma, gt=0.0) / np.asarray(check("r", r, gt=0.0))
+    return result(alpha * check("epsilon", epsilon, gt=0.0) * (x ** n - x ** m))
+
+
+def lennard_jones_force(r, epsilon, r0):
+    """12-6 Lennard-Jones force in terms of its zero r0 = 2^(1/6) sigma [N], Eqs. (4.75), (4.76), (8.31).
+
+    Returned as the radial force -dU/dr = 12 eps / r ((r0/r)^12 - (r0/r)^6), positive for repulsion
+    (r < r0); the thesis prints the same magnitude as a vector along e_ij. r > 0 [m], epsilon > 0 [J], r0 > 0 [m].
+    """
+    x = check("r0", r0, gt=0.0) / np.asarray(check("r", r, gt=0.0))
+    return result(12.0 * check("epsilon", epsilon, gt=0.0) / np.asarray(r) * (x ** 12 - x ** 6))
+
+
+def monaghan_wall_force(r, r0, k, p1=4, p2=2):
+    """Monaghan's (1994) Lennard-Jones wall force F = k / r ((r0/r)^p1 - (r0/r)^p2) [N], Eq. (8.32).
+
+    Positive (repulsive) for r < r0 when p1 > p2 (4 and 2 in most of Monaghan's runs; 12 and 6 similar).
+    Monaghan applies it for r < r0 only; the formula is returned for every r > 0 [m]. r0 > 0 [m], k > 0 [N m].
+    """
+    p2 = check("p2", p2, gt=0.0)
+    p1 = check("p1", p1, gt=p2, hint="(p2, inf)")
+    x = check("r0", r0, gt=0.0) / np.asarray(check("r", r, gt=0.0))
+    return result(check("k", k, gt=0.0) / np.asarray(r) * (x ** p1 - x ** p2))
+
+
+def monaghan_wall_potential(r, r0, k, p1=4, p2=2):
+    """Potential U = k ((r0/r)^p2 / p2 - (r0/r)^p1 / p1) [J] of Monaghan's wall force, Eq. (8.33).
+
+    Thesis convention as for the MLJ potential: dU/dr = +F of :func:`monaghan_wall_force`.
+    """
+    p2 = check("p2", p2, gt=0.0)
+    p1 = check("p1", p1, gt=p2, hint="(p2, inf)")
+    x = check("r0", r0, gt=0.0) / np.asarray(check("r", r, gt=0.0))
+    return result(check("k", k, gt=0.0) * (x ** p2 / p2 - x ** p1 / p1))

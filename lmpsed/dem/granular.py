@@ -19,8 +19,9 @@ independent of the impact velocity (checked in tests). A thesis damping ratio ga
 into e = exp(-pi gamma_d / sqrt(1 - gamma_d^2)), the restitution of the damped linear oscillator.
 (``damping tsuji`` of this LAMMPS release lacks a factor sqrt(2); not used.)
 
-Friction: ``tangential mindlin NULL 1.0 mu`` (tangential spring from E, nu; damping like the normal one;
-Coulomb limit mu |F_n|). LAMMPS has one coefficient for sticking and sliding: mu = mu_s (the thesis uses
+Friction: ``tangential mindlin NULL x_gamma_t mu`` (tangential spring k_t = 8 G* a from E, nu; damping
+x_gamma_t = sqrt(4 G*/E*) times the normal one, the Hertz-Mindlin convention LIGGGHTS uses; Coulomb limit
+mu |F_n|). LAMMPS has one coefficient for sticking and sliding: mu = mu_s (the thesis uses
 mu_s = mu_k throughout; a different mu_k is reported as a difference in docs/dem.md). The thesis' kinetic
 friction is tanh-smoothed (Eq. 4.90); LAMMPS slides at exactly mu |F_n| once the spring is at the limit.
 
@@ -59,7 +60,7 @@ class GrainMaterial:
     mu_rolling: float = 0.001
     restitution: float | None = None
     damping_ratio: float | None = None
-    tangential_damping: float = 1.0   # LAMMPS x_gamma_t: tangential damping / normal damping
+    tangential_damping: float | None = None  # LAMMPS x_gamma_t; None: sqrt(4 G*/E*) (Hertz-Mindlin, = LIGGGHTS)
 
     @property
     def e(self) -> float:
@@ -73,6 +74,15 @@ class GrainMaterial:
         if self.damping_ratio is not None:
             return restitution_from_damping_ratio(self.damping_ratio)
         return 1.0
+
+    @property
+    def x_gamma_t(self) -> float:
+        """Tangential / normal damping ratio: sqrt(k_t / k_n) = sqrt(4 G* / E*) unless set (the Hertz-Mindlin
+        convention of LIGGGHTS and EDEM: gamma_t = 2 sqrt(5/6) |beta| sqrt(m* S_t))."""
+        if self.tangential_damping is not None:
+            return float(self.tangential_damping)
+        return math.sqrt(4.0 * effective_shear_modulus(self.youngs_modulus, self.poisson)
+                         / effective_modulus(self.youngs_modulus, self.poisson))
 
     def with_(self, **kw) -> "GrainMaterial":
         return replace(self, **kw)
@@ -155,7 +165,7 @@ def pair_model_args(mat: GrainMaterial, radius: float) -> str:
     E_eff = effective_modulus(mat.youngs_modulus, mat.poisson)
     m = phys.sphere_mass(radius, mat.density)
     args = (f"hertz/material {mat.youngs_modulus:.8g} {mat.e:.8g} {mat.poisson:.8g} damping coeff_restitution"
-            f" tangential mindlin NULL {mat.tangential_damping:.6g} {mat.mu_static:.8g}")
+            f" tangential mindlin NULL {mat.x_gamma_t:.6g} {mat.mu_static:.8g}")
     return args + _rolling_args(mat, radius / 2.0, E_eff, m / 2.0, _delta_ref(mat, radius))
 
 
@@ -178,7 +188,7 @@ def wall_model_args(mat: GrainMaterial, radius: float, wall: GrainMaterial | Non
     src = mat if wall is None else wall
     mu = src.mu_static if friction else 0.0
     args = (f"hertz/material {E_arg:.8g} {mat.e:.8g} {mat.poisson:.8g} damping coeff_restitution"
-            f" tangential mindlin NULL {mat.tangential_damping:.6g} {mu:.8g}")
+            f" tangential mindlin NULL {mat.x_gamma_t:.6g} {mu:.8g}")
     if rolling and src.mu_rolling:
         m = phys.sphere_mass(radius, mat.density)
         args += _rolling_args(src.with_(density=mat.density), radius, E_eff, m, _delta_ref(mat, radius))

@@ -1,0 +1,415 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: pair style sph/delta
+
+   Density diffusion ("delta-SPH") added to the continuity equation of
+   the LAMMPS SPH package, meant as an overlay to pair sph/taitwater:
+
+     drho_i/dt += delta (h/2) c0 sum_j psi_ij . grad_i W_ij V_j ,  V_j = m_j/rho_j
+
+   with the Lucy kernel of support h (h/2 is the smoothing length of a
+   kernel with support 2 h_s, as in the delta-SPH literature) and
+     molteni   psi_ij = 2 (rho_j - rho_i) r_ji / |r_ji|^2
+               (Molteni & Colagrossi 2009)
+     antuono   psi_ij = 2 (rho_j - rho_i) r_ji / |r_ji|^2
+                        - (<grad rho>^L_i + <grad rho>^L_j)
+               <grad rho>^L_i = L_i sum_j (rho_j - rho_i) grad_i W_ij V_j
+               L_i = [sum_j grad_i W_ij (x) r_ji V_j]^-1
+               (Antuono et al. 2010, 2012)
+     fourtakas psi_ij = 2 (rho_ji - rho^H_ji) r_ji / |r_ji|^2
+               rho^H_ji = rho0 [(1 + gamma g.r_ji / c0^2)^(1/gamma) - 1]
+               (Fourtakas et al. 2019)
+   r_ji = r_j - r_i. Nothing is added to forces or energies.
+------------------------------------------------------------------------- */
+
+#include "pair_sph_delta.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace {
+// Lucy kernel: dW/dr / r (the factor r is carried by the distance vector), support h
+inline double lucy_wfd(double r, double h, int dim)
+{
+  const double ih = 1.0 / h;
+  const double ihsq = ih * ih;
+  const double u = h - r;
+  if (dim == 3) return -25.066903536973515383e0 * u * u * ihsq * ihsq * ihsq * ih;
+  return -19.098593171027440292e0 * u * u * ihsq * ihsq * ihsq;
+}
+// minimum determinant of the (dimensionless, ~identity in the bulk) renormalisation
+// matrix below which the renormalised gradient is not used (isolated particles)
+constexpr double DETMIN2 = 1.0e-2;
+constexpr double DETMIN3 = 1.0e-3;
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHDelta::PairSPHDelta(LAMMPS *lmp) : Pair(lmp)
+{
+  if ((atom->rho_flag != 1) || (atom->vest_flag != 1))
+    error->all(FLERR, "Pair sph/delta requires atom attributes density and velocity estimates, "
+               "e.g. in atom_style sph");
+  restartinfo = 0;
+  single_enable = 0;
+  writedata = 0;
+  variant = ANTUONO;
+  grav[0] = grav[1] = grav[2] = 0.0;
+  rho0ref = 0.0;
+  gamma = 7.0;
+  cut = delta = csound = nullptr;
+  nmax = 0;
+  renorm = grad = nullptr;
+  comm_forward = 3;
+  comm_reverse = 9;
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHDelta::~PairSPHDelta()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(cut);
+    memory->destroy(delta);
+    memory->destroy(csound);
+  }
+  memory->destroy(renorm);
+  memory->destroy(grad);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDelta::grow_work()
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(renorm);
+    memory->destroy(grad);
+    memory->create(renorm, nmax, 9, "pair:sph/delta:renorm");
+    memory->create(grad, nmax, 3, "pair:sph/delta:grad");
+  }
+}
+
+/* ----------------------------------------------------------------------
+   first pass (antuono): renormalised density gradient of every owned atom,
+   then forward communication to the ghosts
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::gradient_pass()
+{
+  double **x = atom->x;
+  double *rho = atom->rho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int dim = domain->dimension;
+
+  grow_work();
+  if (nall > 0) memset(&renorm[0][0], 0, sizeof(double) * 9 * nall);
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const double vi = mass[itype] / rho[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double delx = x[i][0] - x[j][0];
+      const double dely = x[i][1] - x[j][1];
+      const double delz = x[i][2] - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+
+      const double wfd = lucy_wfd(sqrt(rsq), cut[itype][jtype], dim);
+      const double vj = mass[jtype] / rho[j];
+      const double drho = rho[j] - rho[i];
+      // A_i += V_j grad_i W (x) r_ji = -V_j wfd del (x) del (same form for j)
+      const double axx = -wfd * delx * delx, ayy = -wfd * dely * dely, azz = -wfd * delz * delz;
+      const double axy = -wfd * delx * dely, axz = -wfd * delx * delz, ayz = -wfd * dely * delz;
+      // b_i += (rho_j - rho_i) V_j grad_i W ; b_j += (rho_i - rho_j) V_i grad_j W = drho V_i wfd del
+      const double bx = drho * wfd * delx, by = drho * wfd * dely, bz = drho * wfd * delz;
+
+      double *ri = renorm[i];
+      ri[0] += vj * axx; ri[1] += vj * ayy; ri[2] += vj * azz;
+      ri[3] += vj * axy; ri[4] += vj * axz; ri[5] += vj * ayz;
+      ri[6] += vj * bx;  ri[7] += vj * by;  ri[8] += vj * bz;
+      if (newton_pair || j < nlocal) {
+        double *rj = renorm[j];
+        rj[0] += vi * axx; rj[1] += vi * ayy; rj[2] += vi * azz;
+        rj[3] += vi * axy; rj[4] += vi * axz; rj[5] += vi * ayz;
+        rj[6] += vi * bx;  rj[7] += vi * by;  rj[8] += vi * bz;
+      }
+    }
+  }
+
+  if (newton_pair) comm->reverse_comm(this);
+
+  for (int i = 0; i < nlocal; i++) {
+    const double *a = renorm[i];
+    double *g = grad[i];
+    g[0] = g[1] = g[2] = 0.0;
+    if (dim == 2) {
+      const double det = a[0] * a[1] - a[3] * a[3];
+      if (det > DETMIN2) {
+        g[0] = (a[1] * a[6] - a[3] * a[7]) / det;
+        g[1] = (a[0] * a[7] - a[3] * a[6]) / det;
+      }
+    } else {
+      const double c00 = a[1] * a[2] - a[5] * a[5];
+      const double c01 = a[4] * a[5] - a[3] * a[2];
+      const double c02 = a[3] * a[5] - a[4] * a[1];
+      const double det = a[0] * c00 + a[3] * c01 + a[4] * c02;
+      if (det > DETMIN3) {
+        const double c11 = a[0] * a[2] - a[4] * a[4];
+        const double c12 = a[3] * a[4] - a[0] * a[5];
+        const double c22 = a[0] * a[1] - a[3] * a[3];
+        g[0] = (c00 * a[6] + c01 * a[7] + c02 * a[8]) / det;
+        g[1] = (c01 * a[6] + c11 * a[7] + c12 * a[8]) / det;
+        g[2] = (c02 * a[6] + c12 * a[7] + c22 * a[8]) / det;
+      }
+    }
+  }
+
+  comm->forward_comm(this);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDelta::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  if (variant == ANTUONO) gradient_pass();
+
+  double **x = atom->x;
+  double *rho = atom->rho;
+  double *drho = atom->drho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int dim = domain->dimension;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const double vi = mass[itype] / rho[i];
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      if (delta[itype][jtype] == 0.0) continue;
+      const double delx = x[i][0] - x[j][0];
+      const double dely = x[i][1] - x[j][1];
+      const double delz = x[i][2] - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+
+      const double h = cut[itype][jtype];
+      const double c0 = csound[itype][jtype];
+      const double wfd = lucy_wfd(sqrt(rsq), h, dim);
+      const double coef = delta[itype][jtype] * 0.5 * h * c0;
+      const double vj = mass[jtype] / rho[j];
+      const double drhoij = rho[j] - rho[i];
+
+      // psi_ij . grad_i W_ij, and psi_ji . grad_j W_ji for the partner
+      double si, sj;
+      if (variant == MOLTENI) {
+        si = -2.0 * wfd * drhoij;
+        sj = -si;
+      } else if (variant == ANTUONO) {
+        const double gsum = (grad[i][0] + grad[j][0]) * delx + (grad[i][1] + grad[j][1]) * dely +
+            (grad[i][2] + grad[j][2]) * delz;
+        si = wfd * (-2.0 * drhoij - gsum);
+        sj = -si;
+      } else {
+        // g . r_ji, r_ji = -del
+        const double gdot = -(grav[0] * delx + grav[1] * dely + grav[2] * delz);
+        const double arg = gamma * gdot / (c0 * c0);
+        const double rhoh_ji = rho0ref * (pow(1.0 + arg, 1.0 / gamma) - 1.0);
+        const double rhoh_ij = rho0ref * (pow(1.0 - arg, 1.0 / gamma) - 1.0);
+        si = -2.0 * wfd * (drhoij - rhoh_ji);
+        sj = -2.0 * wfd * (-drhoij - rhoh_ij);
+      }
+
+      drho[i] += coef * vj * si;
+      if (newton_pair || j < nlocal) drho[j] += coef * vi * sj;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDelta::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(cut, n + 1, n + 1, "pair:cut");
+  memory->create(delta, n + 1, n + 1, "pair:delta");
+  memory->create(csound, n + 1, n + 1, "pair:csound");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) cut[i][j] = delta[i][j] = csound[i][j] = 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   pair_style sph/delta [molteni | antuono | fourtakas gx gy gz rho0 [gamma]]
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::settings(int narg, char **arg)
+{
+  variant = ANTUONO;
+  if (narg == 0) return;
+  const std::string v = arg[0];
+  if (v == "molteni") {
+    variant = MOLTENI;
+    if (narg != 1) error->all(FLERR, "Illegal pair_style sph/delta command: molteni takes no arguments");
+  } else if (v == "antuono") {
+    variant = ANTUONO;
+    if (narg != 1) error->all(FLERR, "Illegal pair_style sph/delta command: antuono takes no arguments");
+  } else if (v == "fourtakas") {
+    variant = FOURTAKAS;
+    if (narg != 5 && narg != 6)
+      error->all(FLERR, "Illegal pair_style sph/delta command: fourtakas gx gy gz rho0 [gamma]");
+    grav[0] = utils::numeric(FLERR, arg[1], false, lmp);
+    grav[1] = utils::numeric(FLERR, arg[2], false, lmp);
+    grav[2] = utils::numeric(FLERR, arg[3], false, lmp);
+    rho0ref = utils::numeric(FLERR, arg[4], false, lmp);
+    gamma = (narg == 6) ? utils::numeric(FLERR, arg[5], false, lmp) : 7.0;
+    if (rho0ref <= 0.0 || gamma <= 0.0)
+      error->all(FLERR, "Illegal pair_style sph/delta command: rho0 and gamma must be > 0");
+  } else {
+    error->all(FLERR, "Illegal pair_style sph/delta command: unknown variant {}", v);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J delta h c0
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::coeff(int narg, char **arg)
+{
+  if (narg != 5) error->all(FLERR, "Incorrect args for pair_style sph/delta coefficients: I J delta h c0");
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double delta_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double cut_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double c0_one = utils::numeric(FLERR, arg[4], false, lmp);
+  if (delta_one < 0.0 || cut_one <= 0.0 || c0_one <= 0.0)
+    error->all(FLERR, "Incorrect args for pair_style sph/delta coefficients: need delta >= 0, h > 0, c0 > 0");
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      delta[i][j] = delta_one;
+      cut[i][j] = cut_one;
+      csound[i][j] = c0_one;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDelta::init_style()
+{
+  neighbor->add_request(this);
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHDelta::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) error->all(FLERR, "All pair sph/delta coeffs are not set");
+  cut[j][i] = cut[i][j];
+  delta[j][i] = delta[i][j];
+  csound[j][i] = csound[i][j];
+  return cut[i][j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHDelta::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    buf[m++] = grad[j][0];
+    buf[m++] = grad[j][1];
+    buf[m++] = grad[j][2];
+  }
+  return m;
+}
+
+void PairSPHDelta::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) {
+    grad[i][0] = buf[m++];
+    grad[i][1] = buf[m++];
+    grad[i][2] = buf[m++];
+  }
+}
+
+int PairSPHDelta::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++)
+    for (int k = 0; k < 9; k++) buf[m++] = renorm[i][k];
+  return m;
+}
+
+void PairSPHDelta::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    for (int k = 0; k < 9; k++) renorm[j][k] += buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHDelta::memory_usage()
+{
+  return Pair::memory_usage() + 12.0 * nmax * sizeof(double);
+}

@@ -1,0 +1,58 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   lmpsed plugin: density diffusion (delta-SPH) as an overlay term to
+   pair sph/taitwater. Documentation: pair_sph_delta.md
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(sph/delta,PairSPHDelta);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SPH_DELTA_H
+#define LMP_PAIR_SPH_DELTA_H
+
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+class PairSPHDelta : public Pair {
+ public:
+  enum { MOLTENI = 0, ANTUONO = 1, FOURTAKAS = 2 };
+
+  PairSPHDelta(class LAMMPS *);
+  ~PairSPHDelta() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
+
+ protected:
+  int variant;        // MOLTENI, ANTUONO or FOURTAKAS
+  double grav[3];     // gravity vector (FOURTAKAS) [m/s^2]
+  double rho0ref;     // reference density (FOURTAKAS) [kg/m^3]
+  double gamma;       // Tait exponent (FOURTAKAS)
+
+  double **cut;       // kernel support radius h [m]
+  double **delta;     // delta coefficient [-]
+  double **csound;    // c0 [m/s]
+
+  int nmax;           // size of the per-atom work arrays
+  double **renorm;    // per atom: 6 symmetric entries of A, 3 of b (ANTUONO)
+  double **grad;      // per atom: renormalised density gradient (ANTUONO)
+
+  void allocate();
+  void grow_work();
+  void gradient_pass();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

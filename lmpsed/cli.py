@@ -1,7 +1,146 @@
-"""The ``lmpsed`` command (filled in by the foundation work)."""
+"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``.
+
+``lmpsed run CASE.toml [--out DIR] [--np N] [--set key=value ...]`` validates the case (before LAMMPS
+starts), writes the deck, runs it (in this process, or under ``mpirun -np N``) and writes the result files.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
 import sys
+from pathlib import Path
 
 
-def main(argv=None):
-    print("lmpsed: not yet", file=sys.stderr)
-    return 1
+def _cmd_info(args) -> int:
+    from .engine import Engine
+    from .plugin import declared_styles
+
+    info: dict = {}
+    try:
+        with Engine(plugin=True) as eng:
+            info["lammps_version"] = eng.version
+            info["lammps_packages"] = eng.installed_packages
+            info["plugin_path"] = eng.plugin_path
+            info["plugin_styles"] = eng.plugin_styles()
+    except Exception as exc:  # report, don't hide, a broken installation
+        info["error"] = str(exc)
+    from mpi4py import MPI
+
+    info["mpi"] = {"library": MPI.Get_library_version().splitlines()[0].strip(),
+                   "mpirun": shutil.which("mpirun", path=str(Path(sys.executable).parent)) or shutil.which("mpirun"),
+                   "ranks": MPI.COMM_WORLD.Get_size()}
+    info["plugin_sources"] = [f"{k} {s}" for k, s, _, _ in declared_styles()]
+    lig = shutil.which("liggghts")
+    info["liggghts"] = {"path": lig, "available": lig is not None}
+    from .runner import versions
+
+    info["versions"] = versions()
+    if args.json:
+        print(json.dumps(info, indent=2))
+    else:
+        print(f"LAMMPS {info.get('lammps_version')}  ({len(info.get('lammps_packages', []))} packages: "
+              f"SPH {'yes' if 'SPH' in info.get('lammps_packages', []) else 'NO'}, "
+              f"GRANULAR {'yes' if 'GRANULAR' in info.get('lammps_packages', []) else 'NO'})")
+        print(f"MPI     {info['mpi']['library']}  (mpirun: {info['mpi']['mpirun']})")
+        print(f"plugin  {info.get('plugin_path')}")
+        print(f"styles  {', '.join(info.get('plugin_styles', []))}")
+        print(f"LIGGGHTS {lig or 'not installed (apt-get install liggghts)'}")
+        if "error" in info:
+            print(f"ERROR   {info['error']}")
+    return 1 if "error" in info else 0
+
+
+def _cmd_build_plugin(args) -> int:
+    from .plugin import build
+
+    print(build(force=args.force, verbose=args.verbose))
+    return 0
+
+
+def _load(args):
+    from .scenario import CaseError, load_case
+
+    try:
+        return load_case(args.case, args.set)
+    except CaseError as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _cmd_deck(args) -> int:
+    from .runner import prepare
+
+    case = _load(args)
+    out = Path(args.out or f"runs/{case.case.name}")
+    try:
+        _, deck = prepare(case, out, source=str(args.case))
+    except ValueError as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {out / 'in.lmpsed'} and {out / 'particles.data'} "
+          f"(dt = {deck.dt:.4g} s, {sum(s.steps for s in deck.stages)} steps)")
+    return 0
+
+
+def _cmd_run(args) -> int:
+    case = _load(args)   # validate before anything starts, also before mpirun
+    out = Path(args.out or f"runs/{case.case.name}")
+    if args.np and args.np > 1 and os.environ.get("LMPSED_INNER") != "1":
+        from ._mpi import mpi_bin
+
+        cmd = [mpi_bin("mpirun"), "-np", str(args.np), sys.executable, "-m", "lmpsed", "run", str(args.case),
+               "--out", str(out)] + sum((["--set", s] for s in args.set), [])
+        if args.quiet:
+            cmd.append("--quiet")
+        env = dict(os.environ, LMPSED_INNER="1")
+        return subprocess.call(cmd, env=env)
+    from .engine import root_print
+    from .runner import RunFailed, run_case
+
+    root_print(f"lmpsed: running {args.case} -> {out}")
+    try:
+        res = run_case(case, out, source=str(args.case), progress=not args.quiet)
+    except RunFailed as exc:
+        root_print(f"lmpsed: run FAILED: {exc}\n  files written so far are in {out}")
+        return 1
+    except ValueError as exc:
+        root_print(f"lmpsed: {exc}")
+        return 2
+    m = res["metrics"]
+    root_print(f"lmpsed: done: {res['steps']} steps, {res['simulated_time']:.4g} s simulated in "
+               f"{res['wall_time_s']:.1f} s wall ({res['nprocs']} rank(s)); results in {out / 'results.json'}")
+    for k, v in m.items():
+        root_print(f"  {k:40s} {v}")
+    return 0
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="lmpsed", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("info", help="what is installed and working")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=_cmd_info)
+    s = sub.add_parser("build-plugin", help="build (or find in the cache) the lmpsed LAMMPS plugin")
+    s.add_argument("--force", action="store_true")
+    s.add_argument("--verbose", action="store_true")
+    s.set_defaults(func=_cmd_build_plugin)
+    for name, func, hlp in (("deck", _cmd_deck, "write the LAMMPS deck and data file only"),
+                            ("run", _cmd_run, "run a case and write results.json, timeseries.h5, log")):
+        s = sub.add_parser(name, help=hlp)
+        s.add_argument("case", help="case file (TOML)")
+        s.add_argument("--out", help="output folder (default runs/<case name>)")
+        s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a case value, e.g. --set fluid.alpha=0.005 (repeatable)")
+        if name == "run":
+            s.add_argument("--np", type=int, default=1, help="MPI ranks (runs under mpirun -np N)")
+            s.add_argument("--quiet", action="store_true", help="no progress lines")
+        s.set_defaults(func=func)
+    args = p.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

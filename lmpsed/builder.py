@@ -1,0 +1,342 @@
+"""Case builder: expand a validated :class:`~lmpsed.scenario.Case` into particles and derived parameters.
+
+``build_system(case)`` returns a :class:`System`: per-particle arrays (positions, LAMMPS types, diameters,
+masses, SPH densities), the grains, the force-law walls and every derived number (mass, B, h, support,
+stiffnesses, time step with the limit that set it), each computed by :mod:`lmpsed.physics`.
+
+LAMMPS types: 1 = fluid, 2 = fixed boundary particles (fix sph/stationary), 3.. = one type per grain
+(so each grain's MLJ stiffness, which depends on its radius (5.1), has its own pair coefficients).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import physics
+from .scenario import Case, Region, Wall
+
+FLUID, BOUNDARY, FIRST_GRAIN = 1, 2, 3
+
+
+@dataclass
+class GrainSpec:
+    index: int                 # 1-based grain number (group grain<i>)
+    type: int
+    centers: np.ndarray        # (n, 3)
+    radius: float
+    density: float
+    mass: float                # of one grain (2D: per unit depth, a disc)
+    hold_until: float
+    fixed: bool
+    velocity: list
+    load_cell: dict | None     # {"stiffness", "anchor", "initial_force"}
+    mlj: dict                  # k, d_w0, D_w, friction, friction_slope, damping, reference_force
+
+
+@dataclass
+class WallSpec:
+    index: int
+    kind: str                  # mlj | kgrad
+    region: Region
+    grains: bool
+    params: dict               # law parameters (physical, SI)
+
+
+@dataclass
+class System:
+    dimension: int
+    box_lo: list
+    box_hi: list
+    periodic: list
+    x: np.ndarray              # (n, 3)
+    type: np.ndarray           # (n,)
+    diameter: np.ndarray       # 0 for SPH particles
+    mass: np.ndarray           # per particle (kg; 2D: kg per m of depth)
+    rho: np.ndarray            # SPH density (grains: rest density, unused)
+    grains: list = field(default_factory=list)
+    walls: list = field(default_factory=list)
+    derived: dict = field(default_factory=dict)
+
+    @property
+    def ntypes(self) -> int:
+        return max(FIRST_GRAIN - 1 + len(self.grains), BOUNDARY)
+
+    @property
+    def counts(self) -> dict:
+        return {"fluid": int(np.sum(self.type == FLUID)), "boundary": int(np.sum(self.type == BOUNDARY)),
+                "grains": int(np.sum(self.type >= FIRST_GRAIN)), "total": int(len(self.type))}
+
+
+def lattice(lo, hi, ds) -> np.ndarray:
+    """Cell-centred lattice points of spacing ds filling the box [lo, hi] (any dimension), shape (n, 3)."""
+    axes = []
+    for a, b in zip(lo, hi):
+        n = int(round((b - a) / ds))
+        axes.append(a + (np.arange(max(n, 0)) + 0.5) * ds)
+    grid = np.meshgrid(*axes, indexing="ij")
+    pts = np.stack([g.ravel() for g in grid], axis=1)
+    if pts.shape[1] < 3:
+        pts = np.hstack([pts, np.zeros((len(pts), 3 - pts.shape[1]))])
+    return pts
+
+
+def smoothing_length(case: Case) -> float:
+    """Thesis smoothing length h = (h/ds) ds; the Gaussian kernel is cut at 2h (section 4.2.2.2)."""
+    return case.fluid.smoothing_ratio * case.fluid.spacing
+
+
+def expand_tank(case: Case) -> tuple[list, list, list]:
+    """The ``[tank]`` shorthand as (fluid blocks, particle-wall boxes, force-law walls).
+
+    Water fills [0, L] x [0, W] x [0, H] (the last axis is up); side walls are ``wall_layers`` layers of fixed
+    particles outside it up to ``wall_height``; the bottom is either ``bottom_layers`` layers of particles or a
+    force-law plane placed so that the first fluid layer (ds/2 above z = 0) sits at the law's equilibrium
+    distance d_weq = h/2 (section 5.2.2: MLJ with d_weq = d_w0/2, d_w0 = h; kernel gradient with q = 1/2).
+    """
+    t, d, ds = case.tank, case.dimension, case.fluid.spacing
+    n, nb = t.wall_layers, t.bottom_layers
+    top = t.wall_height or t.depth
+    size = [t.length] + ([t.width] if d == 3 else [])
+    water_hi = size + [t.depth]
+    blocks = [{"lo": [0.0] * d, "hi": water_hi, "surface": t.depth}]
+    walls = []
+    # walls normal to x (and y in 3D), each spanning the ones before so that corners are filled
+    for axis in range(d - 1):
+        for side in (0, 1):
+            lo = [0.0] * d        # the particle bottom (if any) spans the corners below z = 0
+            hi = list(size) + [top]
+            for other in range(axis):
+                lo[other], hi[other] = -n * ds, size[other] + n * ds
+            if side == 0:
+                lo[axis], hi[axis] = -n * ds, 0.0
+            else:
+                lo[axis], hi[axis] = size[axis], size[axis] + n * ds
+            walls.append({"lo": lo, "hi": hi})
+    laws = []
+    if t.bottom == "particles":
+        walls.append({"lo": [-n * ds] * (d - 1) + [-nb * ds], "hi": [s + n * ds for s in size] + [0.0]})
+    else:
+        h = smoothing_length(case)
+        z0 = 0.5 * ds - 0.5 * h
+        point = [0.0] * (d - 1) + [z0]
+        normal = [0.0] * (d - 1) + [1.0]
+        laws.append(Wall(kind=t.bottom, region=Region(style="plane", point=point, normal=normal),
+                         psi_eq=0.5, water_column=t.depth - z0))
+    return blocks, walls, laws
+
+
+def build_system(case: Case) -> System:
+    d = case.dimension
+    up = d - 1
+    g_vec = case.gravity_vector()
+    g = math.sqrt(sum(c * c for c in g_vec))
+    xs, types, rhos = [], [], []
+    derived: dict = {"gravity_vector": g_vec}
+    fluid = case.fluid
+    laws: list[Wall] = list(case.walls)
+    if fluid is not None:
+        ds = fluid.spacing
+        rho0 = fluid.rest_density
+        B = physics.tait_coefficient(fluid.sound_speed, rho0)
+        h = smoothing_length(case)
+        m = physics.particle_mass(ds, d, rho0)
+        derived.update(spacing=ds, smoothing_length=h, kernel_support=2.0 * h, particle_mass=m, tait_B=B,
+                       rest_density=rho0, sound_speed=fluid.sound_speed,
+                       lammps_alpha=fluid.alpha * h / (2.0 * h))
+        blocks = [b.model_dump() for b in fluid.blocks]
+        wall_boxes = []
+        particle_walls = [w for w in laws if w.kind == "particles"]
+        laws = [w for w in laws if w.kind != "particles"]
+        for w in particle_walls:
+            if w.region.style != "block":
+                raise ValueError("walls of kind 'particles' need a block region")
+            wall_boxes.append({"lo": w.region.lo, "hi": w.region.hi})
+        if case.tank is not None:
+            tb, tw, tl = expand_tank(case)
+            blocks += tb
+            wall_boxes += tw
+            laws += tl
+        surface_of_water = None
+        for b in blocks:
+            pts = lattice(b["lo"], b["hi"], ds)
+            surf = b.get("surface") if b.get("surface") is not None else b["hi"][up]
+            surface_of_water = surf if surface_of_water is None else max(surface_of_water, surf)
+            rho = _hydrostatic(pts[:, up], surf, rho0, B, g) if b.get("hydrostatic", True) else np.full(len(pts), rho0)
+            xs.append(pts), types.append(np.full(len(pts), FLUID)), rhos.append(rho)
+        for wbox in wall_boxes:
+            pts = lattice(wbox["lo"], wbox["hi"], ds)
+            surf = surface_of_water if surface_of_water is not None else wbox["hi"][up]
+            xs.append(pts), types.append(np.full(len(pts), BOUNDARY))
+            rhos.append(_hydrostatic(pts[:, up], surf, rho0, B, g))
+        derived["water_surface"] = surface_of_water
+    x = np.concatenate(xs) if xs else np.zeros((0, 3))
+    typ = np.concatenate(types).astype(int) if types else np.zeros(0, int)
+    rho = np.concatenate(rhos) if rhos else np.zeros(0)
+    diameter = np.zeros(len(x))
+    mass = np.full(len(x), derived.get("particle_mass", 0.0))
+
+    system = System(d, list(case.domain.lo), list(case.domain.hi),
+                    list(case.domain.periodic or [False] * d), x, typ, diameter, mass, rho, derived=derived)
+    _add_grains(case, system)
+    if system.grains:
+        gs = min(system.grains, key=lambda s: s.radius)
+        derived["youngs_modulus"] = case.material.effective_youngs_modulus(gs.radius, gs.density)
+    for i, w in enumerate(laws, start=1):
+        system.walls.append(WallSpec(i, w.kind, w.region, w.grains, _wall_params(case, system, w)))
+    _check_inside(case, system)
+    derived["timestep"] = time_step(case, system)
+    derived["counts"] = system.counts
+    return system
+
+
+def _hydrostatic(z, surface, rho0, B, g):
+    depth = np.clip(surface - z, 0.0, None)
+    if g == 0.0:
+        return np.full(len(z), rho0)
+    return rho0 * (1.0 + rho0 * g * depth / B) ** (1.0 / 7.0)    # (4.39); clipped above the surface
+
+
+def grain_mass(radius: float, density: float, dim: int) -> float:
+    """Sphere mass 4/3 pi r^3 rho (3D); in 2D a disc (cylinder per unit length) pi r^2 rho."""
+    return density * (math.pi * radius ** 2 if dim == 2 else 4.0 / 3.0 * math.pi * radius ** 3)
+
+
+def _add_grains(case: Case, system: System) -> None:
+    d = case.dimension
+    rho_f = case.fluid.rest_density if case.fluid else 1000.0
+    g_vec = np.array(case.gravity_vector())
+    g = float(np.linalg.norm(g_vec))
+    for i, gr in enumerate(case.grains, start=1):
+        if gr.kind == "sphere":
+            centers = np.array([(list(gr.center) + [0.0])[:3]])
+        else:
+            spacing = gr.spacing or 2.0 * gr.radius
+            centers = lattice(gr.lo, gr.hi, spacing)
+        m = grain_mass(gr.radius, gr.density, d)
+        load_cell = None
+        if gr.load_cell is not None:
+            f0 = gr.load_cell.initial_force
+            if f0 == "submerged_weight":
+                f0 = abs(physics.submerged_weight(gr.radius, gr.density, rho_f, dim=d, g=g))
+            k_lc = f0 / gr.load_cell.overlap
+            # the spring pulls towards its anchor: above the grain for a heavy one, below for a light one
+            sign = 1.0 if gr.density > rho_f else -1.0
+            up = -g_vec / g if g > 0 else np.eye(3)[d - 1]
+            anchor = centers[0] + sign * gr.load_cell.overlap * up
+            load_cell = {"stiffness": k_lc, "anchor": anchor.tolist(), "initial_force": f0,
+                         "overlap": gr.load_cell.overlap}
+        mlj = _grain_mlj(case, gr, centers)
+        spec = GrainSpec(i, FIRST_GRAIN + i - 1, centers, gr.radius, gr.density, m, gr.hold_until, gr.fixed,
+                         (list(gr.velocity or [0.0] * d) + [0.0])[:3], load_cell, mlj)
+        system.grains.append(spec)
+        n = len(centers)
+        system.x = np.vstack([system.x, centers])
+        system.type = np.concatenate([system.type, np.full(n, spec.type)])
+        system.diameter = np.concatenate([system.diameter, np.full(n, 2.0 * gr.radius)])
+        system.mass = np.concatenate([system.mass, np.full(n, m)])
+        system.rho = np.concatenate([system.rho, np.full(n, rho_f)])
+
+
+def _grain_mlj(case: Case, gr, centers) -> dict:
+    """MLJ parameters of the fluid-grain law, eq. (5.1): k = F ((h + r) / (h (1 - psi_eq)))^4."""
+    if case.fluid is None:
+        return {}
+    c, d = case.coupling, case.dimension
+    ds, rho_f = case.fluid.spacing, case.fluid.rest_density
+    h = smoothing_length(case)
+    g = math.sqrt(sum(v * v for v in case.gravity_vector()))
+    if c.reference_force == "hydrostatic":
+        surface = case.tank.depth if case.tank else max(b.hi[d - 1] for b in case.fluid.blocks)
+        depth = max(surface - float(centers[0][d - 1]), ds)
+        force = depth * rho_f * g * ds ** (d - 1)          # section 5.2.1
+        basis = f"hydrostatic: (h_f - z_s) rho_f g ds^(dim-1), h_f - z_s = {depth:.4g} m"
+    elif c.reference_force == "dynamic":
+        w = c.reference_velocity or reference_settling_velocity(gr.radius, gr.density, rho_f, d, g)
+        force = 0.5 * rho_f * w ** 2 * ds ** (d - 1)       # section 5.3.1
+        basis = f"dynamic: 0.5 rho_f w_s^2 ds^(dim-1), w_s = {w:.4g} m/s"
+    else:
+        force = float(c.reference_force)
+        basis = "given"
+    d_w0 = c.d_w0_over_h * h
+    D_w = (c.cutoff_over_h or c.d_w0_over_h) * h
+    k = physics.mlj_stiffness(force, d_w0, c.psi_eq * d_w0, gr.radius)   # (8.28); (5.1) for d_w0 = h
+    return {"k": float(k), "d_w0": d_w0, "D_w": D_w, "psi_eq": c.psi_eq, "reference_force": force,
+            "reference_force_basis": basis, "friction": c.friction, "friction_slope": c.friction_slope,
+            "damping": c.damping}
+
+
+def reference_settling_velocity(radius, rho_s, rho_f, dim, g=9.81) -> float:
+    """Unhindered terminal velocity: sphere with C_D = 0.44 (5.3) or cylinder with C_D = 1.2 (5.5)."""
+    cd = 0.44 if dim == 3 else 1.2
+    return float(physics.terminal_velocity(radius, rho_s, rho_f, cd, dim=dim, g=g))
+
+
+def _wall_params(case: Case, system: System, w: Wall) -> dict:
+    """Force-law wall parameters (section 5.2.2): the force to balance is the weight of the water column on a
+    boundary particle, F = h_f rho_f g ds^(dim-1); MLJ: d_w0 = h, k from (4.125); kernel gradient: q = 1/2,
+    m_w = fluid particle mass, rho_w from (4.132)."""
+    d, ds, rho_f = case.dimension, case.fluid.spacing, case.fluid.rest_density
+    h = smoothing_length(case)
+    g = math.sqrt(sum(v * v for v in case.gravity_vector()))
+    column = w.water_column or (case.tank.depth if case.tank else system.derived.get("water_surface") or h)
+    force = w.reference_force if w.reference_force != "water_column" else column * rho_f * g * ds ** (d - 1)
+    d_eq = w.psi_eq * h
+    if w.kind == "mlj":
+        k = physics.mlj_stiffness(force, h, d_eq)
+        return {"k": float(k), "d_w0": h, "D_w": h, "reference_force": force, "d_weq": d_eq}
+    m_w = system.derived["particle_mass"]
+    rho_w = physics.kernel_gradient_wall_density(force, d_eq, m_w, rho_f, h, case.fluid.sound_speed)
+    return {"m_w": m_w, "rho_f": rho_f, "rho_w": float(rho_w), "h": h, "c_s": case.fluid.sound_speed,
+            "reference_force": force, "d_weq": d_eq}
+
+
+def _check_inside(case: Case, system: System) -> None:
+    lo = np.array(system.box_lo)
+    hi = np.array(system.box_hi)
+    d = system.dimension
+    pts = system.x[:, :d]
+    pad = np.zeros(len(pts))
+    is_grain = system.type >= FIRST_GRAIN
+    pad[is_grain] = system.diameter[is_grain] / 2
+    bad = np.any((pts - pad[:, None] < lo) | (pts + pad[:, None] > hi), axis=1)
+    if np.any(bad):
+        first = pts[np.argmax(bad)]
+        raise ValueError(f"domain: {int(bad.sum())} particles lie outside [domain.lo, domain.hi] = "
+                         f"[{system.box_lo}, {system.box_hi}], e.g. at {first.tolist()}; enlarge the domain")
+
+
+def time_step(case: Case, system: System) -> dict:
+    """Time step (4.46) for the fluid combined with the grain contact limit; returns value and limiting term."""
+    if case.run.dt != "auto":
+        return {"dt": float(case.run.dt), "limit": "given in the case file"}
+    cands = {}
+    if case.fluid is not None:
+        h = system.derived["smoothing_length"]
+        nu = case.fluid.dynamic_viscosity / case.fluid.rest_density if case.fluid.viscosity == "morris" else None
+        g = math.sqrt(sum(v * v for v in case.gravity_vector())) or None
+        cands["sph_cfl h/c_s (4.46)"] = case.run.cfl * h / case.fluid.sound_speed
+        if nu:
+            cands["sph_viscous h^2/nu (4.46)"] = case.run.cfl * h * h / nu
+        if g:
+            cands["sph_acceleration sqrt(h/g) (4.46)"] = case.run.cfl * math.sqrt(h / g)
+    for gs in system.grains:
+        # MLJ oscillator of a fluid particle at its equilibrium: k_eff = dF/dx = 4 k^(1/4) F^(3/4) / (d_w0 + r)
+        mlj = gs.mlj
+        if mlj and case.fluid is not None:
+            k_eff = 4.0 * mlj["k"] ** 0.25 * mlj["reference_force"] ** 0.75 / (mlj["d_w0"] + gs.radius)
+            period = 2.0 * math.pi * math.sqrt(system.derived["particle_mass"] / k_eff)
+            cands[f"mlj_oscillation grain{gs.index} (T/20)"] = period / 20.0
+        if gs.load_cell:
+            period = 2.0 * math.pi * math.sqrt(gs.mass / gs.load_cell["stiffness"])
+            cands[f"load_cell grain{gs.index} (T/50)"] = period / 50.0
+    if system.grains and (any(w.grains for w in system.walls) or sum(len(g.centers) for g in system.grains) > 1):
+        gs = min(system.grains, key=lambda s: s.radius)
+        mat = case.material
+        E = system.derived["youngs_modulus"]
+        tc = float(physics.hertz_contact_time(gs.radius, gs.density, mat.impact_velocity, E, mat.poisson))
+        system.derived["contact_time"] = tc
+        cands["dem_contact_time t_c/20 (4.99)"] = tc / 20.0
+    name = min(cands, key=cands.get)
+    return {"dt": cands[name], "limit": name, "candidates": cands}

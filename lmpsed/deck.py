@@ -1,0 +1,288 @@
+"""LAMMPS deck generation: a :class:`~lmpsed.builder.System` as an input deck, a data file and run stages.
+
+The deck is filled from the template ``lammps_inputs/coupled.lmp``; ``Deck.text()`` is the complete input a
+user can run with the ``lmp`` binary under ``mpirun`` on a cluster, and the runner executes exactly the same
+lines (setup, then each stage's commands and its ``run``), in chunks so that time series can be taken.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from string import Template
+
+import numpy as np
+
+from .builder import BOUNDARY, FIRST_GRAIN, FLUID, System
+from .scenario import Case, Region
+
+TEMPLATES = Path(__file__).resolve().parent.parent / "lammps_inputs"
+DATA_FILE = "particles.data"
+
+
+@dataclass
+class Stage:
+    """A stretch of the run: ``commands`` executed first, then ``steps`` time steps."""
+    name: str
+    steps: int
+    commands: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Deck:
+    setup: str
+    stages: list[Stage]
+    dt: float
+    data: str                    # contents of the data file
+    variables: dict[str, str]    # time-series name -> LAMMPS equal-style variable name
+
+    def text(self) -> str:
+        out = [self.setup]
+        for st in self.stages:
+            out.append(f"\n# ---- stage: {st.name} ({st.steps} steps, {st.steps * self.dt:.6g} s) ----")
+            out += st.commands
+            out.append(f"run             {st.steps}")
+        return "\n".join(out) + "\n"
+
+    def write(self, folder: Path, name: str = "in.lmpsed") -> Path:
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / DATA_FILE).write_text(self.data)
+        path = folder / name
+        path.write_text(self.text())
+        return path
+
+
+def data_file(system: System) -> str:
+    """LAMMPS data file for ``atom_style hybrid sphere sph``: id type x y z diameter density rho esph cv.
+
+    SPH particles are points (diameter 0), for which the density column holds the mass.
+    """
+    d = system.dimension
+    lo = list(system.box_lo) + [-0.5, -0.5][: 3 - d]
+    hi = list(system.box_hi) + [0.5, 0.5][: 3 - d]
+    if d == 2:
+        ds = system.derived.get("spacing", 0.01)
+        lo[2], hi[2] = -0.5 * ds, 0.5 * ds
+    n = len(system.x)
+    lines = ["lmpsed particles", "", f"{n} atoms", f"{system.ntypes} atom types", ""]
+    for a, b, ax in zip(lo, hi, "xyz"):
+        lines.append(f"{a:.10g} {b:.10g} {ax}lo {ax}hi")
+    lines += ["", "Atoms # hybrid", ""]
+    vol = np.where(system.diameter > 0, _volume(system.diameter / 2, d), 1.0)
+    dens = system.mass / vol
+    rows = [f"{i + 1} {t} {x[0]:.12g} {x[1]:.12g} {x[2]:.12g} {dia:.10g} {de:.12g} {r:.12g} 0 1"
+            for i, (t, x, dia, de, r) in enumerate(zip(system.type, system.x, system.diameter, dens, system.rho))]
+    return "\n".join(lines + rows) + "\n"
+
+
+def _volume(r, d):
+    # LAMMPS computes the mass of a finite-size sphere as density * 4/3 pi r^3 (also in 2D),
+    # so the density column is set such that the mass comes out as the builder's mass
+    return 4.0 / 3.0 * math.pi * r ** 3
+
+
+def region_command(rid: str, reg: Region, dim: int) -> list[str]:
+    """LAMMPS ``region`` command(s) for a physical region description (2D: z is the thin periodic axis)."""
+    big = "INF"
+
+    def pad3(v, fill=0.0):
+        return (list(v) + [fill, fill])[:3]
+
+    if reg.style == "block":
+        lo, hi = pad3(reg.lo, -big if False else 0.0), pad3(reg.hi)
+        if dim == 2:
+            return [f"region {rid} block {lo[0]:.10g} {hi[0]:.10g} {lo[1]:.10g} {hi[1]:.10g} INF INF side {reg.side} units box"]
+        return [f"region {rid} block {lo[0]:.10g} {hi[0]:.10g} {lo[1]:.10g} {hi[1]:.10g} {lo[2]:.10g} {hi[2]:.10g} side {reg.side} units box"]
+    if reg.style == "plane":
+        p, nrm = pad3(reg.point), pad3(reg.normal)
+        return [f"region {rid} plane {p[0]:.10g} {p[1]:.10g} {p[2]:.10g} {nrm[0]:.10g} {nrm[1]:.10g} {nrm[2]:.10g} side {reg.side} units box"]
+    if reg.style == "cylinder":
+        axis = "z" if dim == 2 else reg.axis
+        c = reg.center
+        return [f"region {rid} cylinder {axis} {c[0]:.10g} {c[1]:.10g} {reg.radius:.10g} INF INF side {reg.side} units box"]
+    if reg.style == "sphere":
+        c = pad3(reg.center)
+        return [f"region {rid} sphere {c[0]:.10g} {c[1]:.10g} {c[2]:.10g} {reg.radius:.10g} side {reg.side} units box"]
+    if reg.style == "prism":
+        lo, hi, t = pad3(reg.lo), pad3(reg.hi), pad3(reg.tilt)
+        zlo, zhi = ("-0.5", "0.5") if dim == 2 else (f"{lo[2]:.10g}", f"{hi[2]:.10g}")
+        return [f"region {rid} prism {lo[0]:.10g} {hi[0]:.10g} {lo[1]:.10g} {hi[1]:.10g} {zlo} {zhi} "
+                f"{t[0]:.10g} {t[1]:.10g} {t[2]:.10g} side {reg.side} units box"]
+    lines, names = [], []
+    for i, sub in enumerate(reg.regions):
+        name = f"{rid}_{i + 1}"
+        lines += region_command(name, sub, dim)
+        names.append(name)
+    return lines + [f"region {rid} union {len(names)} {' '.join(names)} side {reg.side}"]
+
+
+def granular_model(case: Case, system: System) -> str:
+    """``granular`` model arguments for the grain material (Hertz, Mindlin tangential with Coulomb limit,
+    SDS rolling resistance; restitution-based damping)."""
+    m = case.material
+    return (f"hertz/material {system.derived['youngs_modulus']:.6g} {m.restitution:.6g} {m.poisson:.6g} "
+            f"damping coeff_restitution tangential mindlin NULL 1.0 {m.friction:.6g}")
+
+
+def make_deck(case: Case, system: System, plugin_path: str | None, source: str = "<case>",
+              version: str = "") -> Deck:
+    d = system.dimension
+    der = system.derived
+    dt = der["timestep"]["dt"]
+    has_fluid = case.fluid is not None
+    ntypes = system.ntypes
+    grains = system.grains
+
+    # groups
+    groups = [f"group fluid type {FLUID}", f"group boundary type {BOUNDARY}"]
+    if grains:
+        groups.append(f"group grains type {FIRST_GRAIN}:{ntypes}")
+        for g in grains:
+            groups.append(f"group grain{g.index} type {g.type}")
+    else:
+        groups.append("group grains empty")
+    groups.append("group mobile union fluid grains")
+
+    masses = []
+    if has_fluid:
+        masses.append(f"mass {FLUID} {der['particle_mass']:.12g}")
+        masses.append(f"mass {BOUNDARY} {der['particle_mass']:.12g}")
+    for g in grains:
+        masses.append(f"mass {g.type} {g.mass:.12g}")   # per-type mass is required by hybrid; per-atom rmass is used
+
+    # pair styles
+    substyles, coeffs = [], []
+    if has_fluid:
+        f = case.fluid
+        support = der["kernel_support"]
+        if f.viscosity == "artificial":
+            substyles.append("sph/taitwater")
+            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/taitwater {f.rest_density:.10g} "
+                          f"{f.sound_speed:.10g} {der['lammps_alpha']:.10g} {support:.10g}")
+        else:
+            substyles.append("sph/taitwater/morris")
+            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/taitwater/morris {f.rest_density:.10g} "
+                          f"{f.sound_speed:.10g} {f.dynamic_viscosity:.10g} {support:.10g}")
+    if has_fluid and grains:
+        substyles.append("mlj")
+        for g in grains:
+            p = g.mlj
+            extra = ""
+            if p["friction"] > 0:
+                extra += f" friction {p['friction']:.10g} {p['friction_slope']:.10g}"
+            if p["damping"] > 0:
+                extra += f" damping {p['damping']:.10g}"
+            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {g.type} mlj {p['k']:.10g} {p['d_w0']:.10g} "
+                          f"{p['D_w']:.10g}{extra}")
+    if grains:
+        substyles.append("granular")
+        coeffs.append(f"pair_coeff {FIRST_GRAIN}*{ntypes} {FIRST_GRAIN}*{ntypes} granular {granular_model(case, system)}")
+    if not substyles:
+        raise ValueError("the case has neither fluid nor grains: nothing to simulate")
+    coeffs.insert(0, "pair_coeff * * none") if len(substyles) > 1 else None
+    pair_style = substyles[0] if len(substyles) == 1 else "hybrid/overlay " + " ".join(substyles)
+    if len(substyles) == 1:
+        coeffs = [c.replace(f" {substyles[0]} ", " ", 1) for c in coeffs]
+    skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
+    neighbor = [f"neighbor        {skin:.6g} bin", "neigh_modify    every 1 delay 0 check yes"]
+    if has_fluid:
+        neighbor.append(f"neigh_modify    exclude type {BOUNDARY} {BOUNDARY}")
+
+    # fixes
+    g_vec = der["gravity_vector"]
+    gmag = math.sqrt(sum(c * c for c in g_vec))
+    fixes = []
+    if has_fluid:
+        fixes.append("fix             integrate_fluid fluid sph")
+        fixes.append("fix             integrate_boundary boundary sph/stationary")
+    if gmag > 0:
+        fixes.append(f"fix             gravity mobile gravity {gmag:.10g} vector "
+                     f"{g_vec[0] / gmag:.10g} {g_vec[1] / gmag:.10g} {g_vec[2] / gmag:.10g}")
+    for w in system.walls:
+        fixes += region_command(f"wall{w.index}", w.region, d)
+        p = w.params
+        if w.kind == "mlj":
+            law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
+        else:
+            law = f"law kgrad {p['m_w']:.10g} {p['rho_f']:.10g} {p['rho_w']:.10g} {p['h']:.10g} {p['c_s']:.10g}"
+        if has_fluid:
+            fixes.append(f"fix             fluidwall{w.index} fluid wall/mlj wall{w.index} {law}")
+            fixes.append(f"fix_modify      fluidwall{w.index} energy yes")
+        if w.grains and grains:
+            fixes.append(f"fix             grainwall{w.index} grains wall/gran/region granular "
+                         f"{granular_model(case, system)} region wall{w.index}")
+    stages_at: dict[float, list[str]] = {0.0: []}
+    disc = " disc" if d == 2 else ""
+    for g in grains:
+        if g.load_cell:
+            a = g.load_cell["anchor"]
+            comps = [f"{a[i]:.10g}" if i < d else "NULL" for i in range(3)]
+            fixes.append(f"fix             loadcell{g.index} grain{g.index} spring tether "
+                         f"{g.load_cell['stiffness']:.10g} {' '.join(comps)} 0.0")
+        if g.fixed or g.hold_until >= case.run.time:
+            continue
+        t = round(g.hold_until / dt) * dt
+        cmds = stages_at.setdefault(t, [])
+        cmds.append(f"fix             integrate_grain{g.index} grain{g.index} nve/sphere{disc}")
+        if any(abs(v) > 0 for v in g.velocity):
+            cmds.append(f"velocity        grain{g.index} set {g.velocity[0]:.10g} {g.velocity[1]:.10g} "
+                        f"{g.velocity[2]:.10g}")
+    if d == 2:
+        fixes.append("fix             plane all enforce2d")
+
+    # output: per-step thermo and the time-series variables
+    variables, outputs = {}, []
+    axes = "xyz"[:d]
+    for g in grains:
+        if len(g.centers) != 1:
+            continue
+        for quant, fn in (("position", "xcm"), ("velocity", "vcm"), ("force_total", "fcm")):
+            for ax in axes:
+                name = f"g{g.index}_{fn}_{ax}"
+                outputs.append(f"variable        {name} equal {fn}(grain{g.index},{ax})")
+                variables[f"grain{g.index}/{quant}_{ax}"] = name
+        if g.load_cell:
+            for i, ax in enumerate(axes):
+                name = f"g{g.index}_lc_{ax}"
+                outputs.append(f"variable        {name} equal f_loadcell{g.index}[{i + 1}]")
+                variables[f"grain{g.index}/load_cell_force_{ax}"] = name
+    if has_fluid:
+        outputs.append("compute         ke_fluid fluid ke")
+        outputs.append("variable        ke_fluid equal c_ke_fluid")
+        variables["fluid/kinetic_energy"] = "ke_fluid"
+        outputs.append("variable        n_fluid equal count(fluid)")
+        variables["fluid/count"] = "n_fluid"
+    thermo_every = max(1, int(round(case.run.thermo_interval / dt)))
+    outputs.append(f"thermo          {thermo_every}")
+    cols = ["step", "time", "atoms", "ke", "pe"] + [f"v_{v}" for v in list(variables.values())[:6]]
+    outputs.append(f"thermo_style    custom {' '.join(cols)}")
+    if case.run.dump_interval > 0:
+        every = max(1, int(round(case.run.dump_interval / dt)))
+        outputs.append(f"dump            particles all custom {every} dump.lammpstrj id type x y z vx vy vz "
+                       "diameter")
+        outputs.append("dump_modify     particles sort id")
+
+    steps_total = int(math.ceil(case.run.time / dt - 1e-9))
+    times = sorted(stages_at)
+    stages = []
+    for i, t0 in enumerate(times):
+        t1 = times[i + 1] if i + 1 < len(times) else steps_total * dt
+        n = int(round((t1 - t0) / dt))
+        if n <= 0 and i + 1 < len(times):
+            continue
+        name = "start" if i == 0 else f"release at t = {t0:.6g} s"
+        stages.append(Stage(name, max(n, 0), stages_at[t0]))
+
+    derived_comment = "\n".join(f"#   {k} = {v}" for k, v in der.items() if not isinstance(v, dict))
+    tmpl = Template((TEMPLATES / "coupled.lmp").read_text())
+    setup = tmpl.substitute(
+        title=f"{case.case.name}: {case.case.description}".strip().rstrip(":"),
+        version=version, source=source, deck_name="in.lmpsed", derived_comment=derived_comment,
+        dimension=d,
+        boundary=" ".join("p" if p else "f" for p in system.periodic) + (" p" if d == 2 else ""),
+        plugin_line=f"plugin load     {plugin_path}" if plugin_path else "# (no plugin styles needed)",
+        data_file=DATA_FILE, masses="\n".join(masses), groups="\n".join(groups),
+        pair_style=pair_style, pair_coeffs="\n".join(coeffs), neighbor="\n".join(neighbor),
+        dt=f"{dt:.10g}", fixes="\n".join(fixes), output="\n".join(outputs),
+    )
+    return Deck(setup, stages, dt, data_file(system), variables)

@@ -1,0 +1,192 @@
+"""Run a case: validate, build, write the deck, run it through LAMMPS in chunks, write the result files.
+
+Everything a run writes lands in its output folder:
+
+- ``in.lmpsed`` and ``particles.data``: the generated deck (runs as it is with ``lmp`` under ``mpirun``)
+- ``log.lammps``: LAMMPS' own log
+- ``timeseries.h5``: every time series (``/time`` and one dataset per quantity, e.g.
+  ``/grain1/position_y``), written after every chunk so that a failed run keeps what it had
+- ``results.json``: status, metrics, reference values, parameters (the case and every derived number),
+  versions, wall time, steps
+
+A failing run (LAMMPS error, lost atoms, NaN) stops with LAMMPS' message in ``results.json["error"]`` and
+raises :class:`RunFailed`; the files written so far stay.
+"""
+from __future__ import annotations
+
+import json
+import math
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+from .builder import build_system
+from .deck import make_deck
+from .engine import Engine, LammpsError, is_root, root_print
+from .scenario import Case
+
+
+class RunFailed(RuntimeError):
+    """The simulation stopped: LAMMPS error, lost atoms or NaN. ``.results`` holds what was measured."""
+
+    def __init__(self, message, results=None):
+        super().__init__(message)
+        self.results = results
+
+
+def versions() -> dict:
+    from importlib.metadata import PackageNotFoundError, version
+
+    out = {"lmpsed": __version__, "python": platform.python_version(), "platform": platform.platform()}
+    for pkg in ("lammps", "mpich", "mpi4py", "numpy", "h5py"):
+        try:
+            out[pkg] = version(pkg)
+        except PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+def prepare(case: Case, out: Path, source: str = "<case>", plugin: bool = True):
+    """Build the system and its deck; write the deck and data file into ``out`` (rank 0)."""
+    from .plugin import build
+
+    system = build_system(case)
+    plugin_path = str(build()) if (plugin and is_root()) else None
+    if plugin:
+        from .engine import world
+        plugin_path = world().bcast(plugin_path, root=0)
+    deck = make_deck(case, system, plugin_path, source=source, version=__version__)
+    if is_root():
+        deck.write(out)
+    return system, deck
+
+
+def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool = True,
+             analyse=None) -> dict:
+    """Run ``case`` with output in ``out``; return the results dictionary (also written to results.json)."""
+    from .analysis import analyse_case
+
+    out = Path(out)
+    if is_root():
+        out.mkdir(parents=True, exist_ok=True)
+    t_wall0 = time.perf_counter()
+    system, deck = prepare(case, out, source)
+    nproc = _nprocs()
+    results = {
+        "status": "running", "case": case.case.name, "source": source, "nprocs": nproc,
+        "parameters": case.model_dump(mode="json"), "derived": _jsonable(system.derived),
+        "grains": [{"index": g.index, "radius": g.radius, "density": g.density, "mass": g.mass,
+                    "mlj": g.mlj, "load_cell": g.load_cell} for g in system.grains],
+        "walls": [{"index": w.index, "kind": w.kind, "params": w.params} for w in system.walls],
+        "versions": versions(), "files": {"deck": "in.lmpsed", "data": "particles.data",
+                                          "log": "log.lammps", "timeseries": "timeseries.h5"},
+    }
+    series = {"time": [], "step": []}
+    series.update({name: [] for name in deck.variables})
+    h5 = out / "timeseries.h5"
+    chunk = max(1, int(round(case.run.output_interval / deck.dt)))
+    total_steps = sum(s.steps for s in deck.stages)
+    step = 0
+    error = None
+    eng = None
+    try:
+        eng = Engine(log=out / "log.lammps", plugin=False)
+        eng.commands(deck.setup.replace("read_data       particles.data",
+                                        f"read_data       {out / 'particles.data'}"))
+        eng.command("run 0")
+        _sample(eng, deck, series, 0)
+        t_run0 = time.perf_counter()
+        last_print = t_run0
+        for stage in deck.stages:
+            eng.commands(stage.commands)
+            if stage.commands:
+                eng.command("run 0 post no")
+            left = stage.steps
+            while left > 0:
+                n = min(chunk, left)
+                eng.command(f"run {n} pre no post no")
+                left -= n
+                step += n
+                _sample(eng, deck, series, step)
+                if not all(math.isfinite(v[-1]) for v in series.values() if v):
+                    bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
+                    raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
+                now = time.perf_counter()
+                if progress and now - last_print > 2.0:
+                    rate = step / (now - t_run0)
+                    eta = (total_steps - step) / rate if rate > 0 else float("nan")
+                    root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
+                               f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
+                    last_print = now
+                if step % (chunk * 20) == 0:
+                    _write_h5(h5, series)
+    except LammpsError as exc:
+        error = str(exc)
+    finally:
+        if eng is not None:
+            eng.close()
+    wall = time.perf_counter() - t_wall0
+    _write_h5(h5, series)
+    arrays = {k: np.asarray(v) for k, v in series.items()}
+    results.update({"steps": step, "simulated_time": step * deck.dt, "dt": deck.dt,
+                    "wall_time_s": wall, "particles": system.counts,
+                    "steps_per_second": step / wall if wall > 0 else None})
+    try:
+        metrics, reference = analyse_case(case, system, arrays)
+    except Exception as exc:  # analysis must never hide the run's own outcome
+        metrics, reference = {}, {"analysis_error": repr(exc)}
+    results["metrics"] = metrics
+    results["metrics"]["wall_time_s"] = wall
+    results["reference"] = reference
+    results["status"] = "failed" if error else "ok"
+    if error:
+        results["error"] = error
+    if is_root():
+        (out / "results.json").write_text(json.dumps(_jsonable(results), indent=2) + "\n")
+    if error:
+        raise RunFailed(error, results)
+    return results
+
+
+def _nprocs():
+    from .engine import nprocs
+
+    return nprocs()
+
+
+def _sample(eng: Engine, deck, series: dict, step: int) -> None:
+    series["time"].append(step * deck.dt)
+    series["step"].append(step)
+    for name, var in deck.variables.items():
+        series[name].append(eng.variable(var))
+
+
+def _write_h5(path: Path, series: dict) -> None:
+    if not is_root():
+        return
+    import h5py
+
+    tmp = path.with_suffix(".h5.tmp")
+    with h5py.File(tmp, "w") as f:
+        f.attrs["lmpsed_version"] = __version__
+        for name, values in series.items():
+            f.create_dataset(name, data=np.asarray(values, dtype=float))
+    tmp.replace(path)
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj

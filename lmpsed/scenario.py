@@ -1,0 +1,364 @@
+"""Case files: the scenario format of ``cases/*.toml``, validated before anything runs.
+
+A case is plain TOML with these tables (all quantities SI; derived LAMMPS coefficients are never written by
+hand, the deck generator computes them from these physical parameters):
+
+``[case]``       name, description, dimension (2 or 3), reference (free text: where the setup comes from)
+``[domain]``     lo, hi (m) of the simulation box; periodic (one bool per axis)
+``[gravity]``    magnitude (m/s^2) and direction (unit vector, normalised here) or slope (tilt about the
+                 out-of-plane axis, so a channel slope is a tilted gravity: direction = (sin a, -cos a))
+``[fluid]``      SPH water: rest_density, sound_speed, spacing (ds), smoothing_ratio (h/ds), alpha
+                 (artificial viscosity), viscosity ("artificial" or "morris" with dynamic_viscosity), and
+                 ``[[fluid.blocks]]`` of water (lo, hi, hydrostatic, surface)
+``[tank]``       shorthand for a rectangular tank: water block + side walls of fixed particles + a bottom of
+                 the chosen kind (particles, mlj or kgrad); expands into fluid blocks and walls
+``[[walls]]``    walls: ``kind = "particles"`` (layers of fixed fluid particles filling ``region``) or
+                 ``kind = "mlj"``/``"kgrad"`` (a force law on a LAMMPS region: plane, block, cylinder, prism,
+                 union), with ``grains = true`` to let grains collide with it too
+``[[grains]]``   DEM spheres: kind = "sphere" (center, radius) or "lattice" (region lo/hi, spacing, radius);
+                 density, velocity, hold_until (s: fixed in place until then), load_cell
+``[material]``   grain material (E, nu, friction, restitution); ``name = "granite"`` takes appendix A.1.5
+``[coupling]``   fluid-grain MLJ law: d_w0_over_h, cutoff_over_h, psi_eq, reference_force, friction
+``[run]``        time (s), dt ("auto" = eq. 4.46), cfl, output_interval (s), dump_interval (s)
+``[analysis]``   which metrics to compute (kind) and reference values
+
+Unknown keys, wrong types and out-of-range values are refused with the field's dotted name and the allowed
+range (:class:`CaseError`).
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+Pos = Annotated[float, Field(gt=0)]
+NonNeg = Annotated[float, Field(ge=0)]
+Vec = list[float]
+
+
+class CaseError(ValueError):
+    """A case file is malformed; the message names the field and the allowed values."""
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class CaseInfo(Strict):
+    name: str
+    description: str = ""
+    dimension: Literal[2, 3]
+    reference: str = ""
+
+
+class Domain(Strict):
+    lo: Vec
+    hi: Vec
+    periodic: list[bool] | None = None
+
+    @model_validator(mode="after")
+    def _check(self):
+        if len(self.lo) != len(self.hi):
+            raise ValueError("lo and hi must have the same length (the dimension)")
+        for i, (a, b) in enumerate(zip(self.lo, self.hi)):
+            if not b > a:
+                raise ValueError(f"hi[{i}] = {b} must be greater than lo[{i}] = {a} (positive size)")
+        return self
+
+
+class Gravity(Strict):
+    magnitude: NonNeg = 9.81
+    direction: Vec | None = None
+    slope: Annotated[float, Field(ge=-0.5, le=0.5)] | None = None  # rad (tan ~ angle for small slopes)
+
+
+class Region(Strict):
+    """A LAMMPS region described physically (m)."""
+    style: Literal["block", "plane", "cylinder", "sphere", "prism", "union"]
+    lo: Vec | None = None           # block, prism
+    hi: Vec | None = None
+    point: Vec | None = None        # plane: a point on it
+    normal: Vec | None = None       # plane: normal pointing into the fluid side
+    center: Vec | None = None       # cylinder (2 in-plane coords of its axis), sphere
+    radius: Pos | None = None
+    axis: Literal["x", "y", "z"] = "z"
+    tilt: Vec | None = None         # prism xy xz yz
+    regions: list["Region"] | None = None   # union members
+    side: Literal["in", "out"] = "in"
+
+    @model_validator(mode="after")
+    def _check(self):
+        need = {"block": ("lo", "hi"), "prism": ("lo", "hi", "tilt"), "plane": ("point", "normal"),
+                "cylinder": ("center", "radius"), "sphere": ("center", "radius"), "union": ("regions",)}
+        for f in need[self.style]:
+            if getattr(self, f) is None:
+                raise ValueError(f"region style '{self.style}' needs '{f}'")
+        return self
+
+
+class FluidBlock(Strict):
+    lo: Vec
+    hi: Vec
+    hydrostatic: bool = True
+    surface: float | None = None   # free-surface height for the hydrostatic density (default: block top)
+    velocity: Vec | None = None
+
+    @model_validator(mode="after")
+    def _check(self):
+        for i, (a, b) in enumerate(zip(self.lo, self.hi)):
+            if not b > a:
+                raise ValueError(f"hi[{i}] = {b} must be greater than lo[{i}] = {a} (positive size)")
+        return self
+
+
+class Fluid(Strict):
+    rest_density: Annotated[float, Field(gt=100, lt=20000)] = 998.21
+    sound_speed: Pos
+    spacing: Pos
+    smoothing_ratio: Annotated[float, Field(ge=1.0, le=3.0)] = 1.5   # h / ds (thesis: 1.5)
+    alpha: Annotated[float, Field(ge=0, le=1)] = 0.01                # artificial viscosity (4.25)
+    viscosity: Literal["artificial", "morris"] = "artificial"
+    dynamic_viscosity: Annotated[float, Field(ge=0)] = 1.0e-3          # Pa s, for "morris"
+    blocks: list[FluidBlock] = []
+
+
+class Tank(Strict):
+    """A rectangular tank: water of ``length`` x (``width``) x ``depth`` from the origin, walls outside it."""
+    length: Pos
+    depth: Pos
+    width: Pos | None = None
+    wall_height: Pos | None = None       # side walls up to this height (default: depth)
+    wall_layers: Annotated[int, Field(ge=1, le=6)] = 3      # >= kernel support 2h = 3 ds
+    bottom: Literal["particles", "mlj", "kgrad"] = "kgrad"
+    bottom_layers: Annotated[int, Field(ge=1, le=6)] = 3
+
+
+class Wall(Strict):
+    kind: Literal["particles", "mlj", "kgrad"]
+    region: Region
+    layers: Annotated[int, Field(ge=1, le=6)] | None = None
+    grains: bool = True                    # grains collide with it too (fix wall/gran/region)
+    psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5    # d_weq / d_w0 (section 5.2.2: 1/2)
+    reference_force: Pos | Literal["water_column"] = "water_column"
+    water_column: Pos | None = None        # m of water above the wall (default: the tank depth)
+
+
+class LoadCell(Strict):
+    """Linear spring between a fixed point and the sphere, acting on the sphere only (section 5.2.1)."""
+    initial_force: Pos | Literal["submerged_weight"] = "submerged_weight"
+    overlap: Pos = 0.001   # delta_lc0 (m): spring extension at the start
+
+
+class Grain(Strict):
+    kind: Literal["sphere", "lattice"] = "sphere"
+    center: Vec | None = None
+    radius: Pos
+    density: Annotated[float, Field(gt=0, lt=30000)]
+    velocity: Vec | None = None
+    hold_until: NonNeg = 0.0          # s: held fixed (still acting on the fluid) until then
+    fixed: bool = False               # never moves (e.g. the close-packed support of buoyancy case B)
+    load_cell: LoadCell | None = None
+    lo: Vec | None = None             # lattice
+    hi: Vec | None = None
+    spacing: Pos | None = None
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.kind == "sphere" and self.center is None:
+            raise ValueError("a grain of kind 'sphere' needs 'center'")
+        if self.kind == "lattice" and (self.lo is None or self.hi is None):
+            raise ValueError("a grain of kind 'lattice' needs 'lo' and 'hi'")
+        return self
+
+
+class Material(Strict):
+    """Grain material (appendix A.1). Give ``youngs_modulus`` directly, or ``penetration_ratio`` (delta_max / r)
+    and ``impact_velocity`` to soften it for the time step (section 4.3.7, eqs. 4.109-4.112)."""
+    name: str = "custom"
+    youngs_modulus: Pos | None = None          # default 60e9 (granite, A.1.5)
+    penetration_ratio: Annotated[float, Field(gt=0, le=0.2)] | None = None
+    impact_velocity: Pos = 1.0                 # m/s: design impact speed for the contact time and softening
+    poisson: Annotated[float, Field(gt=-1, lt=0.5)] = 0.25
+    friction: Annotated[float, Field(ge=0, le=10)] = 0.7
+    restitution: Annotated[float, Field(gt=0, le=1)] = 0.5
+    rolling_friction: Annotated[float, Field(ge=0, le=1)] = 0.001
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.youngs_modulus is not None and self.penetration_ratio is not None:
+            raise ValueError("give either youngs_modulus or penetration_ratio, not both")
+        return self
+
+    def effective_youngs_modulus(self, radius: float, density: float) -> float:
+        if self.penetration_ratio is None:
+            return self.youngs_modulus or 60e9
+        from . import physics
+        return float(physics.youngs_modulus_for_penetration(radius, density, self.impact_velocity,
+                                                            self.penetration_ratio, self.poisson))
+
+
+class Coupling(Strict):
+    """MLJ fluid-grain force law (section 4.4.1, eq. 5.1)."""
+    d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
+    cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
+    psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h
+    reference_force: Pos | Literal["hydrostatic", "dynamic"] = "dynamic"
+    reference_velocity: Pos | None = None     # m/s for "dynamic" (default: estimated settling velocity)
+    friction: NonNeg = 0.0                    # mu_v (4.133)
+    friction_slope: NonNeg = 0.0              # eta (s/m)
+    damping: NonNeg = 0.0                     # N s/m normal damping coefficient
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.cutoff_over_h is not None and self.cutoff_over_h < self.d_w0_over_h:
+            raise ValueError(f"cutoff_over_h = {self.cutoff_over_h} must be >= d_w0_over_h = {self.d_w0_over_h}")
+        return self
+
+
+class Run(Strict):
+    time: Pos
+    dt: Pos | Literal["auto"] = "auto"
+    cfl: Annotated[float, Field(ge=0.05, le=0.5)] = 0.25     # alpha_s of eq. 4.46 (0.125 .. 0.5)
+    output_interval: Pos = 0.01                                # s between time-series samples
+    dump_interval: NonNeg = 0.0                                # s between particle dumps (0 = none)
+    thermo_interval: Pos = 0.1                                 # s between LAMMPS log lines
+
+
+class Analysis(Strict):
+    kind: Literal["trajectory", "settling", "buoyancy", "hydrostatic"] = "trajectory"
+    reference: dict[str, float] = {}
+    window: list[float] | None = None     # s, averaging window (default chosen by the analysis)
+
+
+class Case(Strict):
+    case: CaseInfo
+    domain: Domain
+    gravity: Gravity = Gravity()
+    fluid: Fluid | None = None
+    tank: Tank | None = None
+    walls: list[Wall] = []
+    grains: list[Grain] = []
+    material: Material = Material()
+    coupling: Coupling = Coupling()
+    run: Run
+    analysis: Analysis = Analysis()
+
+    @model_validator(mode="after")
+    def _dims(self):
+        d = self.case.dimension
+        _dim_check("domain.lo", self.domain.lo, d)
+        _dim_check("domain.hi", self.domain.hi, d)
+        if self.domain.periodic is not None:
+            _dim_check("domain.periodic", self.domain.periodic, d)
+        if self.gravity.direction is not None:
+            _dim_check("gravity.direction", self.gravity.direction, d)
+            if math.hypot(*self.gravity.direction) == 0:
+                raise ValueError("gravity.direction must not be the zero vector")
+        if self.gravity.direction is not None and self.gravity.slope is not None:
+            raise ValueError("gravity: give either direction or slope, not both")
+        if self.tank is not None:
+            if self.fluid is None:
+                raise ValueError("tank needs a [fluid] table (sound_speed, spacing)")
+            if (d == 3) != (self.tank.width is not None):
+                raise ValueError("tank.width is required in 3D and not allowed in 2D")
+        for i, b in enumerate(self.fluid.blocks if self.fluid else []):
+            _dim_check(f"fluid.blocks.{i}.lo", b.lo, d)
+            _dim_check(f"fluid.blocks.{i}.hi", b.hi, d)
+        for i, g in enumerate(self.grains):
+            for name in ("center", "velocity", "lo", "hi"):
+                if getattr(g, name) is not None:
+                    _dim_check(f"grains.{i}.{name}", getattr(g, name), d)
+        return self
+
+    # -- derived ------------------------------------------------------------------------------------
+    @property
+    def dimension(self) -> int:
+        return self.case.dimension
+
+    def gravity_vector(self) -> list[float]:
+        """Gravity acceleration vector (m/s^2), 3 components."""
+        g = self.gravity
+        d = self.dimension
+        if g.direction is not None:
+            n = math.sqrt(sum(c * c for c in g.direction))
+            vec = [g.magnitude * c / n for c in g.direction]
+        else:
+            a = g.slope or 0.0
+            up = d - 1
+            vec = [0.0] * d
+            vec[0] = g.magnitude * math.sin(a)
+            vec[up] = -g.magnitude * math.cos(a)
+        return (vec + [0.0, 0.0, 0.0])[:3]
+
+
+def _dim_check(name, vec, d):
+    if len(vec) != d:
+        raise ValueError(f"{name} must have {d} components (case.dimension = {d}), got {len(vec)}")
+
+
+# -- loading ----------------------------------------------------------------------------------------
+def parse_override(item: str) -> tuple[list[str], object]:
+    """``"fluid.alpha=0"`` -> (["fluid", "alpha"], 0); values are TOML (strings may be bare)."""
+    if "=" not in item:
+        raise CaseError(f"--set {item!r}: expected key=value, e.g. fluid.alpha=0.005")
+    key, raw = item.split("=", 1)
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key.strip().split("."), value
+
+
+def apply_overrides(data: dict, overrides: list[str]) -> dict:
+    for item in overrides:
+        path, value = parse_override(item)
+        node = data
+        for i, part in enumerate(path[:-1]):
+            if isinstance(node, list):
+                node = node[int(part)]
+            else:
+                node = node.setdefault(part, {})
+        last = path[-1]
+        if isinstance(node, list):
+            node[int(last)] = value
+        else:
+            node[last] = value
+    return data
+
+
+def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
+    """Read, override (``--set``) and validate a case file; raise :class:`CaseError` naming the field."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise CaseError(f"case file {path} not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{path}: not valid TOML: {exc}") from None
+    data = apply_overrides(data, overrides or [])
+    return case_from_dict(data, source=str(path))
+
+
+def case_from_dict(data: dict, source: str = "<case>") -> Case:
+    try:
+        return Case.model_validate(data)
+    except ValidationError as exc:
+        raise CaseError(format_errors(exc, source)) from None
+
+
+def format_errors(exc: ValidationError, source: str) -> str:
+    lines = [f"{source}: invalid case file"]
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"] if not str(p).startswith("function-after"))
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown key (not part of the scenario format)"
+        elif err["type"] == "missing":
+            msg = "missing required field"
+        got = err.get("input")
+        tail = "" if err["type"] in ("missing", "extra_forbidden") or isinstance(got, dict) else f" (got {got!r})"
+        lines.append(f"  field `{loc}`: {msg}{tail}" if loc else f"  {msg}{tail}")
+    return "\n".join(lines)

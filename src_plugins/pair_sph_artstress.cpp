@@ -136,7 +136,15 @@ void PairSPHArtStress::compute(int eflag, int vflag)
         wfd = -25.066903536973515383e0 * wfd * wfd * ihsq * ihsq * ihsq * ih;
       else
         wfd = -19.098593171027440292e0 * wfd * wfd * ihsq * ihsq * ihsq;
-      const double fab = pow(lucy_w(r, h, dim) * wds[itype][jtype], expn[itype][jtype]);
+      const double ratio = lucy_w(r, h, dim) * wds[itype][jtype];
+      const double n = expn[itype][jtype];
+      double fab;
+      if (n == 4.0) {
+        fab = ratio * ratio;
+        fab *= fab;
+      } else {
+        fab = pow(ratio, n);
+      }
 
       const double fpair = -imass * mass[jtype] * R * fab * wfd;
 

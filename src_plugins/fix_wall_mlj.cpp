@@ -291,9 +291,10 @@ void FixWallMLJ::post_force(int vflag)
         vir[0] = fx * region->contact[m].delx;
         vir[1] = fy * region->contact[m].dely;
         vir[2] = fz * region->contact[m].delz;
-        vir[3] = fx * region->contact[m].dely;
-        vir[4] = fx * region->contact[m].delz;
-        vir[5] = fy * region->contact[m].delz;
+        // same convention as the pair styles' ev_tally_xyz: (del_a F_b) for xy, xz, yz
+        vir[3] = region->contact[m].delx * fy;
+        vir[4] = region->contact[m].delx * fz;
+        vir[5] = region->contact[m].dely * fz;
         v_tally(i, vir);
       }
     }

@@ -254,7 +254,13 @@ void PairMLJ::coeff(int narg, char **arg)
 void PairMLJ::init_style()
 {
   if (!atom->radius_flag || !atom->omega_flag || !atom->torque_flag) error->all(FLERR, "Pair mlj requires atom style sphere (e.g. hybrid sphere sph)");
-  if (!comm->ghost_velocity) error->all(FLERR, "Pair mlj requires ghost atoms store velocity: comm_modify vel yes");
+  // friction and damping need the partner's velocity (and spin) on ghost atoms
+  int dissipative = 0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] && (muv[i][j] > 0.0 || damp[i][j] > 0.0)) dissipative = 1;
+  if (dissipative && !comm->ghost_velocity)
+    error->all(FLERR, "Pair mlj with friction or damping requires ghost velocities: comm_modify vel yes");
 
   // largest radius per type, for the neighbour cut-off
   const int n = atom->ntypes + 1;

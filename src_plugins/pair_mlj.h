@@ -35,7 +35,7 @@ class PairMLJ : public Pair {
   static double mlj_energy(double x, double R, double r0, double k);
 
  protected:
-  double **kstiff;    // k: force at x = 0 [N]
+  double **kstiff;    // k: force at r_ij = 0, i.e. x = 0 (the grain centre) [N]
   double **d0;        // d_w0: distance of zero force from the grain surface [m]
   double **dcut;      // D_w: cut-off distance from the grain surface [m]
   double **muv;       // mu_v: viscous friction coefficient [-]

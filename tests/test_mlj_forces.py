@@ -273,3 +273,54 @@ run 0
 """)
     assert fix_vector(e, "w", 7) == 1.0 and np.all(atom_vec(e, "f") == 0.0)
     e.close()
+
+
+# ---------------------------------------------------------------------------------------------------------
+# virial
+# ---------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("newton", ["on", "off"])
+def test_pair_virial(newton):
+    """Pressure tensor of the pair = sum of del_a F_b / V (F incl. friction and damping), both through
+    F dot r (newton on) and pairwise tallies (newton off)."""
+    e = engine()
+    p = (RS + 0.01) * DIR
+    e.commands(header(newton=newton) + f"""
+create_atoms 2 single 0 0 0
+create_atoms 1 single {p[0]} {p[1]} {p[2]}
+set atom 1 diameter {2 * RS}
+set atom 2 diameter 0
+set atom 1 omega 3 -1 2
+set atom 2 vx 0.2 vy 0.1 vz -0.3
+pair_style mlj
+pair_coeff * * {K} {D0} {DW} friction 0.5 10 damping 0.2
+compute pv all pressure NULL pair
+thermo_style custom step c_pv[*]
+run 0
+""")
+    pv = np.array(e.lmp.numpy.extract_compute("pv", 0, 1))
+    f = atom_vec(e, "f")[1]
+    e.close()
+    V = 8.0
+    ref = np.array([p[0] * f[0], p[1] * f[1], p[2] * f[2], p[0] * f[1], p[0] * f[2], p[1] * f[2]]) / V
+    assert np.allclose(pv, ref, rtol=1e-12, atol=1e-16)
+
+
+def test_wall_virial():
+    e = engine()
+    e.commands(header(ntypes=1) + f"""
+create_atoms 1 single 0.1 0.2 0.01
+set atom 1 diameter 0
+set atom 1 vx 0.3
+region bed plane 0 0 0 0 0 1
+fix w all wall/mlj bed law mlj {K} {D0} {DW} friction 0.5 10
+fix_modify w virial yes
+compute pv all pressure NULL fix
+thermo_style custom step c_pv[*]
+run 0
+""")
+    pv = np.array(e.lmp.numpy.extract_compute("pv", 0, 1))
+    f = atom_vec(e, "f")[0]
+    e.close()
+    d = np.array([0.0, 0.0, 0.01])            # from the wall point to the particle
+    ref = np.array([d[0] * f[0], d[1] * f[1], d[2] * f[2], d[0] * f[1], d[0] * f[2], d[1] * f[2]]) / 8.0
+    assert f[0] < 0 and np.allclose(pv, ref, rtol=1e-12, atol=1e-16)

@@ -163,6 +163,21 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             substyles.append("sph/taitwater/morris")
             coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/taitwater/morris {f.rest_density:.10g} "
                           f"{f.sound_speed:.10g} {f.dynamic_viscosity:.10g} {support:.10g}")
+    if has_fluid and case.fluid.density_diffusion > 0:
+        f = case.fluid
+        variant = f.density_diffusion_variant
+        if variant == "fourtakas":
+            g = der["gravity_vector"]
+            variant += f" {g[0]:.10g} {g[1]:.10g} {g[2]:.10g} {f.rest_density:.10g}"
+        substyles.append(f"sph/delta {variant}")
+        coeffs.append(f"pair_coeff {FLUID} {FLUID} sph/delta {f.density_diffusion:.10g} "
+                      f"{der['kernel_support']:.10g} {f.sound_speed:.10g}")
+    if has_fluid and case.fluid.artificial_stress > 0:
+        f = case.fluid
+        substyles.append("sph/artstress")
+        coeffs.append(f"pair_coeff {FLUID} {FLUID} sph/artstress {f.rest_density:.10g} {f.sound_speed:.10g} "
+                      f"{f.artificial_stress:.10g} {f.artificial_stress_exponent:.10g} "
+                      f"{der['kernel_support']:.10g} {f.spacing:.10g}")
     if has_fluid and grains:
         substyles.append("mlj")
         for g in grains:
@@ -182,7 +197,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     coeffs.insert(0, "pair_coeff * * none") if len(substyles) > 1 else None
     pair_style = substyles[0] if len(substyles) == 1 else "hybrid/overlay " + " ".join(substyles)
     if len(substyles) == 1:
-        coeffs = [c.replace(f" {substyles[0]} ", " ", 1) for c in coeffs]
+        coeffs = [c.replace(f" {substyles[0].split()[0]} ", " ", 1) for c in coeffs]
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
     neighbor = [f"neighbor        {skin:.6g} bin", "neigh_modify    every 1 delay 0 check yes"]
     if has_fluid:
@@ -195,6 +210,10 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     if has_fluid:
         fixes.append("fix             integrate_fluid fluid sph")
         fixes.append("fix             integrate_boundary boundary sph/stationary")
+    if has_fluid and case.fluid.xsph_epsilon > 0:
+        fixes.append(f"fix             xsph fluid sph/xsph {case.fluid.xsph_epsilon:.10g} {der['kernel_support']:.10g}")
+    if has_fluid and case.fluid.shepard_every > 0:
+        fixes.append(f"fix             shepard fluid sph/shepard {case.fluid.shepard_every} {der['kernel_support']:.10g}")
     if gmag > 0:
         fixes.append(f"fix             gravity mobile gravity {gmag:.10g} vector "
                      f"{g_vec[0] / gmag:.10g} {g_vec[1] / gmag:.10g} {g_vec[2] / gmag:.10g}")

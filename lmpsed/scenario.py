@@ -122,6 +122,13 @@ class Fluid(Strict):
     alpha: Annotated[float, Field(ge=0, le=1)] = 0.01                # artificial viscosity (4.25)
     viscosity: Literal["artificial", "morris"] = "artificial"
     dynamic_viscosity: Annotated[float, Field(ge=0)] = 1.0e-3          # Pa s, for "morris"
+    # enhancements of section 4.2.4 and the cure for pressure noise (plugin styles; 0 = off = plain LAMMPS)
+    xsph_epsilon: Annotated[float, Field(ge=0, le=1)] = 0.0             # XSPH (4.32), thesis: 0.5
+    artificial_stress: Annotated[float, Field(ge=0, le=1)] = 0.0        # epsilon of (4.27-4.31), thesis: 0
+    artificial_stress_exponent: Annotated[float, Field(gt=0, le=12)] = 4.0
+    density_diffusion: Annotated[float, Field(ge=0, le=1)] = 0.0        # delta-SPH coefficient, usual 0.1
+    density_diffusion_variant: Literal["antuono", "molteni", "fourtakas"] = "fourtakas"
+    shepard_every: Annotated[int, Field(ge=0)] = 0                      # steps between Shepard resets, 0 = off
     blocks: list[FluidBlock] = []
 
 

@@ -28,7 +28,9 @@ friction is tanh-smoothed (Eq. 4.90); LAMMPS slides at exactly mu |F_n| once the
 Rolling: the thesis' torque mu_r |F_n| tanh(eta |omega|) (Eq. 4.96, mu_r in metres) becomes ``rolling sds
 k_roll gamma_roll mu_roll`` whose sliding torque is mu_roll |F_n| R*: mu_roll = mu_r / R* (R* = r/2 between
 equal grains, r against a wall). Below that limit sds is a spring (it can hold a grain at rest), the thesis'
-torque vanishes at omega = 0 (no static rolling resistance). See :mod:`lmpsed.dem.reference`.
+torque vanishes at omega = 0 (no static rolling resistance). The thesis' torque also acts on spin about the
+contact normal; sds does not, so ``twisting marshall`` is added whenever rolling is (without it a grain
+spinning about the vertical on the floor never stops). See :mod:`lmpsed.dem.reference`.
 """
 from __future__ import annotations
 
@@ -150,7 +152,9 @@ def _rolling_args(mat: GrainMaterial, r_eff: float, E_eff: float, m_eff: float, 
     # rolling spring: the normal contact stiffness at the reference overlap; critically damped for m*.
     k_roll = normal_stiffness_at(E_eff, r_eff, delta_ref)
     gamma_roll = 2.0 * math.sqrt(m_eff * k_roll)
-    return f" rolling sds {k_roll:.6g} {gamma_roll:.6g} {mu_roll:.6g}"
+    # twisting: the thesis torque (4.96) acts on the whole relative omega, spin about the normal included;
+    # sds rolling only resists rolling, so add Marshall's twisting (from the tangential spring and mu).
+    return f" rolling sds {k_roll:.6g} {gamma_roll:.6g} {mu_roll:.6g} twisting marshall"
 
 
 def _delta_ref(mat: GrainMaterial, radius: float) -> float:

@@ -1,0 +1,206 @@
+"""Bed preparation: deposit grains into a box/channel on LAMMPS, settle under gravity until at rest, save.
+
+Procedure (:func:`prepare_bed`): grains of diameter d (optionally uniform size spread) are placed on a
+jittered loose lattice (spacing 1.1 d_max,
+alternate layers staggered by s/4 so that no stable stacks form) filling the channel from the floor up, with rigid floor and side
+walls (``fix wall/gran`` from :mod:`lmpsed.dem.granular`, rigid as the thesis' triangles). They fall and
+settle under gravity with the grain material's contact law (its restitution, or e = 0.5 if it has none)
+plus, while depositing, a weak drag ``fix viscous`` that caps the free-fall speed at ``v_cap`` (it speeds
+up settling, and is removed for the final relaxation). The run stops when the mean kinetic energy
+(translational + rotational) per grain falls below ``ke_ratio * m g d`` (m, d of the mean grain): with the
+default ke_ratio = 1e-6 that is an rms grain speed sqrt(2e-6 g d) = 0.44 mm/s for d = 0.01 m, measured
+after the drag is off.
+
+Output (:func:`save_bed` / :func:`load_bed`): an ``.npz`` with ``positions`` (N, 3) [m], ``radii`` (N,) [m],
+``density``, ``box_lo``, ``box_hi``, ``porosity``, ``porosity_bulk``, ``height`` and the run metadata.
+Porosity (:func:`bed_statistics`): ``porosity`` = 1 - V_solid / (L W h) with h the mean surface height
+(mean over d x d columns of the highest grain top); ``porosity_bulk`` from a point sampling of the interior
+(2 d from the side walls, d above the floor to 1.5 d below the surface), free of wall and surface effects.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ..physics import dem as phys
+from .granular import PIER_SCOUR_GRAVEL, GrainMaterial, fix_wall_gran, pair_commands
+from .timestep import contact_report
+
+__all__ = ["BedSpec", "Bed", "prepare_bed", "bed_statistics", "save_bed", "load_bed"]
+
+
+@dataclass
+class BedSpec:
+    count: int = 2500
+    diameter: float = 0.01
+    length: float = 0.55          # m, x: pier-scour channel (0.7 m) minus the fixed inflow section (0.15 m)
+    width: float = 0.15           # m, y
+    size_spread: float = 0.0      # relative half-width of a uniform diameter distribution
+    material: GrainMaterial = field(default_factory=lambda: PIER_SCOUR_GRAVEL)
+    ke_ratio: float = 1e-6        # rest: mean KE per grain < ke_ratio * m g d
+    v_cap: float = 0.3            # m/s, terminal speed of the deposition drag
+    v_ref: float = 0.5            # m/s, impact speed for the contact time / time step
+    steps_per_contact: int = 40
+    max_time: float = 3.0         # s simulated at most
+    check_every: float = 0.01     # s
+    seed: int = 1
+
+
+@dataclass
+class Bed:
+    positions: np.ndarray
+    radii: np.ndarray
+    density: float
+    box_lo: tuple
+    box_hi: tuple
+    porosity: float
+    porosity_bulk: float
+    height: float
+    ke_per_grain: float
+    ke_threshold: float
+    simulated_time: float
+    wall_time: float
+    dt: float
+    info: dict = field(default_factory=dict)
+
+    def summary(self) -> str:
+        return (f"{len(self.radii)} grains, height {self.height:.4f} m, porosity {self.porosity:.3f} "
+                f"(bulk {self.porosity_bulk:.3f}), KE/grain {self.ke_per_grain:.2e} J < {self.ke_threshold:.2e} J "
+                f"after {self.simulated_time:.3f} s simulated in {self.wall_time:.0f} s (dt {self.dt:.2e} s)")
+
+
+def _initial(spec: BedSpec, rng) -> tuple[np.ndarray, np.ndarray]:
+    d = spec.diameter
+    radii = 0.5 * d * (1.0 + spec.size_spread * rng.uniform(-1, 1, spec.count))
+    s = 1.1 * 2.0 * radii.max()
+    nx, ny = int((spec.length - 1.5 * s) // s) + 1, int((spec.width - 1.5 * s) // s) + 1
+    nz = math.ceil(spec.count / (nx * ny))
+    ix, iy, iz = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
+    pts = np.column_stack([ix.ravel(), iy.ravel(), iz.ravel()]).astype(float)
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0], pts[:, 2]))][:spec.count]   # fill from the floor up
+    pos = (pts + 0.5) * s
+    odd = pts[:, 2] % 2 == 1                      # stagger alternate layers by half a spacing: no stacks
+    pos[odd, 0] += 0.25 * s
+    pos[odd, 1] += 0.25 * s
+    pos[:, :2] += rng.uniform(-0.2, 0.2, (len(pos), 2)) * (s - 2.0 * radii.max()) / 0.4 * 0.9
+    pos[:, 2] += 0.05 * s
+    return pos, radii
+
+
+def bed_statistics(positions, radii, length, width, diameter=None, spacing=None) -> dict:
+    """Surface height h [m], porosity 1 - V_s / (L W h) and bulk porosity of the interior (see module doc)."""
+    x, r = np.asarray(positions, float), np.asarray(radii, float)
+    d = diameter or 2.0 * float(r.mean())
+    nx, ny = max(1, int(length // d)), max(1, int(width // d))
+    cx = np.clip((x[:, 0] / length * nx).astype(int), 0, nx - 1)
+    cy = np.clip((x[:, 1] / width * ny).astype(int), 0, ny - 1)
+    top = np.zeros((nx, ny))
+    np.maximum.at(top, (cx, cy), x[:, 2] + r)
+    height = float(top.mean())
+    vs = float(np.sum(4.0 / 3.0 * math.pi * r ** 3))
+    porosity = 1.0 - vs / (length * width * height)
+    # bulk: sample points in the interior
+    h = spacing or d / 10.0
+    lo = np.array([2 * d, 2 * d, d])
+    hi = np.array([length - 2 * d, width - 2 * d, height - 1.5 * d])
+    if np.any(hi <= lo):
+        return {"height": height, "porosity": porosity, "porosity_bulk": float("nan")}
+    n = np.maximum(((hi - lo) / h).astype(int), 1)
+    occ = np.zeros(n, bool)
+    grid = [lo[k] + (np.arange(n[k]) + 0.5) * (hi[k] - lo[k]) / n[k] for k in range(3)]
+    step = (hi - lo) / n
+    for p, rad in zip(x, r):
+        i0 = np.maximum(((p - rad - lo) / step).astype(int), 0)
+        i1 = np.minimum(((p + rad - lo) / step).astype(int) + 1, n)
+        if np.any(i1 <= i0):
+            continue
+        gx, gy, gz = (grid[k][i0[k]:i1[k]] - p[k] for k in range(3))
+        inside = gx[:, None, None] ** 2 + gy[None, :, None] ** 2 + gz[None, None, :] ** 2 <= rad * rad
+        occ[i0[0]:i1[0], i0[1]:i1[1], i0[2]:i1[2]] |= inside
+    return {"height": height, "porosity": porosity, "porosity_bulk": float(1.0 - occ.mean())}
+
+
+def prepare_bed(spec: BedSpec = BedSpec(), engine=None, log: str | None = None, verbose: bool = False) -> Bed:
+    """Deposit and settle ``spec.count`` grains in a ``length`` x ``width`` channel (see module doc)."""
+    from ..engine import Engine
+
+    rng = np.random.default_rng(spec.seed)
+    pos, radii = _initial(spec, rng)
+    mat = spec.material if spec.material.restitution or spec.material.damping_ratio else \
+        spec.material.with_(restitution=0.5)
+    r_mean = float(radii.mean())
+    rep = contact_report(mat, float(radii.min()), spec.v_ref, spec.steps_per_contact)
+    dt = rep.dt
+    m = phys.sphere_mass(r_mean, mat.density)
+    threshold = spec.ke_ratio * m * 9.81 * 2.0 * r_mean
+    top = float(pos[:, 2].max() + radii.max())
+    e = engine or Engine(plugin=False, log=log)
+    e.commands(["units si", "atom_style sphere", "atom_modify map array", "boundary f f f", "newton off",
+                "comm_modify vel yes",
+                f"region box block 0 {spec.length} 0 {spec.width} 0 {1.2 * top + 0.01}",
+                "create_box 1 box", f"neighbor {0.2 * r_mean} bin", "neigh_modify delay 0",
+                "thermo_modify lost error"])
+    for i, (p, r) in enumerate(zip(pos, radii), 1):
+        e.command(f"create_atoms 1 single {p[0]:.10g} {p[1]:.10g} {p[2]:.10g} units box")
+    for i, r in enumerate(radii, 1):
+        if spec.size_spread:
+            e.command(f"set atom {i} diameter {2 * r:.10g} density {mat.density}")
+    if not spec.size_spread:
+        e.command(f"set group all diameter {2 * r_mean:.10g} density {mat.density}")
+    e.commands(pair_commands(mat, r_mean))
+    e.commands([fix_wall_gran("wz", "all", mat, r_mean, "zplane 0.0 NULL"),
+                fix_wall_gran("wx", "all", mat, r_mean, f"xplane 0.0 {spec.length}"),
+                fix_wall_gran("wy", "all", mat, r_mean, f"yplane 0.0 {spec.width}"),
+                "fix nve all nve/sphere", "fix grav all gravity 9.81 vector 0 0 -1",
+                f"fix drag all viscous {m * 9.81 / spec.v_cap:.6g}",
+                f"timestep {dt}", "compute erot all erotate/sphere", "thermo_style custom step ke c_erot",
+                "thermo 1000", "run 0"])
+    n = len(radii)
+    chunk = max(1, int(round(spec.check_every / dt)))
+    t0 = time.perf_counter()
+    t, drag = 0.0, True
+    ke = math.inf
+    while t < spec.max_time:
+        e.command(f"run {chunk} pre no post no")
+        t += chunk * dt
+        ke = (e.thermo("ke") + e.lmp.extract_compute("erot", 0, 0)) / n
+        if verbose:
+            print(f"t = {t:.3f} s  KE/grain = {ke:.3e} J (threshold {threshold:.2e}) drag={drag}", flush=True)
+        if drag and ke < 10 * threshold:
+            e.command("unfix drag")
+            e.command("run 0")
+            drag = False
+        elif not drag and ke < threshold:
+            break
+    wall = time.perf_counter() - t0
+    x = np.array(e.lmp.numpy.extract_atom("x")[:n], copy=True)
+    rr = np.array(e.lmp.numpy.extract_atom("radius")[:n], copy=True)
+    ids = np.array(e.lmp.numpy.extract_atom("id")[:n], copy=True)
+    order = np.argsort(ids)
+    x, rr = x[order], rr[order]
+    if engine is None:
+        e.close()
+    st = bed_statistics(x, rr, spec.length, spec.width, spec.diameter)
+    info = {"spec": {k: v for k, v in asdict(spec).items() if k != "material"},
+            "material": asdict(spec.material), "contact": rep.as_dict(), "at_rest": bool(ke < threshold)}
+    return Bed(x, rr, mat.density, (0.0, 0.0, 0.0), (spec.length, spec.width, 1.2 * top + 0.01),
+               st["porosity"], st["porosity_bulk"], st["height"], float(ke), float(threshold), t, wall, dt, info)
+
+
+def save_bed(bed: Bed, path) -> None:
+    np.savez(path, positions=bed.positions, radii=bed.radii, density=bed.density, box_lo=bed.box_lo,
+             box_hi=bed.box_hi, porosity=bed.porosity, porosity_bulk=bed.porosity_bulk, height=bed.height,
+             ke_per_grain=bed.ke_per_grain, ke_threshold=bed.ke_threshold, simulated_time=bed.simulated_time,
+             wall_time=bed.wall_time, dt=bed.dt, info=json.dumps(bed.info))
+
+
+def load_bed(path) -> Bed:
+    z = np.load(path, allow_pickle=False)
+    return Bed(z["positions"], z["radii"], float(z["density"]), tuple(z["box_lo"]), tuple(z["box_hi"]),
+               float(z["porosity"]), float(z["porosity_bulk"]), float(z["height"]), float(z["ke_per_grain"]),
+               float(z["ke_threshold"]), float(z["simulated_time"]), float(z["wall_time"]), float(z["dt"]),
+               json.loads(str(z["info"])))

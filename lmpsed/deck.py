@@ -210,6 +210,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     if has_fluid:
         fixes.append("fix             integrate_fluid fluid sph")
         fixes.append("fix             integrate_boundary boundary sph/stationary")
+        fixes.append("fix             vestsync all sph/vestsync")
     if has_fluid and case.fluid.xsph_epsilon > 0:
         fixes.append(f"fix             xsph fluid sph/xsph {case.fluid.xsph_epsilon:.10g} {der['kernel_support']:.10g}")
     if has_fluid and case.fluid.shepard_every > 0:

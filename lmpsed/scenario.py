@@ -127,7 +127,7 @@ class Fluid(Strict):
     artificial_stress: Annotated[float, Field(ge=0, le=1)] = 0.0        # epsilon of (4.27-4.31), thesis: 0
     artificial_stress_exponent: Annotated[float, Field(gt=0, le=12)] = 4.0
     density_diffusion: Annotated[float, Field(ge=0, le=1)] = 0.0        # delta-SPH coefficient, usual 0.1
-    density_diffusion_variant: Literal["antuono", "molteni", "fourtakas"] = "fourtakas"
+    density_diffusion_variant: Literal["antuono", "molteni", "fourtakas"] = "antuono"
     shepard_every: Annotated[int, Field(ge=0)] = 0                      # steps between Shepard resets, 0 = off
     blocks: list[FluidBlock] = []
 

@@ -112,8 +112,8 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
                 left -= n
                 step += n
                 _sample(eng, deck, series, step)
-                if not all(math.isfinite(v[-1]) for v in series.values() if v):
-                    bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
+                bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
+                if bad:
                     raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
                 now = time.perf_counter()
                 if progress and now - last_print > 2.0:
@@ -124,14 +124,19 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
                     last_print = now
                 if step % (chunk * 20) == 0:
                     _write_h5(h5, series)
+        series.update(snapshot(eng, "final"))
     except LammpsError as exc:
         error = str(exc)
+        try:
+            series.update(snapshot(eng, "final"))
+        except Exception:
+            pass
     finally:
         if eng is not None:
             eng.close()
     wall = time.perf_counter() - t_wall0
     _write_h5(h5, series)
-    arrays = {k: np.asarray(v) for k, v in series.items()}
+    arrays = {k: np.asarray(v) for k, v in series.items()}   # time series and the "final/..." snapshot
     results.update({"steps": step, "simulated_time": step * deck.dt, "dt": deck.dt,
                     "wall_time_s": wall, "particles": system.counts,
                     "steps_per_second": step / wall if wall > 0 else None})
@@ -156,6 +161,20 @@ def _nprocs():
     from .engine import nprocs
 
     return nprocs()
+
+
+def snapshot(eng: Engine, name: str) -> dict:
+    """Per-particle state (ordered by atom ID) gathered from all ranks: ``name/x``, ``/v``, ``/rho``,
+    ``/type``, ``/mass``, ``/radius`` (collective: call on every rank)."""
+    lmp = eng.lmp
+    n = eng.natoms()
+    out = {}
+    for field, kind, count in (("x", 1, 3), ("v", 1, 3), ("rho", 1, 1), ("type", 0, 1), ("rmass", 1, 1),
+                               ("radius", 1, 1)):
+        data = lmp.gather_atoms(field, kind, count)
+        arr = np.ctypeslib.as_array(data).reshape(n, count) if count > 1 else np.ctypeslib.as_array(data).copy()
+        out[f"{name}/{'mass' if field == 'rmass' else field}"] = np.array(arr, dtype=float)
+    return out
 
 
 def _sample(eng: Engine, deck, series: dict, step: int) -> None:

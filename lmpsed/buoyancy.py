@@ -1,0 +1,433 @@
+"""Buoyancy experiment of Vetsch (2012) section 5.2: the submerged weight of a sphere measured by a load cell.
+
+Three parts:
+
+* the configurations of Tab. 5-3 as case files (:func:`case_dict`, :func:`write_case_files`, one file per
+  configuration in ``cases/buoyancy/<case><dim>d_rho<rho_s>_ds<ds>.toml``),
+* the metrics of a finished run (:func:`buoyancy_metrics`, called by :func:`lmpsed.analysis.analyse_case` for
+  ``[analysis] kind = "buoyancy"``),
+* the calibration of the MLJ equilibrium ratio psi_eq (:func:`calibrate`): a bracketing root search on the
+  signed error, every trial recorded.
+
+Load cell (section 5.2.1). A linear spring (LAMMPS ``fix spring tether``) between a fixed anchor and the sphere,
+acting on the sphere only; its stiffness is c_lc = F_g* / delta_lc0 with delta_lc0 = 1 mm. The measured force
+F_lc is the spring force on the sphere projected on the upward direction: the force needed to hold the sphere,
+so F_lc = F_g* = (rho_s - rho_f) g V_s (3.43) when buoyancy is exact (both negative for a floating sphere).
+
+Averaging window. The run starts from rest with hydrostatic densities; the load cell, the sphere and the water
+first oscillate (the tank's sloshing and the spring, period ~0.08 s), then the fluid particles creep into their
+corona around the sphere, which at ds = 0.01 m goes on until t ~ 1.8 s (measured: the force rises by 20 %
+between 0.6 and 1.7 s, then stays within 1 %). The force is averaged over the *last second of the free period*
+(at most its second half): [2, 3] s for case A (sphere free from t = 0; we run 3 s instead of the thesis' 2 s
+so that the window starts after the creep), [3, 4] s for cases B and C (released at t_r = 2 s, T = 4 s, as in
+the thesis); ``[analysis] window`` overrides it. The metrics also give the standard deviation in the
+window and its drift (change of a straight-line fit across the window, in % of F_g*), the honest measure of
+how settled the reading is.
+
+Error (thesis convention of Tab. 5-4): error_pct = 100 (F_lc - F_g*) / |F_g*|; negative = lighter than the exact
+submerged weight, positive = heavier, for rising and for sinking spheres alike.
+"""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import physics
+
+ROOT = Path(__file__).resolve().parent.parent
+CASE_DIR = ROOT / "cases" / "buoyancy"
+REFERENCE_DIR = ROOT.parent / "shared" / "reference"
+
+RADIUS = 0.015
+DEPTH = 0.1
+RHO_F = 998.21
+G = 9.81
+SOUND_SPEED = 14.0
+ALPHA = 0.5        # thesis convention; 0.01 (Tab. 5-1) is unstable with LAMMPS sph/taitwater (README)
+PSI_DEFAULT = {(2, 0.01): 0.51, (2, 0.005): 0.38, (2, 0.0025): 0.365, (3, 0.01): 0.49, (3, 0.005): 0.405}
+
+
+# -- configurations (Tab. 5-3) ----------------------------------------------------------------------
+def configurations() -> list[dict]:
+    """Every configuration of Tab. 5-3 at the resolutions of Tab. 5-2 (3D: ds = 0.01 and 0.005)."""
+    out = []
+    for rho in (500, 700, 900, 2800):
+        for ds in (0.01, 0.005, 0.0025):
+            out.append({"case": "A", "dim": 2, "rho_s": rho, "ds": ds})
+    for ds in (0.01, 0.005):
+        out.append({"case": "A", "dim": 3, "rho_s": 2800, "ds": ds})
+    for ds in (0.01, 0.005, 0.0025):
+        out.append({"case": "B", "dim": 2, "rho_s": 2800, "ds": ds})
+    for ds in (0.01, 0.005):
+        out.append({"case": "B", "dim": 3, "rho_s": 2800, "ds": ds})
+    for ds in (0.01, 0.005, 0.0025):
+        out.append({"case": "C", "dim": 2, "rho_s": 2800, "ds": ds})
+    return out
+
+
+def case_name(case: str, dim: int, rho_s: float, ds: float) -> str:
+    return f"{case}{dim}d_rho{int(rho_s)}_ds{ds:g}"
+
+
+def case_path(case: str, dim: int, rho_s: float, ds: float) -> Path:
+    return CASE_DIR / f"{case_name(case, dim, rho_s, ds)}.toml"
+
+
+def support_spheres(case: str, dim: int) -> tuple[list[dict], list[float]]:
+    """Fixed support spheres (``[[grains]]`` tables) and the test sphere's centre for cases B and C.
+
+    The figures of the setups (Fig. 5-2, 5-3) are not in the text; the geometry is our reading of "sits on top
+    of fixed spheres arranged in a close packing" and of the results (B: no fluid below the sphere, heavier;
+    C: fluid squeezes into the gaps, lighter):
+
+    * 2D B: a row of six touching spheres on the bottom, the sphere in the hollow between the middle two
+      (three mutually touching circles: the pocket below the sphere is closed, no fluid can reach it).
+    * 2D C: the same row, the sphere straight on top of one of them (the gaps beside the single contact are
+      open to the fluid).
+    * 3D B: a square layer of 2 x 2 touching spheres (a (100) layer of the fcc close packing) on the bottom,
+      the sphere in its pocket (the pocket is reachable only through the narrow cusps between the spheres).
+    """
+    r = RADIUS
+    if dim == 2:
+        row = {"kind": "lattice", "lo": [0.01, 0.0], "hi": [0.19, 2 * r], "spacing": 2 * r, "radius": r,
+               "density": 2800.0, "fixed": True}
+        if case == "B":
+            center = [0.1, r + math.sqrt(3.0) * r]          # x = 0.1 between the spheres at 0.085 and 0.115
+        else:
+            center = [0.115, 3 * r]                         # on top of the sphere at x = 0.115
+        return [row], center
+    layer = {"kind": "lattice", "lo": [0.02, 0.02, 0.0], "hi": [0.08, 0.08, 2 * r], "spacing": 2 * r,
+             "radius": r, "density": 2800.0, "fixed": True}
+    return [layer], [0.05, 0.05, r + math.sqrt(2.0) * r]
+
+
+def case_dict(case: str, dim: int, rho_s: float, ds: float, psi_eq: float | None = None) -> dict:
+    """The case file of one configuration as a dictionary (the scenario format of lmpsed.scenario)."""
+    if case not in ("A", "B", "C") or (case == "C" and dim == 3):
+        raise ValueError(f"no buoyancy configuration {case} in {dim}D (Tab. 5-3)")
+    length = 0.2 if dim == 2 else 0.1
+    psi = psi_eq if psi_eq is not None else PSI_DEFAULT[(dim, ds)]
+    supports, center = ([], [length / 2] * (dim - 1) + [DEPTH / 2]) if case == "A" else support_spheres(case, dim)
+    t_end, hold = (3.0, 0.0) if case == "A" else (4.0, 2.0)
+    pad = 0.05
+    tank = {"length": length, "depth": DEPTH, "wall_height": DEPTH + 0.02, "bottom": "kgrad"}
+    if dim == 3:
+        tank["width"] = length
+    grain = {"kind": "sphere", "center": center, "radius": RADIUS, "density": float(rho_s),
+             "load_cell": {"initial_force": "submerged_weight", "overlap": 0.001}}
+    if hold > 0:
+        grain["hold_until"] = hold
+    where = {"A": "in the middle of the tank, z_s = h_f / 2", "B": "resting in the hollow of fixed close-packed "
+             "spheres", "C": "resting on top of one fixed sphere of a close-packed row"}[case]
+    return {
+        "case": {"name": f"buoyancy_{case_name(case, dim, rho_s, ds)}",
+                 "description": f"buoyancy case {case} ({dim}D): sphere rho_s = {rho_s:g} held by a load cell, "
+                                f"{where}, ds = {ds:g} m",
+                 "dimension": dim,
+                 "reference": f"Vetsch (2012) section 5.2, Tab. 5-3; results Tab. "
+                              f"{'5-4' if case == 'A' else '5-5'}"},
+        "domain": {"lo": [-pad] * dim, "hi": [length + pad] * (dim - 1) + [DEPTH + pad]},
+        "gravity": {"magnitude": G},
+        "fluid": {"rest_density": RHO_F, "sound_speed": SOUND_SPEED, "spacing": ds, "smoothing_ratio": 1.5,
+                  "alpha": ALPHA},
+        "tank": tank,
+        "grains": [grain] + supports,
+        "material": {"name": "granite, softened (no grain contacts take place)", "penetration_ratio": 0.2, "impact_velocity": 0.1},
+        "coupling": {"d_w0_over_h": 1.0, "psi_eq": psi, "reference_force": "hydrostatic"},
+        "run": {"time": t_end, "output_interval": 0.005},
+        "analysis": {"kind": "buoyancy"},
+    }
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v) if isinstance(v, int) else f"{v:.12g}" if "." in f"{v:.12g}" or "e" in f"{v:.12g}" \
+            else f"{v:.12g}.0"
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    raise TypeError(v)
+
+
+def to_toml(data: dict, header: str = "") -> str:
+    lines = [f"# {ln}" if ln else "#" for ln in header.splitlines()]
+    for table, body in data.items():
+        items = body if isinstance(body, list) else [body]
+        for item in items:
+            lines += ["", f"[[{table}]]" if isinstance(body, list) else f"[{table}]"]
+            lines += [f"{k} = {_toml_value(v)}" for k, v in item.items()]
+    return "\n".join(lines) + "\n"
+
+
+HEADER = """Buoyancy experiment, Vetsch (2012) section 5.2: configuration {name} of Tab. 5-3.
+Generated by lmpsed.buoyancy.write_case_files(); edit the generator, not this file.
+Tank {tank}, h_f = 0.1 m, sphere r_s = 0.015 m, c_s = 14 m/s, h = 1.5 ds, kernel-gradient bottom, 3 layers
+of fixed particles at the sides (LAMMPS' support 2h = 3 ds needs 3, the thesis used 2). MLJ from (5.1) with
+the reference force of section 5.2.1, F = (h_f - z_s) rho_f g ds^(dim-1). psi_eq: {psi_note}.
+alpha = 0.5 instead of the thesis' 0.01: LAMMPS sph/taitwater blows up with 0.01 in a still tank (README);
+viscosity does not change the static equilibrium force.
+{timing}"""
+
+
+def write_case_files(psi: dict | None = None, folder: Path = CASE_DIR) -> list[Path]:
+    """Write every configuration's case file; ``psi`` maps case names to calibrated psi_eq values."""
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for c in configurations():
+        name = case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
+        value = (psi or {}).get(name)
+        data = case_dict(c["case"], c["dim"], c["rho_s"], c["ds"], psi_eq=value)
+        note = ("calibrated by `lmpsed calibrate` (see docs/buoyancy.md)" if value is not None else
+                "the thesis' value for this resolution (Tab. 5-4, rho_s = 2800), before calibration")
+        timing = ("Case A: sphere free from the start, 3 s (thesis: 2 s); load cell averaged over [2, 3] s." if c["case"] == "A"
+                  else "Cases B/C: sphere held until 2 s, then released, 4 s; load cell averaged over [3, 4] s.\n"
+                       "No contact between the sphere and the fixed spheres (excluded), as in the thesis.")
+        text = to_toml(data, HEADER.format(name=name, tank="0.2 x 0.1 m" if c["dim"] == 2 else "0.1 x 0.1 x 0.1 m",
+                                           psi_note=note, timing=timing))
+        path = folder / f"{name}.toml"
+        path.write_text(text)
+        paths.append(path)
+    return paths
+
+
+# -- exact loads (section 3.4.1) ---------------------------------------------------------------------
+def submerged_weight_exact(radius, rho_s, rho_f, dim, g=G) -> float:
+    """F_g* = (rho_s - rho_f) g V_s (3.43) [N; 2D: N/m], downwards positive."""
+    return float(physics.submerged_weight(radius, rho_s, rho_f, dim=dim, g=g))
+
+
+def dry_below_load(radius, rho_s, rho_f, dim, z_center, surface, contact_angle, g=G) -> float:
+    """Force needed to hold a sphere whose surface below its contact points is dry (no fluid under it).
+
+    Generalises (3.40)/(3.41) to a sphere whose wetted surface is the cap above the polar angle
+    ``contact_angle`` (measured from the downward vertical; the dry region is the cap below it, closed off by
+    the supports): the load is the weight plus the vertical pressure force on the wetted surface,
+    F = F_g + sum over the wetted surface of p n_z dA (downwards positive), p = rho_f g (surface - z).
+    ``contact_angle = 0`` recovers the exact submerged weight (fully wetted); 90 degrees is the half sphere of
+    Fig. 3-4a) lifted off the bottom. 2D: a cylinder per unit length.
+    """
+    th = np.linspace(contact_angle, math.pi, 20001)      # polar angle from the downward vertical
+    z = z_center - radius * np.cos(th)                   # height of the surface point
+    p = rho_f * g * np.clip(surface - z, 0.0, None)
+    # outward normal's vertical component is -cos(th); pressure pushes along -n, i.e. +cos(th) upwards;
+    # downward-positive force = -p * cos(th)... integrate p * (-n_z) upwards -> load = W - lift
+    lift_density = p * np.cos(th)                        # upward force per unit area (n_z = -cos th, force -p n)
+    if dim == 2:
+        da = 2.0 * radius * np.ones_like(th)             # both sides of the circle, per unit length
+    else:
+        da = 2.0 * math.pi * radius ** 2 * np.sin(th)
+    lift = float(np.trapezoid(lift_density * da, th)) if hasattr(np, "trapezoid") else float(
+        np.trapz(lift_density * da, th))
+    weight = rho_s * g * float(physics.body_volume(radius, dim))
+    return weight - lift
+
+
+def case_reference(case, system) -> dict:
+    """Exact values for a buoyancy case: F_g* and, for spheres on supports, the dry-below bound."""
+    d = case.dimension
+    g = system.grains[0]
+    rho_f = case.fluid.rest_density
+    gmag = float(np.linalg.norm(case.gravity_vector()))
+    ref = {"submerged_weight_exact": submerged_weight_exact(g.radius, g.density, rho_f, d, gmag),
+           "submerged_weight_thesis": submerged_weight_exact(g.radius, g.density, 1000.0, d, 9.81)}
+    fixed = [s for s in system.grains if s.fixed]
+    if fixed:
+        c = g.centers[0][:d]
+        # the lowest contact with a support sphere fixes the closed-off cap
+        angles = []
+        for s in fixed:
+            for sc in s.centers:
+                v = np.asarray(sc[:d]) - c
+                if np.linalg.norm(v) <= g.radius + s.radius + 1e-9:
+                    angles.append(math.acos(max(-1.0, min(1.0, -v[-1] / np.linalg.norm(v)))))
+        if angles:
+            ang = max(angles)
+            surface = case.tank.depth if case.tank else system.derived.get("water_surface")
+            load = dry_below_load(g.radius, g.density, rho_f, d, float(c[-1]), surface, ang, gmag)
+            ref.update(contact_angle_deg=math.degrees(ang), load_dry_below=load,
+                       ratio_dry_below=load / ref["submerged_weight_exact"])
+    return ref
+
+
+# -- metrics -----------------------------------------------------------------------------------------
+def averaging_window(case) -> tuple[float, float]:
+    """Second half of the free period (module docstring) unless ``[analysis] window`` is given."""
+    if case.analysis.window:
+        a, b = case.analysis.window
+        return float(a), float(b)
+    t_end = case.run.time
+    t_free = case.grains[0].hold_until if case.grains else 0.0
+    return t_end - min(1.0, 0.5 * (t_end - t_free)), t_end
+
+
+def buoyancy_metrics(case, system, series) -> tuple[dict, dict]:
+    """Load-cell metrics of grain 1 (the sphere with the load cell): see the module docstring."""
+    d = case.dimension
+    up_axis = "xyz"[d - 1]
+    g = system.grains[0]
+    if g.load_cell is None:
+        raise ValueError("buoyancy analysis: grain 1 needs a load_cell")
+    gvec = np.array(case.gravity_vector()[:d])
+    up = -gvec[d - 1] / abs(gvec[d - 1])                  # +1: the up axis points against gravity
+    t = np.asarray(series["time"])
+    f = up * np.asarray(series[f"grain1/load_cell_force_{up_axis}"])
+    z = np.asarray(series[f"grain1/position_{up_axis}"])
+    ref = case_reference(case, system)
+    ref.update(case.analysis.reference)
+    fg = ref["submerged_weight_exact"]
+    a, b = averaging_window(case)
+    sel = (t >= a - 1e-9) & (t <= b + 1e-9)
+    m: dict = {"submerged_weight_exact": fg, "averaging_window": [a, b], "psi_eq": case.coupling.psi_eq}
+    if sel.sum() < 3:
+        m.update(load_cell_force=float("nan"), error_pct=float("nan"), window_complete=False)
+        return m, ref
+    tt, ff = t[sel], f[sel]
+    mean = float(np.mean(ff))
+    slope = float(np.polyfit(tt, ff, 1)[0]) if len(tt) > 2 else 0.0
+    m.update(load_cell_force=mean, load_cell_force_std=float(np.std(ff)),
+             load_cell_drift_pct=100.0 * slope * (tt[-1] - tt[0]) / abs(fg),
+             error_pct=100.0 * (mean - fg) / abs(fg), ratio=mean / fg, delta_F=mean - fg,
+             window_complete=bool(t[-1] >= b - 1e-6),
+             sphere_displacement=float(z[-1] - z[0]),
+             sphere_displacement_after_release=float(z[-1] - z[np.searchsorted(t, g.hold_until)]))
+    if "fluid/kinetic_energy" in series and len(series["fluid/kinetic_energy"]):
+        ke = np.asarray(series["fluid/kinetic_energy"])
+        m["fluid_kinetic_energy_window"] = float(np.mean(ke[sel]))
+        m["fluid_kinetic_energy_max"] = float(np.max(ke))
+    if "ratio_dry_below" in ref:
+        m["ratio_dry_below"] = ref["ratio_dry_below"]
+    return m, ref
+
+
+# -- calibration -------------------------------------------------------------------------------------
+def _trial(case_file, out: Path, param: str, value: float, extra_sets, np_: int, metric: str) -> dict:
+    cmd = [str(Path(sys.executable).parent / "lmpsed"), "run", str(case_file), "--out", str(out), "--quiet",
+           "--set", f"{param}={value!r}"] + sum((["--set", s] for s in extra_sets), [])
+    if np_ > 1:
+        cmd += ["--np", str(np_)]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    res_file = out / "results.json"
+    res = json.loads(res_file.read_text()) if res_file.exists() else {}
+    m = res.get("metrics", {})
+    val = m.get(metric)
+    ok = proc.returncode == 0 and val is not None and math.isfinite(val)
+    return {"value": value, metric: val if ok else None, "load_cell_force": m.get("load_cell_force"),
+            "load_cell_drift_pct": m.get("load_cell_drift_pct"), "status": "ok" if ok else "failed",
+            "error": None if ok else (res.get("error") or proc.stderr[-500:]), "wall_time_s": wall,
+            "out": str(out)}
+
+
+def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "error_pct", target: float = 0.0,
+              bracket: tuple[float, float] = (0.3, 0.6), tol: float = 0.5, max_trials: int = 10,
+              limits: tuple[float, float] = (0.05, 0.95), extra_sets=(), np_: int = 1, log=print) -> dict:
+    """Find ``param`` with ``metric`` = ``target`` (within ``tol``) by a bracketing root search on short runs.
+
+    The bracket is evaluated first and, without a sign change, widened outwards (within ``limits``); then
+    the Illinois variant of regula falsi (a secant step that keeps the root bracketed; bisection when a
+    step would leave the bracket) until |metric - target| <= tol or ``max_trials`` runs. Every trial (value,
+    metric, force, wall time, run folder) is recorded in ``calibration.json``; the best trial's run is
+    copied to ``out/best`` and its results.json gets a ``calibration`` entry with the calibrated value.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    trials: list[dict] = []
+
+    def f(x):
+        tr = _trial(case_file, out / f"trial{len(trials) + 1:02d}", param, round(float(x), 6), extra_sets, np_,
+                    metric)
+        trials.append(tr)
+        y = tr[metric]
+        log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = "
+            f"{'FAILED' if y is None else f'{y:+.3f}'}  ({tr['wall_time_s']:.1f} s)")
+        _save(out, case_file, param, metric, target, trials, None)
+        return None if y is None else y - target
+
+    a, b = sorted(bracket)
+    fa, fb = f(a), f(b)
+    # a failed run (too stiff a law for the time step, lost particles) moves that end towards the other
+    while (fa is None) != (fb is None) and len(trials) < max_trials and abs(b - a) > 1e-3:
+        if fa is None:
+            a = 0.5 * (a + b)
+            fa = f(a)
+        else:
+            b = 0.5 * (a + b)
+            fb = f(b)
+    step = b - a
+    while fa is not None and fb is not None and fa * fb > 0 and len(trials) < max_trials:
+        if abs(fa) <= tol or abs(fb) <= tol:
+            break
+        # widen towards the side where the metric gets closer to the target
+        if abs(fa) < abs(fb) and a > limits[0]:
+            a, b, fb = max(limits[0], a - step), a, fa
+            fa = f(a)
+        elif b < limits[1]:
+            a, fa, b = b, fb, min(limits[1], b + step)
+            fb = f(b)
+        else:
+            break
+    side = 0
+    while (fa is not None and fb is not None and fa * fb <= 0 and len(trials) < max_trials
+           and min(abs(fa), abs(fb)) > tol):
+        x = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
+        if not (min(a, b) < x < max(a, b)) or abs(b - a) < 1e-4:
+            x = 0.5 * (a + b)
+        fx = f(x)
+        if fx is None:
+            break
+        if fx * fb < 0:
+            a, fa = b, fb
+            side = 0
+        else:
+            fa = fa / 2 if side == -1 else fa     # Illinois: halve the stale end's value
+            side = -1
+        b, fb = x, fx
+    ok = [t for t in trials if t[metric] is not None]
+    best = min(ok, key=lambda t: abs(t[metric] - target)) if ok else None
+    summary = _save(out, case_file, param, metric, target, trials, best, tol)
+    if best is not None:
+        dest = out / "best"
+        if dest.exists():
+            shutil.rmtree(dest)
+        shutil.copytree(best["out"], dest)
+        res = json.loads((dest / "results.json").read_text())
+        res["calibration"] = {k: v for k, v in summary.items() if k != "trials"} | {"trials": trials}
+        res["metrics"]["calibrated_" + param.split(".")[-1]] = best["value"]
+        (dest / "results.json").write_text(json.dumps(res, indent=2) + "\n")
+    return summary
+
+
+def _save(out, case_file, param, metric, target, trials, best, tol=None) -> dict:
+    s = {"case_file": str(case_file), "param": param, "metric": metric, "target": target, "tol": tol,
+         "calibrated_value": best["value"] if best else None, "best_metric": best[metric] if best else None,
+         "converged": bool(best and tol is not None and abs(best[metric] - target) <= tol),
+         "n_trials": len(trials), "total_wall_time_s": sum(t["wall_time_s"] for t in trials), "trials": trials}
+    (Path(out) / "calibration.json").write_text(json.dumps(s, indent=2) + "\n")
+    return s
+
+
+# -- thesis tables -----------------------------------------------------------------------------------
+def thesis_table(name: str) -> list[dict]:
+    """Rows of ``thesis_buoyancy_caseA.csv`` or ``thesis_buoyancy_caseBC.csv`` (numbers as floats)."""
+    import csv
+
+    path = REFERENCE_DIR / f"thesis_buoyancy_{name}.csv"
+    rows = []
+    with open(path) as fh:
+        for row in csv.DictReader(ln for ln in fh if not ln.startswith("#")):
+            rows.append({k: (float(v) if v not in ("", None) and k != "case" else (v or None))
+                         for k, v in row.items()})
+    return rows

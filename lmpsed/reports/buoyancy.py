@@ -1,0 +1,169 @@
+"""Buoyancy report (thesis section 5.2): our load-cell errors, calibrated psi_eq and wall times beside Tab. 5-4
+and Tab. 5-5, as Markdown (``buoyancy_report.md``) and a figure (``buoyancy_report.png``).
+
+Layout of the runs folder (written by ``benchmarks/buoyancy_calibrate.py`` and ``benchmarks/buoyancy_runs.py``):
+
+* ``calibrate/<name>/calibration.json`` and ``calibrate/<name>/best/results.json``: per-configuration calibration
+* ``rule/<name>/results.json``: case A with the transferred rule psi_eq(ds, dim) (``rule.json``)
+* ``plain/<name>/results.json``: cases B and C (psi_eq of the rule, else the case file's value)
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from .. import buoyancy as B
+
+
+def _load(path: Path):
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def transferred_rule(runs: Path) -> dict:
+    """psi_eq(ds, dim): the median of the calibrated values over the densities of each (dim, ds)."""
+    import statistics
+
+    vals: dict = {}
+    for c in B.configurations():
+        if c["case"] != "A":
+            continue
+        name = B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
+        cal = _load(runs / "calibrate" / name / "calibration.json")
+        if cal and cal.get("calibrated_value") is not None and abs(cal.get("best_metric") or 99) <= 1.0:
+            vals.setdefault(f"{c['dim']}d_ds{c['ds']:g}", []).append(cal["calibrated_value"])
+    return {k: {"psi_eq": statistics.median(v), "from": v} for k, v in sorted(vals.items())}
+
+
+def _fmt(v, f="{:.3f}"):
+    return "–" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f.format(v)
+
+
+def collect(runs: Path) -> dict:
+    thesis_a = {(int(r["dim"]), int(r["rho_s"]), r["ds"]): r for r in B.thesis_table("caseA")}
+    thesis_bc = {(r["case"], int(r["dim"]), r["ds"]): r for r in B.thesis_table("caseBC")}
+    rows_a, rows_bc = [], []
+    for c in B.configurations():
+        name = B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
+        if c["case"] == "A":
+            t = thesis_a.get((c["dim"], c["rho_s"], c["ds"]), {})
+            cal = _load(runs / "calibrate" / name / "calibration.json") or {}
+            best = _load(runs / "calibrate" / name / "best" / "results.json") or {}
+            rule = _load(runs / "rule" / name / "results.json") or {}
+            bm, rm = best.get("metrics", {}), rule.get("metrics", {})
+            rows_a.append({"name": name, **c, "thesis_psi": t.get("psi_eq"), "thesis_error": t.get("error_pct"),
+                           "thesis_min": t.get("comp_time_min"), "psi": cal.get("calibrated_value"),
+                           "error": bm.get("error_pct"), "drift": bm.get("load_cell_drift_pct"),
+                           "F_gstar": bm.get("submerged_weight_exact"), "F_lc": bm.get("load_cell_force"),
+                           "wall_s": bm.get("wall_time_s"), "trials": cal.get("n_trials"),
+                           "cal_wall_s": cal.get("total_wall_time_s"), "rule_psi": rm.get("psi_eq"),
+                           "rule_error": rm.get("error_pct"), "rule_wall_s": rm.get("wall_time_s"),
+                           "particles": (best.get("particles") or rule.get("particles") or {}).get("total")})
+        else:
+            t = thesis_bc.get((c["case"], c["dim"], c["ds"]), {})
+            res = _load(runs / "plain" / name / "results.json") or {}
+            m = res.get("metrics", {})
+            rows_bc.append({"name": name, **c, "thesis_ratio": t.get("ratio"), "thesis_min": t.get("comp_time_min"),
+                            "ratio": m.get("ratio"), "dry": m.get("ratio_dry_below"), "psi": m.get("psi_eq"),
+                            "F_lc": m.get("load_cell_force"), "drift": m.get("load_cell_drift_pct"),
+                            "disp": m.get("sphere_displacement_after_release"), "wall_s": m.get("wall_time_s"),
+                            "status": res.get("status")})
+    return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs)}
+
+
+def markdown(data: dict) -> str:
+    L = ["# Buoyancy (Vetsch 2012, section 5.2): lmpsed beside Tab. 5-4 and Tab. 5-5", "",
+         "error = 100 (F_lc - F_g*) / |F_g*| (negative = lighter than). Ours: load cell averaged over the last "
+         "second of the free period (case A: [2, 3] s; B/C: [3, 4] s); drift = change of a linear fit across "
+         "that window in % of F_g*. Thesis times: single core Xeon X5680 (PASIMODO), 2 s (A) / 4 s (B, C) "
+         "simulated; ours: one run, 1 rank of a shared 2-core machine, 3 s (A) / 4 s (B, C) simulated.", "",
+         "## Case A (Tab. 5-4)", "",
+         "| dim | rho_s | ds [m] | particles | thesis psi_eq | thesis error % | ours psi_eq (calibrated) | ours error % "
+         "| drift % | trials | rule psi_eq | error % with rule | thesis time [min] | our time per run [s] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in data["A"]:
+        L.append(f"| {r['dim']} | {r['rho_s']} | {r['ds']:g} | {_fmt(r['particles'], '{}')} | "
+                 f"{_fmt(r['thesis_psi'])} | {_fmt(r['thesis_error'], '{:+.2f}')} | {_fmt(r['psi'], '{:.4f}')} | "
+                 f"{_fmt(r['error'], '{:+.2f}')} | {_fmt(r['drift'], '{:+.1f}')} | {_fmt(r['trials'], '{}')} | "
+                 f"{_fmt(r['rule_psi'], '{:.4f}')} | {_fmt(r['rule_error'], '{:+.2f}')} | "
+                 f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} |")
+    ok1 = [r for r in data["A"] if r["error"] is not None]
+    ok2 = [r for r in data["A"] if r["rule_error"] is not None]
+    L += ["", f"Calibrated: {sum(abs(r['error']) <= 1 for r in ok1)} of {len(data['A'])} configurations within 1 %. "
+              f"Transferred rule: {sum(abs(r['rule_error']) <= 2 for r in ok2)} of {len(data['A'])} within 2 %.",
+          "", "Transferred rule psi_eq(ds, dim) = median of the calibrated values over the densities:", ""]
+    for k, v in data["rule"].items():
+        L.append(f"- {k}: psi_eq = {v['psi_eq']:.4f} (from {', '.join(f'{x:.4f}' for x in v['from'])})")
+    L += ["", "## Cases B and C (Tab. 5-5)", "",
+          "Ratio F_lc / F_g*; 'dry below' is the exact load when no fluid reaches the sphere below its contacts "
+          "with the supports (weight plus the pressure on the wetted cap only, the generalisation of eqs. "
+          "3.40-3.45), 1 is the exact value with fluid all around.", "",
+          "| case | dim | ds [m] | psi_eq | thesis ratio | ours ratio | dry-below ratio | drift % | displacement "
+          "after release [mm] | thesis time [min] | our time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in data["BC"]:
+        L.append(f"| {r['case']} | {r['dim']} | {r['ds']:g} | {_fmt(r['psi'], '{:.4f}')} | "
+                 f"{_fmt(r['thesis_ratio'], '{:.2f}')} | {_fmt(r['ratio'], '{:.3f}')} | {_fmt(r['dry'], '{:.3f}')} | "
+                 f"{_fmt(r['drift'], '{:+.1f}')} | "
+                 f"{_fmt(None if r['disp'] is None else 1e3 * r['disp'], '{:+.3f}')} | "
+                 f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} |")
+    return "\n".join(L) + "\n"
+
+
+def plot(data: dict, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
+    marks = {500: "o", 700: "s", 900: "^", 2800: "D"}
+    for dim, col in ((2, "C0"), (3, "C3")):
+        for rho, mk in marks.items():
+            rs = [r for r in data["A"] if r["dim"] == dim and r["rho_s"] == rho]
+            if not rs:
+                continue
+            ax[0].plot([r["ds"] for r in rs if r["psi"]], [r["psi"] for r in rs if r["psi"]], mk + "-", color=col,
+                       label=f"ours {dim}D rho {rho}")
+            ax[0].plot([r["ds"] for r in rs], [r["thesis_psi"] for r in rs], mk + ":", color=col, mfc="none",
+                       alpha=0.6, label=f"thesis {dim}D rho {rho}")
+    ax[0].axhline(1 / 3, color="k", lw=0.8, ls="--", label="expectation 1/3")
+    ax[0].set(xscale="log", xlabel="ds [m]", ylabel="psi_eq", title="calibrated psi_eq vs resolution")
+    ax[0].legend(fontsize=6, ncol=2)
+    labels = [f"{r['dim']}D {r['rho_s']}\n{r['ds']:g}" for r in data["A"]]
+    x = range(len(labels))
+    w = 0.27
+    ax[1].bar([i - w for i in x], [r["thesis_error"] or 0 for r in data["A"]], w, label="thesis (calibrated)")
+    ax[1].bar(list(x), [r["error"] if r["error"] is not None else 0 for r in data["A"]], w, label="ours calibrated")
+    ax[1].bar([i + w for i in x], [r["rule_error"] if r["rule_error"] is not None else 0 for r in data["A"]], w,
+              label="ours transferred rule")
+    for y in (-1, 1):
+        ax[1].axhline(y, color="k", lw=0.6, ls=":")
+    for y in (-2, 2):
+        ax[1].axhline(y, color="k", lw=0.6, ls="--")
+    ax[1].set_xticks(list(x), labels, fontsize=6)
+    ax[1].set(ylabel="error [%] (negative = lighter)", title="case A: load-cell error")
+    ax[1].legend(fontsize=7)
+    bl = [f"{r['case']}{r['dim']}D\n{r['ds']:g}" for r in data["BC"]]
+    xb = range(len(bl))
+    ax[2].bar([i - w for i in xb], [r["thesis_ratio"] or 0 for r in data["BC"]], w, label="thesis")
+    ax[2].bar(list(xb), [r["ratio"] or 0 for r in data["BC"]], w, label="ours")
+    ax[2].bar([i + w for i in xb], [r["dry"] or 0 for r in data["BC"]], w, label="exact, dry below contacts")
+    ax[2].axhline(1, color="k", lw=0.8, ls="--")
+    ax[2].set_xticks(list(xb), bl, fontsize=7)
+    ax[2].set(ylabel="F_lc / F_g*", title="cases B and C")
+    ax[2].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def build(runs: Path, out: Path) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    data = collect(runs)
+    md = out / "buoyancy_report.md"
+    md.write_text(markdown(data))
+    png = out / "buoyancy_report.png"
+    plot(data, png)
+    js = out / "buoyancy_report.json"
+    js.write_text(json.dumps(data, indent=2) + "\n")
+    return [md, png, js]

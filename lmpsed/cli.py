@@ -1,4 +1,4 @@
-"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``.
+"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``, ``calibrate``, ``report``.
 
 ``lmpsed run CASE.toml [--out DIR] [--np N] [--set key=value ...]`` validates the case (before LAMMPS
 starts), writes the deck, runs it (in this process, or under ``mpirun -np N``) and writes the result files.
@@ -117,6 +117,35 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _cmd_calibrate(args) -> int:
+    from .buoyancy import calibrate
+
+    _load(args)   # validate the case before any run
+    if "=" not in args.target:
+        print("lmpsed: --target must be METRIC=VALUE, e.g. error_pct=0", file=sys.stderr)
+        return 2
+    metric, value = args.target.split("=", 1)
+    param = args.param if "." in args.param else f"coupling.{args.param}"
+    out = Path(args.out or f"runs/calibrate/{Path(args.case).stem}")
+    print(f"lmpsed: calibrating {param} of {args.case} for {metric} = {value} (tol {args.tol}) -> {out}")
+    s = calibrate(args.case, out, param=param, metric=metric.strip(), target=float(value),
+                  bracket=tuple(args.bracket), tol=args.tol, max_trials=args.max_trials, extra_sets=args.set,
+                  np_=args.np)
+    print(f"lmpsed: {param} = {s['calibrated_value']} -> {metric} = {s['best_metric']} "
+          f"({'converged' if s['converged'] else 'NOT converged'}, {s['n_trials']} trials, "
+          f"{s['total_wall_time_s']:.0f} s); trials in {out / 'calibration.json'}, best run in {out / 'best'}")
+    return 0 if s["converged"] else 1
+
+
+def _cmd_report(args) -> int:
+    from .reports import build_report
+
+    paths = build_report(args.experiment, runs=Path(args.runs), out=Path(args.out) if args.out else None)
+    for p in paths:
+        print(f"wrote {p}")
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="lmpsed", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -138,6 +167,22 @@ def main(argv=None) -> int:
             s.add_argument("--np", type=int, default=1, help="MPI ranks (runs under mpirun -np N)")
             s.add_argument("--quiet", action="store_true", help="no progress lines")
         s.set_defaults(func=func)
+    s = sub.add_parser("calibrate", help="bracketing root search of one case parameter on short runs")
+    s.add_argument("case", help="case file (TOML)")
+    s.add_argument("--param", default="coupling.psi_eq", help="dotted case key (default coupling.psi_eq)")
+    s.add_argument("--target", default="error_pct=0", help="METRIC=VALUE of results.json metrics")
+    s.add_argument("--bracket", type=float, nargs=2, default=[0.3, 0.6], metavar=("LO", "HI"))
+    s.add_argument("--tol", type=float, default=0.5, help="stop when |metric - value| <= tol (default 0.5)")
+    s.add_argument("--max-trials", type=int, default=10)
+    s.add_argument("--out", help="folder for the trials (default runs/calibrate/<case>)")
+    s.add_argument("--np", type=int, default=1, help="MPI ranks per trial")
+    s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="extra overrides")
+    s.set_defaults(func=_cmd_calibrate)
+    s = sub.add_parser("report", help="build an experiment's report (Markdown table and PNG) from its runs")
+    s.add_argument("experiment", choices=["buoyancy"])
+    s.add_argument("--runs", default="runs/buoyancy", help="folder of the runs (default runs/buoyancy)")
+    s.add_argument("--out", help="report folder (default: the runs folder)")
+    s.set_defaults(func=_cmd_report)
     args = p.parse_args(argv)
     return args.func(args)
 

@@ -140,7 +140,8 @@ def _cmd_calibrate(args) -> int:
 def _cmd_report(args) -> int:
     from .reports import build_report
 
-    paths = build_report(args.experiment, runs=Path(args.runs), out=Path(args.out) if args.out else None)
+    paths = build_report(args.experiment, runs=Path(args.runs or f"runs/{args.experiment}"),
+                         out=Path(args.out) if args.out else None)
     for p in paths:
         print(f"wrote {p}")
     return 0
@@ -179,8 +180,8 @@ def main(argv=None) -> int:
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="extra overrides")
     s.set_defaults(func=_cmd_calibrate)
     s = sub.add_parser("report", help="build an experiment's report (Markdown table and PNG) from its runs")
-    s.add_argument("experiment", choices=["buoyancy"])
-    s.add_argument("--runs", default="runs/buoyancy", help="folder of the runs (default runs/buoyancy)")
+    s.add_argument("experiment", choices=["buoyancy", "settling"])
+    s.add_argument("--runs", help="folder of the runs (default runs/<experiment>)")
     s.add_argument("--out", help="report folder (default: the runs folder)")
     s.set_defaults(func=_cmd_report)
     args = p.parse_args(argv)

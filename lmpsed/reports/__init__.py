@@ -9,4 +9,8 @@ def build_report(experiment: str, runs: Path, out: Path | None = None) -> list[P
         from .buoyancy import build
 
         return build(Path(runs), Path(out) if out else Path(runs))
+    if experiment == "settling":
+        from ..settling import build_report as build
+
+        return build(Path(runs), Path(out) if out else Path(runs))
     raise ValueError(f"no report for experiment {experiment!r}")

@@ -272,6 +272,23 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         variables["fluid/kinetic_energy"] = "ke_fluid"
         outputs.append("variable        n_fluid equal count(fluid)")
         variables["fluid/count"] = "n_fluid"
+        # energy budget of the water: gravitational potential energy of the fluid, -m g.x, and the elastic
+        # (compression) energy of the Tait EOS, sum m e(rho) with e = int_rho0^rho p/rho'^2 drho' =
+        # B/rho0 (x^6/6 + 1/x - 7/6), x = rho/rho0 (fluid and boundary particles); wall-law energies below
+        gx, gy, gz = (f"{c:.10g}" for c in g_vec)
+        outputs.append(f"variable        pe_fluid equal -mass(fluid)*(({gx})*xcm(fluid,x)+({gy})*xcm(fluid,y)"
+                       f"+({gz})*xcm(fluid,z))")
+        variables["fluid/potential_energy"] = "pe_fluid"
+        rho0, B = case.fluid.rest_density, der["tait_B"]
+        outputs.append("compute         rho_sph all sph/rho/atom")
+        outputs.append(f"variable        e_tait atom mass*{B / rho0:.12g}*((c_rho_sph/{rho0:.10g})^6/6"
+                       f"+{rho0:.10g}/c_rho_sph-7/6)")
+        outputs.append("compute         e_tait all reduce sum v_e_tait")
+        outputs.append("variable        e_tait_sum equal c_e_tait")
+        variables["sph/elastic_energy"] = "e_tait_sum"
+        for w in system.walls:
+            outputs.append(f"variable        e_wall{w.index} equal f_fluidwall{w.index}")
+            variables[f"walls/wall{w.index}_energy"] = f"e_wall{w.index}"
     thermo_every = max(1, int(round(case.run.thermo_interval / dt)))
     outputs.append(f"thermo          {thermo_every}")
     cols = ["step", "time", "atoms", "ke", "pe"] + [f"v_{v}" for v in list(variables.values())[:6]]

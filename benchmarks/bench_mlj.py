@@ -5,9 +5,17 @@ fix sph) with one sphere, fluid walls by fix wall/mlj; time per step of the same
     .venv/bin/python benchmarks/bench_mlj.py            # ~75,000 particles (42^3 lattice minus the sphere)
     .venv/bin/python benchmarks/bench_mlj.py --n 20     # 20^3, for development
 
-Both runs use ``pair_style hybrid`` / ``hybrid/overlay`` so that they differ only by the mlj sub-style.
-The mlj cut-off (D_w + grain radius) is longer than the SPH support, so by default the neighbour bins are
-pinned to half the SPH cut-off (``neigh_modify binsize``); ``--no-binsize`` shows LAMMPS' default binning.
+Both runs use ``pair_style hybrid`` / ``hybrid/overlay`` so that they differ only by the mlj sub-style, and
+both start from the same random velocity field (a fluid at rest makes sph/taitwater skip its artificial
+viscosity for nearly every pair, so the run without the sphere's force would be artificially cheap).
+The two systems live side by side and their timed chunks alternate; the best chunk of each is reported,
+as wall time and as this process' CPU time (less sensitive to other load on a shared machine).
+
+The mlj cut-off (D_w + grain radius) is much longer than the SPH support. With ``neighbor ... bin`` every
+particle's stencil is sized by that longest cut-off (``--neighbor bin``: the neighbour build becomes several
+times slower, even with the bins pinned to half the SPH cut-off); ``neighbor ... multi`` (default here)
+gives each type pair its own stencil. The neighbour lists are rebuilt every 10 steps in both runs
+(``--every 0``: LAMMPS' distance check instead).
 """
 from __future__ import annotations
 
@@ -17,7 +25,7 @@ import time
 from lmpsed.engine import Engine, root_print
 
 
-def deck(n: int, with_mlj: bool, binsize: bool, nstyle: str = "multi") -> str:
+def deck(n: int, with_mlj: bool, binsize: bool, nstyle: str = "multi", sort: bool = True) -> str:
     ds = 0.01                      # particle spacing [m]
     L = n * ds
     h = 3 * ds                     # LAMMPS' support radius (thesis h = 1.5 ds with cut-off 2h)
@@ -28,7 +36,10 @@ def deck(n: int, with_mlj: bool, binsize: bool, nstyle: str = "multi") -> str:
     F = m * 9.81
     k_wall = 16 * F
     d0, Dw = 0.5 * ds, 1.0 * ds
-    k_grain = 16 * F * ((ds + rs) / ds) ** 4           # (8.30) with d_w0 = ds
+    # fluid-sphere law as in the thesis' section 5 (5.1): repulsive only, d_w0 = D_w = h_thesis = 1.5 ds,
+    # equilibrium at delta_eq = psi_eq h_thesis = ds / 2 for the reference force F
+    h_th, psi_eq = 1.5 * ds, 1.0 / 3.0
+    k_grain = F * ((h_th + rs) / (h_th * (1 - psi_eq))) ** 4
     lines = f"""
 units si
 dimension 3
@@ -51,16 +62,21 @@ set group fluid mass {m}
 set group fluid sph/rho {rho0}
 set group grain diameter {2 * rs}
 set group grain density 2650
+# a random velocity field (about 1 cm/s) so that the fluid is in motion in both runs: in a fluid at rest the
+# artificial viscosity of sph/taitwater is skipped for almost every pair, and any disturbance (the sphere's
+# MLJ force, a wave) would make the SPH pair itself slower and be mistaken for the cost of the coupling
+velocity fluid create {m * 1e-4 / 1.380649e-23:.6g} 4928459 loop geom
 mass 1 {m}
 mass 2 1.0
 neighbor {skin} {nstyle}
-neigh_modify delay 0 every 1 check yes {f'binsize {0.5 * (h + skin)}' if binsize and nstyle == 'bin' else ''}
+neigh_modify delay 0 every 1 check yes one 10000 page 200000 {f'binsize {0.5 * (h + skin)}' if binsize and nstyle == 'bin' else ''}
+{f'atom_modify sort 1000 {0.5 * (h + skin)}' if sort else ''}
 """
     if with_mlj:
         lines += f"""
 pair_style hybrid/overlay sph/taitwater mlj
 pair_coeff 1 1 sph/taitwater {rho0} {c0} 0.1 {h}
-pair_coeff 1 2 mlj {k_grain} {ds} {h} friction 0.5 10 damping 0.0
+pair_coeff 1 2 mlj {k_grain} {h_th} {h_th} friction 0.5 10
 pair_coeff 2 2 none
 """
     else:
@@ -106,21 +122,24 @@ def main() -> None:
     # the machine hits both alike; the best chunk of each is reported
     runs = {False: setup(args.n, False, binsize, args.neighbor, args.every),
             True: setup(args.n, True, binsize, args.neighbor, args.every)}
-    times = {False: [], True: []}
+    wall = {False: [], True: []}
+    cpu = {False: [], True: []}
     for _ in range(args.repeats):
         for with_mlj, e in runs.items():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             e.command(f"run {args.steps} pre no post no")
-            times[with_mlj].append((time.perf_counter() - t0) / args.steps)
+            wall[with_mlj].append((time.perf_counter() - t0) / args.steps)
+            cpu[with_mlj].append((time.process_time() - c0) / args.steps)
     natoms = runs[False].natoms()
     for e in runs.values():
         e.close()
-    t_without, t_with = min(times[False]), min(times[True])
     root_print(f"atoms {natoms}, {args.repeats} x {args.steps} steps, neighbor {args.neighbor}, "
                f"rebuild {'every %d' % args.every if args.every else 'on check'}")
-    root_print("without mlj: " + " ".join(f"{t:.4f}" for t in times[False]) + f"  best {t_without:.4f} s/step")
-    root_print("with mlj:    " + " ".join(f"{t:.4f}" for t in times[True]) + f"  best {t_with:.4f} s/step")
-    root_print(f"ratio with/without (best): {t_with / t_without:.3f}")
+    # the CPU time of this process is less sensitive than wall time to other load on a shared machine
+    for name, t in (("wall", wall), ("cpu", cpu)):
+        root_print(f"{name} without mlj: " + " ".join(f"{x:.4f}" for x in t[False]) + f"  best {min(t[False]):.4f} s/step")
+        root_print(f"{name} with mlj:    " + " ".join(f"{x:.4f}" for x in t[True]) + f"  best {min(t[True]):.4f} s/step")
+        root_print(f"{name} ratio with/without (best): {min(t[True]) / min(t[False]):.3f}")
 
 
 if __name__ == "__main__":

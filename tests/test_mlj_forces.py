@@ -324,3 +324,21 @@ run 0
     d = np.array([0.0, 0.0, 0.01])            # from the wall point to the particle
     ref = np.array([d[0] * f[0], d[1] * f[1], d[2] * f[2], d[0] * f[1], d[0] * f[2], d[1] * f[2]]) / 8.0
     assert f[0] < 0 and np.allclose(pv, ref, rtol=1e-12, atol=1e-16)
+
+
+def test_wall_acts_on_its_group_only():
+    e = engine()
+    e.commands(header(ntypes=2) + f"""
+create_atoms 1 single 0 0 0.01
+create_atoms 2 single 0.5 0 0.01
+set atom 1 diameter 0
+set atom 2 diameter 0
+group fluid type 1
+region bed plane 0 0 0 0 0 1
+fix w fluid wall/mlj bed law mlj {K} {D0} {DW}
+run 0
+""")
+    f = atom_vec(e, "f")
+    e.close()
+    assert np.allclose(f[0], [0, 0, wall_force(0.01, K, D0, DW)], rtol=1e-12, atol=0)
+    assert np.all(f[1] == 0.0)

@@ -202,6 +202,11 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     neighbor = [f"neighbor        {skin:.6g} bin", "neigh_modify    every 1 delay 0 check yes"]
     if has_fluid:
         neighbor.append(f"neigh_modify    exclude type {BOUNDARY} {BOUNDARY}")
+    for g in grains:   # a load cell measures the fluid force only: no contact with fixed supports (5.2.3)
+        if g.load_cell:
+            for s in grains:
+                if s.fixed and s.type != g.type:
+                    neighbor.append(f"neigh_modify    exclude type {min(g.type, s.type)} {max(g.type, s.type)}")
 
     # fixes
     g_vec = der["gravity_vector"]

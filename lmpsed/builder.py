@@ -180,6 +180,7 @@ def build_system(case: Case) -> System:
     system = System(d, list(case.domain.lo), list(case.domain.hi),
                     list(case.domain.periodic or [False] * d), x, typ, diameter, mass, rho, derived=derived)
     _add_grains(case, system)
+    _remove_fluid_inside_grains(system)
     if system.grains:
         gs = min(system.grains, key=lambda s: s.radius)
         derived["youngs_modulus"] = case.material.effective_youngs_modulus(gs.radius, gs.density)
@@ -237,6 +238,27 @@ def _add_grains(case: Case, system: System) -> None:
         system.diameter = np.concatenate([system.diameter, np.full(n, 2.0 * gr.radius)])
         system.mass = np.concatenate([system.mass, np.full(n, m)])
         system.rho = np.concatenate([system.rho, np.full(n, rho_f)])
+
+
+def _remove_fluid_inside_grains(system: System) -> None:
+    """Drop the SPH fluid particles whose centres lie inside a grain: the grain displaces that water (without
+    this, a grain placed in the water starts with fluid particles inside it, which the MLJ law expels
+    violently and which add their mass to the water). Boundary particles are kept."""
+    if not system.grains or not np.any(system.type == FLUID):
+        return
+    d = system.dimension
+    inside = np.zeros(len(system.x), bool)
+    is_fluid = system.type == FLUID
+    for g in system.grains:
+        for c in g.centers:
+            r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
+            inside |= is_fluid & (r2 < g.radius ** 2)
+    n = int(inside.sum())
+    if n:
+        keep = ~inside
+        for name in ("x", "type", "diameter", "mass", "rho"):
+            setattr(system, name, getattr(system, name)[keep])
+    system.derived["fluid_removed_inside_grains"] = n
 
 
 def _grain_mlj(case: Case, gr, centers) -> dict:

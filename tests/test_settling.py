@@ -1,0 +1,68 @@
+"""Issue 7: settling velocity (thesis section 5.3), case A (2D, ds = 0.01 m) in the default suite.
+
+Shortened calming (release at 0.5 s instead of 2 s: with density diffusion the still tank's kinetic energy has
+dropped below 0.04 J by then, measured) and 0.9 s of fall; about 10-20 s on one core.
+
+Band: the coarse case A is far from the 0.76 m/s target (thesis 0.262 m/s; lmpsed 0.34 m/s with the full 2 s
+of calming, docs/settling.md). The test asserts that a steady window is found, that the terminal velocity lies in
+0.25 .. 0.50 m/s (between the thesis' value and 2/3 of the target: a regression of the coupling or of the SPH
+either stops the sphere or lets it fall freely, both outside the band), that the fluid force balances the weight
+in the steady window within 15% (the definition of terminal velocity), and that the analysis' steady-window
+criterion works on synthetic data.
+"""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, lmpsed_cmd
+from lmpsed.settling import steady_window
+
+CASE = ROOT / "cases" / "settling" / "A.toml"
+SHORT = ["--set", "grains.0.hold_until=0.5", "--set", "run.time=1.4", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def run_a(tmp_path_factory):
+    d = tmp_path_factory.mktemp("settling_A")
+    subprocess.run(lmpsed_cmd("run", CASE, "--out", d, *SHORT), check=True, capture_output=True)
+    return d, json.loads((d / "results.json").read_text())
+
+
+def test_case_a_reaches_steady_velocity_in_band(run_a):
+    _, res = run_a
+    assert res["status"] == "ok"
+    m = res["metrics"]
+    for key in ("terminal_velocity", "terminal_velocity_target", "relative_error", "steady", "reynolds_number",
+                "wall_time_s"):
+        assert key in m
+    assert m["steady"] is True
+    assert 0.25 <= m["terminal_velocity"] <= 0.50
+    assert m["terminal_velocity_uncertainty"] < 0.05
+    assert m["terminal_velocity_target"] == pytest.approx(0.76, abs=0.005)
+    assert m["relative_error"] == pytest.approx(m["terminal_velocity"] / m["terminal_velocity_target"] - 1)
+    assert m["fluid_force_over_weight"] == pytest.approx(1.0, abs=0.15)
+
+
+def test_report_writes_table_and_plot(run_a, tmp_path):
+    d, _ = run_a
+    out = subprocess.run(lmpsed_cmd("report", "settling", "--runs", d, "--out", tmp_path),
+                         check=True, capture_output=True, text=True).stdout
+    md = (tmp_path / "settling.md").read_text()
+    assert "| A | standard | 2 |" in md and "0.262" in md       # our row beside Tab. 5-8
+    assert (tmp_path / "settling_velocity.png").stat().st_size > 1000
+    import h5py
+
+    with h5py.File(d / "timeseries.h5") as f:
+        assert "grain1/force_fluid_y" in f
+    assert "settling.md" in out
+
+
+def test_steady_window_criterion():
+    t = np.linspace(0.0, 1.0, 501)
+    v = np.where(t < 0.3, 0.8 * t / 0.3, 0.8) + 0.01 * np.sin(200 * t)   # ramp, then steady with noise
+    a, b = steady_window(t, v)
+    assert t[a] >= 0.2 and t[b - 1] == pytest.approx(1.0)
+    assert np.mean(v[a:b]) == pytest.approx(0.8, rel=0.03)
+    assert steady_window(t, 0.1 + 2.0 * t) is None                     # accelerating all the way: none

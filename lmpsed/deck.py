@@ -199,7 +199,12 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     if len(substyles) == 1:
         coeffs = [c.replace(f" {substyles[0].split()[0]} ", " ", 1) for c in coeffs]
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
-    neighbor = [f"neighbor        {skin:.6g} bin", "neigh_modify    every 1 delay 0 check yes"]
+    # binned lists sized by the longest cut-off; when the fluid-grain cut-off (D_w + r_s) is much longer than
+    # the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid search small
+    sph_cut = der.get("kernel_support", 0.0)
+    mlj_cut = max((g.mlj.get("D_w", 0.0) + g.radius for g in grains if g.mlj), default=0.0)
+    style = "multi" if sph_cut and mlj_cut > 1.5 * sph_cut else "bin"
+    neighbor = [f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"]
     if has_fluid:
         neighbor.append(f"neigh_modify    exclude type {BOUNDARY} {BOUNDARY}")
     for g in grains:   # a load cell measures the fluid force only: no contact with fixed supports (5.2.3)
@@ -298,10 +303,15 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     outputs.append(f"thermo          {thermo_every}")
     cols = ["step", "time", "atoms", "ke", "pe"] + [f"v_{v}" for v in list(variables.values())[:6]]
     outputs.append(f"thermo_style    custom {' '.join(cols)}")
+    for i, (name, expr) in enumerate(case.output.timeseries.items(), start=1):
+        outputs.append(f"variable        user{i} equal {expr}")
+        variables[name] = f"user{i}"
+    every = case.output.dump_every
     if case.run.dump_interval > 0:
         every = max(1, int(round(case.run.dump_interval / dt)))
-        outputs.append(f"dump            particles all custom {every} dump.lammpstrj id type x y z vx vy vz "
-                       "diameter")
+    if every > 0:
+        outputs.append(f"dump            particles all custom {every} dump.lammpstrj "
+                       f"{' '.join(case.output.dump_quantities)}")
         outputs.append("dump_modify     particles sort id")
 
     steps_total = int(math.ceil(case.run.time / dt - 1e-9))

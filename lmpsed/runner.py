@@ -95,8 +95,10 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
     eng = None
     try:
         eng = Engine(log=out / "log.lammps", plugin=False)
+        # the deck names its files relative to its folder; in-process they are made absolute
         eng.commands(deck.setup.replace("read_data       particles.data",
-                                        f"read_data       {out / 'particles.data'}"))
+                                        f"read_data       {out.resolve() / 'particles.data'}")
+                     .replace(" dump.lammpstrj", f" {out.resolve() / 'dump.lammpstrj'}"))
         eng.command("run 0")
         _sample(eng, deck, series, 0)
         t_run0 = time.perf_counter()

@@ -20,6 +20,7 @@ hand, the deck generator computes them from these physical parameters):
 ``[material]``   grain material (E, nu, friction, restitution); ``name = "granite"`` takes appendix A.1.5
 ``[coupling]``   fluid-grain MLJ law: d_w0_over_h, cutoff_over_h, psi_eq, reference_force, friction
 ``[run]``        time (s), dt ("auto" = eq. 4.46), cfl, output_interval (s), dump_interval (s)
+``[output]``     extra named time series (LAMMPS expressions), dump_every (steps), dump_quantities
 ``[analysis]``   which metrics to compute (kind) and reference values
 
 Unknown keys, wrong types and out-of-range values are refused with the field's dotted name and the allowed
@@ -234,6 +235,24 @@ class Run(Strict):
     thermo_interval: Pos = 0.1                                 # s between LAMMPS log lines
 
 
+class Output(Strict):
+    """Extra outputs: named time series (LAMMPS equal-style expressions, sampled every run.output_interval and
+    stored in timeseries.h5 under their name) and particle dumps every N steps (LAMMPS dump, readable by
+    MDAnalysis and OVITO)."""
+    timeseries: dict[str, str] = {}       # e.g. {"fluid/max_height" = "bound(fluid,ymax)"}
+    dump_every: Annotated[int, Field(ge=0)] = 0                # steps between dumps (0 = none)
+    dump_quantities: list[str] = ["id", "type", "x", "y", "z", "vx", "vy", "vz", "diameter"]
+
+    @field_validator("timeseries")
+    @classmethod
+    def _names(cls, v):
+        import re
+        for name in v:
+            if not re.fullmatch(r"[A-Za-z0-9_]+(/[A-Za-z0-9_]+)*", name):
+                raise ValueError(f"time-series name {name!r}: letters, digits, _ and / only")
+        return v
+
+
 class Analysis(Strict):
     kind: Literal["trajectory", "settling", "buoyancy", "hydrostatic"] = "trajectory"
     reference: dict[str, float] = {}
@@ -251,6 +270,7 @@ class Case(Strict):
     material: Material = Material()
     coupling: Coupling = Coupling()
     run: Run
+    output: Output = Output()
     analysis: Analysis = Analysis()
 
     @model_validator(mode="after")

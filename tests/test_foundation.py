@@ -134,3 +134,19 @@ def test_failing_run_keeps_files_and_lammps_message(tmp_path):
     assert "ERROR" in res["error"] or "NaN" in res["error"]
     for f in ("in.lmpsed", "log.lammps", "timeseries.h5"):
         assert (out / f).exists()
+
+
+def test_named_timeseries_and_dumps(tmp_path):
+    """[output]: a user's LAMMPS expression becomes an HDF5 series; dumps every N steps are written and read
+    back with MDAnalysis (the fluid's top stays near the initial water depth)."""
+    import MDAnalysis as mda
+
+    out = tmp_path / "out"
+    subprocess.run(lmpsed_cmd("run", DEMO, "--out", out, "--quiet", "--set", "run.time=0.1",
+                              "--set", 'output.timeseries={"fluid/top" = "bound(fluid,ymax)"}',
+                              "--set", "output.dump_every=200"), check=True, capture_output=True)
+    with h5py.File(out / "timeseries.h5") as h5:
+        top = h5["fluid/top"][:]
+    assert abs(top[0] - 0.295) < 1e-9 and np.all(np.abs(top - 0.295) < 0.01)
+    u = mda.Universe(str(out / "dump.lammpstrj"), format="LAMMPSDUMP")
+    assert len(u.trajectory) >= 4 and u.atoms.n_atoms == json.loads((out / "results.json").read_text())["particles"]["total"]

@@ -19,6 +19,7 @@ def main():
     p = argparse.ArgumentParser()
     p.add_argument("--runs", default="runs/buoyancy")
     p.add_argument("--only", default="A", help="name prefix, e.g. A2d or A3d_rho2800_ds0.01")
+    p.add_argument("--ds", type=float, nargs="*", help="only these resolutions")
     p.add_argument("--bracket", type=float, nargs=2, default=[0.3, 0.6])
     p.add_argument("--tol", type=float, default=0.5)
     p.add_argument("--max-trials", type=int, default=10)
@@ -26,7 +27,7 @@ def main():
     a = p.parse_args()
     for c in B.configurations():
         name = B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
-        if c["case"] != "A" or not name.startswith(a.only):
+        if c["case"] != "A" or not name.startswith(a.only) or (a.ds and c["ds"] not in a.ds):
             continue
         out = Path(a.runs) / "calibrate" / name
         cal = out / "calibration.json"

@@ -16,11 +16,12 @@ so F_lc = F_g* = (rho_s - rho_f) g V_s (3.43) when buoyancy is exact (both negat
 
 Averaging window. The run starts from rest with hydrostatic densities; the load cell, the sphere and the water
 first oscillate (the tank's sloshing and the spring, period ~0.08 s), then the fluid particles creep into their
-corona around the sphere, which at ds = 0.01 m goes on until t ~ 1.8 s (measured: the force rises by 20 %
-between 0.6 and 1.7 s, then stays within 1 %). The force is averaged over the *last second of the free period*
-(at most its second half): [2, 3] s for case A (sphere free from t = 0; we run 3 s instead of the thesis' 2 s
-so that the window starts after the creep), [3, 4] s for cases B and C (released at t_r = 2 s, T = 4 s, as in
-the thesis); ``[analysis] window`` overrides it. The metrics also give the standard deviation in the
+corona around the sphere in a few discrete rearrangement events (measured at ds = 0.01 m: steps of 5-8 % of
+F_g* at t ~ 2 s and ~ 4.3 s, settled to within 0.3 % from 5 s on). The force is averaged over the *last second
+of the free period* (at most its second half): [5, 6] s for case A (sphere free from t = 0; we run 6 s instead
+of the thesis' 2 s: with a window before the last rearrangement the reading jumps by +-10 % between psi_eq
+values 1e-4 apart, with it the reading is a smooth function of psi_eq), [3, 4] s for cases B and C (released
+at t_r = 2 s, T = 4 s, as in the thesis); ``[analysis] window`` overrides it. The metrics also give the standard deviation in the
 window and its drift (change of a straight-line fit across the window, in % of F_g*), the honest measure of
 how settled the reading is.
 
@@ -115,7 +116,7 @@ def case_dict(case: str, dim: int, rho_s: float, ds: float, psi_eq: float | None
     length = 0.2 if dim == 2 else 0.1
     psi = psi_eq if psi_eq is not None else PSI_DEFAULT[(dim, ds)]
     supports, center = ([], [length / 2] * (dim - 1) + [DEPTH / 2]) if case == "A" else support_spheres(case, dim)
-    t_end, hold = (3.0, 0.0) if case == "A" else (4.0, 2.0)
+    t_end, hold = (6.0, 0.0) if case == "A" else (4.0, 2.0)
     pad = 0.05
     tank = {"length": length, "depth": DEPTH, "wall_height": DEPTH + 0.02, "bottom": "kgrad"}
     if dim == 3:
@@ -181,7 +182,30 @@ viscosity does not change the static equilibrium force.
 {timing}"""
 
 
-def write_case_files(psi: dict | None = None, folder: Path = CASE_DIR) -> list[Path]:
+def update_case_files(runs: Path, folder: Path = CASE_DIR) -> dict:
+    """Write the case files with the calibrated psi_eq of ``runs/calibrate/<name>`` (where |error| <= 1 %) and,
+    for cases B and C, the transferred rule of their (dim, ds) (section 5.2.3: the case-A values are used)."""
+    from .reports.buoyancy import transferred_rule
+
+    psi, notes = {}, {}
+    rule = transferred_rule(Path(runs))
+    for c in configurations():
+        name = case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
+        cal = Path(runs) / "calibrate" / name / "calibration.json"
+        if c["case"] == "A" and cal.exists():
+            d = json.loads(cal.read_text())
+            if d.get("best_metric") is not None and abs(d["best_metric"]) <= 1.0:
+                psi[name] = d["calibrated_value"]
+                notes[name] = (f"calibrated by `lmpsed calibrate` ({d['n_trials']} trials, error "
+                               f"{d['best_metric']:+.2f} %; see docs/buoyancy.md)")
+        elif c["case"] != "A" and f"{c['dim']}d_ds{c['ds']:g}" in rule:
+            psi[name] = rule[f"{c['dim']}d_ds{c['ds']:g}"]["psi_eq"]
+            notes[name] = "the transferred case-A rule for this (dim, ds) (median of the calibrated values)"
+    write_case_files(psi, folder, notes)
+    return psi
+
+
+def write_case_files(psi: dict | None = None, folder: Path = CASE_DIR, notes: dict | None = None) -> list[Path]:
     """Write every configuration's case file; ``psi`` maps case names to calibrated psi_eq values."""
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -189,9 +213,10 @@ def write_case_files(psi: dict | None = None, folder: Path = CASE_DIR) -> list[P
         name = case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
         value = (psi or {}).get(name)
         data = case_dict(c["case"], c["dim"], c["rho_s"], c["ds"], psi_eq=value)
-        note = ("calibrated by `lmpsed calibrate` (see docs/buoyancy.md)" if value is not None else
-                "the thesis' value for this resolution (Tab. 5-4, rho_s = 2800), before calibration")
-        timing = ("Case A: sphere free from the start, 3 s (thesis: 2 s); load cell averaged over [2, 3] s." if c["case"] == "A"
+        note = (notes or {}).get(name) or (
+            "calibrated by `lmpsed calibrate` (see docs/buoyancy.md)" if value is not None else
+            "the thesis' value for this resolution (Tab. 5-4, rho_s = 2800), not calibrated here")
+        timing = ("Case A: sphere free from the start, 6 s (thesis: 2 s); load cell averaged over [5, 6] s." if c["case"] == "A"
                   else "Cases B/C: sphere held until 2 s, then released, 4 s; load cell averaged over [3, 4] s.\n"
                        "No contact between the sphere and the fixed spheres (excluded), as in the thesis.")
         text = to_toml(data, HEADER.format(name=name, tank="0.2 x 0.1 m" if c["dim"] == 2 else "0.1 x 0.1 x 0.1 m",
@@ -256,8 +281,10 @@ def case_reference(case, system) -> dict:
             ang = max(angles)
             surface = case.tank.depth if case.tank else system.derived.get("water_surface")
             load = dry_below_load(g.radius, g.density, rho_f, d, float(c[-1]), surface, ang, gmag)
+            eq = dry_below_load(g.radius, g.density, rho_f, d, float(c[-1]), surface, math.pi / 2, gmag)
             ref.update(contact_angle_deg=math.degrees(ang), load_dry_below=load,
-                       ratio_dry_below=load / ref["submerged_weight_exact"])
+                       ratio_dry_below=load / ref["submerged_weight_exact"],
+                       ratio_dry_below_equator=eq / ref["submerged_weight_exact"])
     return ref
 
 
@@ -306,8 +333,9 @@ def buoyancy_metrics(case, system, series) -> tuple[dict, dict]:
         ke = np.asarray(series["fluid/kinetic_energy"])
         m["fluid_kinetic_energy_window"] = float(np.mean(ke[sel]))
         m["fluid_kinetic_energy_max"] = float(np.max(ke))
-    if "ratio_dry_below" in ref:
-        m["ratio_dry_below"] = ref["ratio_dry_below"]
+    for k in ("ratio_dry_below", "ratio_dry_below_equator"):
+        if k in ref:
+            m[k] = ref[k]
     return m, ref
 
 

@@ -64,19 +64,25 @@ def collect(runs: Path) -> dict:
             res = _load(runs / "plain" / name / "results.json") or {}
             m = res.get("metrics", {})
             rows_bc.append({"name": name, **c, "thesis_ratio": t.get("ratio"), "thesis_min": t.get("comp_time_min"),
-                            "ratio": m.get("ratio"), "dry": m.get("ratio_dry_below"), "psi": m.get("psi_eq"),
+                            "ratio": m.get("ratio"), "dry": m.get("ratio_dry_below"),
+                            "dry_eq": m.get("ratio_dry_below_equator"), "psi": m.get("psi_eq"),
                             "F_lc": m.get("load_cell_force"), "drift": m.get("load_cell_drift_pct"),
                             "disp": m.get("sphere_displacement_after_release"), "wall_s": m.get("wall_time_s"),
                             "status": res.get("status")})
-    return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs)}
+    trials = {}
+    for r in rows_a:
+        cal = _load(runs / "calibrate" / r["name"] / "calibration.json")
+        if cal:
+            trials[r["name"]] = cal["trials"]
+    return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs), "trials": trials}
 
 
 def markdown(data: dict) -> str:
     L = ["# Buoyancy (Vetsch 2012, section 5.2): lmpsed beside Tab. 5-4 and Tab. 5-5", "",
          "error = 100 (F_lc - F_g*) / |F_g*| (negative = lighter than). Ours: load cell averaged over the last "
-         "second of the free period (case A: [2, 3] s; B/C: [3, 4] s); drift = change of a linear fit across "
+         "second of the free period (case A: [5, 6] s; B/C: [3, 4] s); drift = change of a linear fit across "
          "that window in % of F_g*. Thesis times: single core Xeon X5680 (PASIMODO), 2 s (A) / 4 s (B, C) "
-         "simulated; ours: one run, 1 rank of a shared 2-core machine, 3 s (A) / 4 s (B, C) simulated.", "",
+         "simulated; ours: one run, 1 rank of a shared 2-core machine, 6 s (A) / 4 s (B, C) simulated.", "",
          "## Case A (Tab. 5-4)", "",
          "| dim | rho_s | ds [m] | particles | thesis psi_eq | thesis error % | ours psi_eq (calibrated) | ours error % "
          "| drift % | trials | rule psi_eq | error % with rule | thesis time [min] | our time per run [s] |",
@@ -95,14 +101,15 @@ def markdown(data: dict) -> str:
     for k, v in data["rule"].items():
         L.append(f"- {k}: psi_eq = {v['psi_eq']:.4f} (from {', '.join(f'{x:.4f}' for x in v['from'])})")
     L += ["", "## Cases B and C (Tab. 5-5)", "",
-          "Ratio F_lc / F_g*; 'dry below' is the exact load when no fluid reaches the sphere below its contacts "
-          "with the supports (weight plus the pressure on the wetted cap only, the generalisation of eqs. "
-          "3.40-3.45), 1 is the exact value with fluid all around.", "",
-          "| case | dim | ds [m] | psi_eq | thesis ratio | ours ratio | dry-below ratio | drift % | displacement "
-          "after release [mm] | thesis time [min] | our time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+          "Ratio F_lc / F_g*; 'dry below contacts' is the exact load when no fluid reaches the sphere below its "
+          "contacts with the supports (weight plus the hydrostatic pressure on the wetted cap only, the "
+          "generalisation of eqs. 3.40-3.45); 'dry below equator': no fluid on the lower half (3.40 applied to "
+          "the sphere); 1 is the exact value with fluid all around.", "",
+          "| case | dim | ds [m] | psi_eq | thesis ratio | ours ratio | dry below contacts | dry below equator | drift % | displacement "
+          "after release [mm] | thesis time [min] | our time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["BC"]:
         L.append(f"| {r['case']} | {r['dim']} | {r['ds']:g} | {_fmt(r['psi'], '{:.4f}')} | "
-                 f"{_fmt(r['thesis_ratio'], '{:.2f}')} | {_fmt(r['ratio'], '{:.3f}')} | {_fmt(r['dry'], '{:.3f}')} | "
+                 f"{_fmt(r['thesis_ratio'], '{:.2f}')} | {_fmt(r['ratio'], '{:.3f}')} | {_fmt(r['dry'], '{:.3f}')} | {_fmt(r['dry_eq'], '{:.3f}')} | "
                  f"{_fmt(r['drift'], '{:+.1f}')} | "
                  f"{_fmt(None if r['disp'] is None else 1e3 * r['disp'], '{:+.3f}')} | "
                  f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} |")
@@ -115,7 +122,7 @@ def plot(data: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
+    fig, ax = plt.subplots(1, 4, figsize=(20, 4.5))
     marks = {500: "o", 700: "s", 900: "^", 2800: "D"}
     for dim, col in ((2, "C0"), (3, "C3")):
         for rho, mk in marks.items():
@@ -152,6 +159,13 @@ def plot(data: dict, path: Path) -> None:
     ax[2].set_xticks(list(xb), bl, fontsize=7)
     ax[2].set(ylabel="F_lc / F_g*", title="cases B and C")
     ax[2].legend(fontsize=7)
+    for i, (name, trials) in enumerate(sorted(data.get("trials", {}).items())):
+        pts = sorted((t["value"], t["error_pct"]) for t in trials if t.get("error_pct") is not None)
+        if pts:
+            ax[3].plot(*zip(*pts), ".-", lw=0.6, ms=4, label=name, color=f"C{i % 10}")
+    ax[3].axhspan(-1, 1, color="0.85")
+    ax[3].set(xlabel="psi_eq", ylabel="error [%]", title="every calibration trial (case A)", ylim=(-40, 40))
+    ax[3].legend(fontsize=5, ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

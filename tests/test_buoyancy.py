@@ -1,0 +1,100 @@
+"""Issue 6: the buoyancy experiment of thesis section 5.2 (case files, load cell, exact loads, metrics) and the
+default-suite run of case A, 2D, rho_s = 2800, ds = 0.01 m with its calibrated psi_eq (6 s simulated, about 3 s wall)."""
+import json
+import math
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import ROOT, lmpsed_cmd
+from lmpsed import buoyancy as B
+from lmpsed import physics
+from lmpsed.builder import FLUID, build_system
+from lmpsed.deck import make_deck
+from lmpsed.scenario import load_case
+
+CASES = ROOT / "cases" / "buoyancy"
+
+
+def test_every_configuration_of_tab_5_3_has_a_valid_case_file():
+    names = sorted(p.stem for p in CASES.glob("*.toml"))
+    want = sorted(B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"]) for c in B.configurations())
+    assert names == want and len(want) == 22
+    for p in CASES.glob("*.toml"):
+        case = load_case(p)
+        assert case.analysis.kind == "buoyancy" and case.grains[0].load_cell is not None
+        assert case.coupling.reference_force == "hydrostatic" and case.fluid.sound_speed == 14.0
+        if p.stem.startswith(("B", "C")):
+            assert case.grains[0].hold_until == 2.0 and case.run.time == 4.0
+            assert all(g.fixed and g.load_cell is None for g in case.grains[1:]) and len(case.grains) == 2
+
+
+def test_submerged_weights_of_tab_5_4():
+    # Tab. 5-4 uses rho_f = 1000: 12.482 N/m (2D) and 0.250 N (3D) for rho_s = 2800; 0.693, 2.080, 3.467 2D
+    for rho, f in ((2800, 12.482), (900, -0.693), (700, -2.080), (500, -3.467)):
+        assert B.submerged_weight_exact(0.015, rho, 1000.0, 2) == pytest.approx(f, abs=1e-3)
+    assert B.submerged_weight_exact(0.015, 2800, 1000.0, 3) == pytest.approx(0.250, abs=1e-3)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_dry_below_load_limits(dim):
+    r, rs, rf, h = 0.015, 2800.0, 998.21, 0.1
+    # fully wetted: exactly the submerged weight (3.43)
+    assert B.dry_below_load(r, rs, rf, dim, 0.05, h, 0.0) == pytest.approx(
+        B.submerged_weight_exact(r, rs, rf, dim), rel=1e-6)
+    if dim == 3:
+        # wetted upper hemisphere of a sphere whose equator lies on the bed: weight + F_h of (3.40)
+        load = B.dry_below_load(r, rs, rf, 3, 0.0, h, math.pi / 2)
+        weight = rs * 9.81 * physics.body_volume(r, 3)
+        assert load - weight == pytest.approx(rf * 9.81 * math.pi * (2 * r) ** 2 / 4 * (h - 2 * r / 3), rel=1e-6)
+
+
+def test_builder_removes_fluid_inside_the_sphere_and_counts_match_tab_5_2():
+    # Tab. 5-2: 266, 920, 3376 particles incl. boundary (2D, 2 side layers there, 3 here)
+    for ds, thesis in ((0.01, 266), (0.005, 920), (0.0025, 3376)):
+        s = build_system(load_case(CASES / f"A2d_rho2800_ds{ds:g}.toml"))
+        c = np.array([0.1, 0.05])
+        fl = s.x[s.type == FLUID][:, :2]
+        assert np.min(np.linalg.norm(fl - c, axis=1)) >= 0.015
+        assert s.derived["fluid_removed_inside_grains"] > 0
+        assert abs(s.counts["total"] - thesis) / thesis < 0.02
+
+
+def test_case_b_load_cell_only_on_the_sphere_and_no_contact_with_supports():
+    case = load_case(CASES / "B2d_rho2800_ds0.01.toml")
+    s = build_system(case)
+    assert [g.load_cell is not None for g in s.grains] == [True, False]
+    assert len(s.grains[1].centers) == 6 and s.grains[1].fixed
+    deck = make_deck(case, s, None)
+    assert "neigh_modify    exclude type 3 4" in deck.setup
+    assert deck.setup.count("spring tether") == 1 and "integrate_grain2" not in deck.text()
+    ref = B.case_reference(case, s)
+    # contacts 30 deg from the bottom; no fluid in the closed pocket between them: 1.86 F_g*; no fluid
+    # anywhere below the equator (the wedges beside the contacts dry too): 2.67 F_g* (thesis: 2.47-2.63)
+    assert ref["contact_angle_deg"] == pytest.approx(30.0, abs=1e-6)
+    assert ref["ratio_dry_below"] == pytest.approx(1.863, abs=2e-3)
+    assert ref["ratio_dry_below_equator"] == pytest.approx(2.67, abs=0.01)
+
+
+def test_averaging_window_is_the_last_second_of_the_free_period():
+    assert B.averaging_window(load_case(CASES / "A2d_rho2800_ds0.01.toml")) == (5.0, 6.0)
+    assert B.averaging_window(load_case(CASES / "C2d_rho2800_ds0.01.toml")) == (3.0, 4.0)
+
+
+def test_case_a_2d_ds001_within_one_percent(tmp_path):
+    """Default-suite run (about 3 s wall): calibrated psi_eq of the case file gives |error| <= 1 %."""
+    out = tmp_path / "A2d"
+    subprocess.run(lmpsed_cmd("run", CASES / "A2d_rho2800_ds0.01.toml", "--out", out, "--quiet"), check=True,
+                   capture_output=True)
+    res = json.loads((out / "results.json").read_text())
+    m = res["metrics"]
+    assert res["status"] == "ok"
+    for k in ("submerged_weight_exact", "load_cell_force", "error_pct", "psi_eq", "wall_time_s"):
+        assert k in m
+    assert m["submerged_weight_exact"] == pytest.approx(12.494, abs=1e-3)
+    assert m["error_pct"] == pytest.approx(100 * (m["load_cell_force"] - 12.494) / 12.494, abs=0.01)
+    assert abs(m["error_pct"]) <= 1.0, m
+    with h5py.File(out / "timeseries.h5") as h5:
+        assert len(h5["grain1/load_cell_force_y"]) == len(h5["time"]) > 500

@@ -136,6 +136,7 @@ def test_failing_run_keeps_files_and_lammps_message(tmp_path):
         assert (out / f).exists()
 
 
+@pytest.mark.filterwarnings("ignore:Guessed all Masses:UserWarning", "ignore:Reader has no dt:UserWarning")
 def test_named_timeseries_and_dumps(tmp_path):
     """[output]: a user's LAMMPS expression becomes an HDF5 series; dumps every N steps are written and read
     back with MDAnalysis (the fluid's top stays near the initial water depth)."""

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -210,8 +211,15 @@ def _add_grains(case: Case, system: System) -> None:
     g_vec = np.array(case.gravity_vector())
     g = float(np.linalg.norm(g_vec))
     for i, gr in enumerate(case.grains, start=1):
+        radii = None
         if gr.kind == "sphere":
             centers = np.array([(list(gr.center) + [0.0])[:3]])
+        elif gr.kind == "bed":
+            centers, radii, rho_bed = _bed_file(gr, d)
+            gr = gr.model_copy(update={"radius": gr.radius or float(radii.mean()),
+                                       "density": gr.density or rho_bed})
+            if gr.radius != float(radii.mean()):   # a given radius replaces the file's
+                radii = np.full(len(centers), gr.radius)
         else:
             spacing = gr.spacing or 2.0 * gr.radius
             centers = lattice(gr.lo, gr.hi, spacing)
@@ -235,9 +243,29 @@ def _add_grains(case: Case, system: System) -> None:
         n = len(centers)
         system.x = np.vstack([system.x, centers])
         system.type = np.concatenate([system.type, np.full(n, spec.type)])
-        system.diameter = np.concatenate([system.diameter, np.full(n, 2.0 * gr.radius)])
-        system.mass = np.concatenate([system.mass, np.full(n, m)])
+        if radii is None:
+            system.diameter = np.concatenate([system.diameter, np.full(n, 2.0 * gr.radius)])
+            system.mass = np.concatenate([system.mass, np.full(n, m)])
+        else:       # a bed: per-grain diameters and masses, one type (mass of the mean grain per type)
+            system.diameter = np.concatenate([system.diameter, 2.0 * radii])
+            system.mass = np.concatenate([system.mass, [grain_mass(r, gr.density, d) for r in radii]])
         system.rho = np.concatenate([system.rho, np.full(n, rho_f)])
+
+
+def _bed_file(gr, d: int):
+    """Centres (n, 3), radii (n,) and density of a packed bed file (lmpsed.dem.bed.save_bed), shifted by
+    ``offset``."""
+    from .dem.bed import load_bed
+    path = Path(gr.file)
+    if not path.exists():
+        raise ValueError(f"grains: bed file {path} not found")
+    bed = load_bed(path)
+    x = np.array(bed.positions, float).reshape(-1, 3)
+    if d == 2 and np.any(np.abs(x[:, 2]) > 1e-12):
+        raise ValueError(f"grains: bed file {path} is 3D (z != 0); a 2D case needs a bed in the xy plane")
+    if gr.offset is not None:
+        x[:, :d] += np.asarray(gr.offset, float)[:d]
+    return x, np.asarray(bed.radii, float), float(bed.density)
 
 
 def _remove_fluid_inside_grains(system: System) -> None:

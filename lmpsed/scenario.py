@@ -161,10 +161,16 @@ class LoadCell(Strict):
 
 
 class Grain(Strict):
-    kind: Literal["sphere", "lattice"] = "sphere"
+    """A grain (sphere), a lattice of grains, or a packed bed read from a file (``kind = "bed"``, ``file`` = an
+    ``.npz`` of :func:`lmpsed.dem.bed.save_bed`, relative to the case file or absolute; its positions are
+    shifted by ``offset``; radius and density come from the file unless given). All grains of one entry are
+    one LAMMPS type; ``fixed``, ``hold_until`` and ``velocity`` apply to all of them."""
+    kind: Literal["sphere", "lattice", "bed"] = "sphere"
     center: Vec | None = None
-    radius: Pos
-    density: Annotated[float, Field(gt=0, lt=30000)]
+    radius: Pos | None = None         # bed: the file's (per-grain) radii
+    density: Annotated[float, Field(gt=0, lt=30000)] | None = None   # bed: the file's density
+    file: str | None = None           # bed: .npz path
+    offset: Vec | None = None         # bed: translation of the file's positions [m]
     velocity: Vec | None = None
     hold_until: NonNeg = 0.0          # s: held fixed (still acting on the fluid) until then
     fixed: bool = False               # never moves (e.g. the close-packed support of buoyancy case B)
@@ -179,6 +185,12 @@ class Grain(Strict):
             raise ValueError("a grain of kind 'sphere' needs 'center'")
         if self.kind == "lattice" and (self.lo is None or self.hi is None):
             raise ValueError("a grain of kind 'lattice' needs 'lo' and 'hi'")
+        if self.kind == "bed" and not self.file:
+            raise ValueError("a grain of kind 'bed' needs 'file' (an .npz from lmpsed.dem.bed.save_bed)")
+        if self.kind != "bed" and (self.radius is None or self.density is None):
+            raise ValueError(f"a grain of kind '{self.kind}' needs 'radius' and 'density'")
+        if self.kind != "bed" and (self.file is not None or self.offset is not None):
+            raise ValueError("'file' and 'offset' are for grains of kind 'bed' only")
         return self
 
 
@@ -295,7 +307,7 @@ class Case(Strict):
             _dim_check(f"fluid.blocks.{i}.lo", b.lo, d)
             _dim_check(f"fluid.blocks.{i}.hi", b.hi, d)
         for i, g in enumerate(self.grains):
-            for name in ("center", "velocity", "lo", "hi"):
+            for name in ("center", "velocity", "lo", "hi", "offset"):
                 if getattr(g, name) is not None:
                     _dim_check(f"grains.{i}.{name}", getattr(g, name), d)
         return self
@@ -366,6 +378,11 @@ def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{path}: not valid TOML: {exc}") from None
     data = apply_overrides(data, overrides or [])
+    for g in data.get("grains", []) if isinstance(data.get("grains"), list) else []:
+        # a bed file is relative to the case file
+        if isinstance(g, dict) and g.get("kind") == "bed" and isinstance(g.get("file"), str) \
+                and not Path(g["file"]).is_absolute():
+            g["file"] = str((path.parent / g["file"]).resolve())
     return case_from_dict(data, source=str(path))
 
 

@@ -1,5 +1,6 @@
 """The LIGGGHTS path runs and agrees with LAMMPS on a small impact (issue 8)."""
 import math
+import os
 
 import numpy as np
 import pytest
@@ -10,7 +11,17 @@ from lmpsed.dem.timestep import hertz_contact_duration, hertz_max_overlap
 from lmpsed.physics import dem as phys
 
 R, V = 0.005, 0.5
-pytestmark = pytest.mark.skipif(not liggghts_available(), reason="liggghts not installed (apt-get install liggghts)")
+CI = os.environ.get("CI", "").strip().lower() not in ("", "0", "false", "no")
+
+
+@pytest.fixture(autouse=True)
+def _liggghts():
+    """Skip without LIGGGHTS on a developer machine; in CI (CI=true) its absence is a failure, since
+    `make test` installs it (Makefile target `liggghts`)."""
+    if not liggghts_available():
+        if CI:
+            pytest.fail("CI=true but liggghts is not installed: `make liggghts` (apt-get install liggghts) must run")
+        pytest.skip("liggghts not installed (make liggghts, or apt-get install liggghts)")
 
 
 def _case(vx, rolling, e=0.5, every=1):
@@ -50,3 +61,29 @@ def test_damped_oblique_impact_agrees_between_lammps_and_liggghts():
     # sliding ends when the contact point sticks: v_x' = v_x - 2/7 v_x = 0.357 m/s (no rolling resistance)
     assert abs(g[0] / (5 / 7 * 0.5) - 1) < 0.01
     assert abs(l[0] / g[0] - 1) < 0.05
+
+
+def test_grain_settles_on_fixed_grains_the_same_on_both_engines():
+    # a grain dropped into the pocket of three fixed grains (type 2, same material as the moving one), with
+    # rolling resistance (LAMMPS sds, LIGGGHTS epsd): both runs stop at the same rest threshold, same seat
+    mat = PIER_SCOUR_GRAVEL.with_(restitution=0.5)
+    m = phys.sphere_mass(R, mat.density)
+    a = 2 * R / math.sqrt(3)                                  # triangle of touching grains
+    base = [[a * math.cos(t), a * math.sin(t), R] for t in (0.0, 2 * math.pi / 3, 4 * math.pi / 3)]
+    z_seat = R + math.sqrt((2 * R) ** 2 - a * a)
+    tc = hertz_contact_duration(effective_modulus(mat.youngs_modulus, mat.poisson), R / 2, m / 2, 0.3)
+    dt = tc / 50
+    case = DemCase(positions=base + [[0.0005, 0.0, z_seat + 0.002]], radii=R, material=mat, types=[2, 2, 2, 1],
+                   box_lo=(-0.03, -0.03, -0.01), box_hi=(0.03, 0.03, 0.05), dt=dt, steps=int(0.5 / dt),
+                   rest_ke=1e-9 * m * 9.81 * 2 * R, check_every=int(0.01 / dt))
+    out = {}
+    for run in (run_lammps, run_liggghts):
+        res = run(case)
+        assert res.at_rest and res.ke_per_grain < case.rest_ke, res.engine
+        assert res.steps[-1] < case.steps                      # stopped by the rest test, not the step limit
+        out[res.engine] = res.final["x"]
+    for x in out.values():
+        assert np.allclose(x[:3], base, atol=1e-12)           # fixed grains stay
+        assert abs(x[3, 2] - z_seat) < 0.02 * R               # seated (small Hertz overlap)
+        assert np.hypot(x[3, 0], x[3, 1]) < 0.02 * R          # centred in the pocket
+    assert abs(out["lammps"][3, 2] - out["liggghts"][3, 2]) < 1e-3 * R

@@ -10,11 +10,23 @@ Model correspondence (both codes):
   sqrt(S_n m*), LAMMPS ``coeff_restitution``: identical for Hertz);
 - tangential: LAMMPS Mindlin spring (``mindlin NULL``, k_t = 8 G* a), LIGGGHTS ``tangential history``
   (k_t = 8 G* a as well), Coulomb limit mu;
-- rolling: LAMMPS ``sds`` (spring-dashpot-slider, cap mu_roll |F_n| R*), LIGGGHTS ``rolling_friction cdt``
-  (constant directional torque mu_roll |F_n| R* omega_rel / |omega_rel|, i.e. the thesis' Eq. 4.96 with
-  eta -> infinity); mu_roll = mu_r / R* in both, R* = r/2 grain-grain, r grain-wall;
-- walls: rigid. LAMMPS via :func:`lmpsed.dem.granular.fix_wall_gran` (issue 4141 modulus rule); LIGGGHTS
-  mixes particle and wall type moduli itself, the wall type gets E_wall = 1e6 E (E* within 1e-6 of rigid).
+- rolling: LAMMPS ``sds`` (spring-dashpot-slider, cap mu_roll |F_n| R*, plus ``twisting marshall``);
+  LIGGGHTS ``rolling_friction epsd`` (default: elastic-plastic spring-dashpot, torque stiffness
+  2.25 k_n mu_roll^2 R*^2, critically damped (coefficientRollingViscousDamping 1, as LAMMPS' gamma_roll), the same
+  cap mu_roll |F_n| R*, no dashpot while at the cap: the same structure as sds), ``epsd2`` (spring k_t R*^2 and
+  cap, no dashpot at all) or ``cdt`` (constant directional torque mu_roll |F_n| R* omega_rel/|omega_rel|,
+  the thesis' Eq. 4.96 with eta -> infinity: no static part, it chatters about omega = 0, so piles take
+  longer to reach a KE threshold and keep single grains moving at mm/s); mu_roll = mu_r / R* in both, R* = r/2 grain-grain (moving or fixed grain), r grain-wall;
+- types: 1 moving grains, 2 fixed grains (same material, same contact law as moving ones), 3 (LIGGGHTS only,
+  no atoms) the rigid walls. LAMMPS walls via :func:`lmpsed.dem.granular.fix_wall_gran` (issue 4141 modulus
+  rule); LIGGGHTS mixes particle and wall type moduli itself, the wall type gets E_wall = 1e6 E (E* within
+  1e-6 of rigid). (Before 2026-12 the LIGGGHTS fixed grains shared the wall type: rigid, and half the rolling
+  coefficient of a grain-grain contact.)
+- rest: with ``rest_ke`` set, both decks run in chunks of ``check_every`` steps until the mean kinetic energy
+  (translational + rotational, or translational only with ``rest_rotation=False``) per moving grain is below
+  ``rest_ke`` [J] or ``steps`` are done; the result's frame is then the stop state (``DemResult.at_rest``,
+  ``DemResult.ke_per_grain``). LIGGGHTS 3.8 has no twisting model: a lone grain on the floor spinning about
+  the vertical keeps its rotational energy for ever there (LAMMPS: ``twisting marshall`` stops it).
 """
 from __future__ import annotations
 
@@ -59,6 +71,11 @@ class DemCase:
     dump_every: int = 100
     rolling: bool = True
     skin: float | None = None
+    liggghts_rolling: str = "epsd"        # "epsd" (spring-dashpot-slider, like sds), "epsd2" or "cdt"
+    rest_ke: float | None = None          # J per moving grain: stop when KE (trans + rot) falls below
+    check_every: int = 1000               # steps between rest checks
+    rest_rotation: bool = True            # False: the rest test uses translational KE only
+    periodic: tuple = (False, False, False)
 
     def __post_init__(self):
         self.positions = np.asarray(self.positions, float).reshape(-1, 3)
@@ -79,6 +96,8 @@ class DemResult:
     steps: list = field(default_factory=list)
     frames: list = field(default_factory=list)   # dicts id, x (N,3), v (N,3), radius (N,)
     wall_time: float = 0.0
+    ke_per_grain: float | None = None              # at the stop, when run with rest_ke
+    at_rest: bool | None = None
 
     @property
     def final(self) -> dict:
@@ -90,7 +109,7 @@ def write_data(case: DemCase, path: str | os.PathLike) -> None:
     ``id type diameter density x y z``), with velocities."""
     lo, hi = case.box_lo, case.box_hi
     n = len(case.positions)
-    lines = ["lmpsed DEM case", "", f"{n} atoms", "2 atom types", "",
+    lines = ["lmpsed DEM case", "", f"{n} atoms", "3 atom types", "",
              f"{lo[0]:.10g} {hi[0]:.10g} xlo xhi", f"{lo[1]:.10g} {hi[1]:.10g} ylo yhi",
              f"{lo[2]:.10g} {hi[2]:.10g} zlo zhi", "", "Atoms", ""]
     rho = case.material.density
@@ -102,14 +121,41 @@ def write_data(case: DemCase, path: str | os.PathLike) -> None:
     Path(path).write_text("\n".join(lines) + "\n")
 
 
+def _boundary(case):
+    return " ".join("p" if p else "f" for p in case.periodic)
+
+
 def _skin(case):
     return case.skin if case.skin is not None else 0.2 * case.mean_radius
+
+
+def _run_and_dump(case: DemCase, dump: str, extra_dump: str = "") -> list[str]:
+    """The run part of both decks: a plain run with a dump every ``dump_every``, or (rest_ke) chunks until
+    rest, then one dump of the stop state. The same commands in LAMMPS and LIGGGHTS."""
+    cols = "id type x y z vx vy vz radius"
+    if case.rest_ke is None:
+        return [f"dump d all custom {case.dump_every} {dump} {cols}", f"dump_modify d sort id{extra_dump}",
+                f"run {case.steps}"]
+    nchunk = max(1, -(-case.steps // case.check_every))
+    return ["compute kt mobile ke", "compute kr mobile erotate/sphere",
+            f"variable kepg equal ({'c_kt+c_kr' if case.rest_rotation else 'c_kt'})/count(mobile)",
+            "thermo_style custom step atoms c_kt c_kr v_kepg", "thermo_modify lost ignore norm no",
+            f"thermo {case.check_every}",
+            f"variable chunk loop {nchunk}", "label chunks", f"run {case.check_every}",
+            f'if "${{kepg}} < {case.rest_ke:.10g}" then "jump SELF rest"', "next chunk", "jump SELF chunks",
+            "label rest", 'print "LMPSED_KE ${kepg}"',
+            f"dump d all custom 1 {dump} {cols}", f"dump_modify d sort id{extra_dump}", "run 0"]
+
+
+def _ke_from_log(text: str) -> float | None:
+    vals = [ln.split()[1] for ln in text.splitlines() if ln.startswith("LMPSED_KE ")]
+    return float(vals[-1]) if vals else None
 
 
 def lammps_deck(case: DemCase, data: str, dump: str) -> list[str]:
     mat = case.material if case.rolling else case.material.with_(mu_rolling=0.0)
     r = case.mean_radius
-    lines = ["units si", "atom_style sphere", "atom_modify map array", "boundary f f f", "newton off",
+    lines = ["units si", "atom_style sphere", "atom_modify map array", f"boundary {_boundary(case)}", "newton off",
              "comm_modify vel yes", f"read_data {data}", f"neighbor {_skin(case):.6g} bin",
              "neigh_modify delay 0", "thermo_modify lost ignore"]
     lines += pair_commands(mat, r)
@@ -122,9 +168,7 @@ def lammps_deck(case: DemCase, data: str, dump: str) -> list[str]:
     lines += ["group mobile type 1", "fix nve mobile nve/sphere"]
     if case.gravity:
         lines.append(f"fix grav mobile gravity {case.gravity:.10g} vector 0 0 -1")
-    lines += [f"timestep {case.dt:.10g}",
-              f"dump d all custom {case.dump_every} {dump} id type x y z vx vy vz radius",
-              "dump_modify d sort id format float %.12g", f"run {case.steps}"]
+    lines += [f"timestep {case.dt:.10g}"] + _run_and_dump(case, dump, " format float %.12g")
     return lines
 
 
@@ -134,30 +178,37 @@ def liggghts_deck(case: DemCase, data: str, dump: str) -> list[str]:
     E, nu, e, mu = mat.youngs_modulus, mat.poisson, mat.e, mat.mu_static
     rr_pp = rolling_coefficient(mat.mu_rolling, r / 2) if case.rolling else 0.0
     rr_pw = rolling_coefficient(mat.mu_rolling, r) if case.rolling else 0.0
-    model = "model hertz tangential history" + (" rolling_friction cdt" if case.rolling and mat.mu_rolling else "")
+    if case.liggghts_rolling not in ("epsd", "epsd2", "cdt"):
+        raise ValueError(f"liggghts_rolling must be 'epsd', 'epsd2' or 'cdt', got {case.liggghts_rolling!r}")
+    rolling = case.rolling and bool(mat.mu_rolling)
+    model = "model hertz tangential history" + (f" rolling_friction {case.liggghts_rolling}" if rolling else "")
+
+    def pairs(pp, pw):   # 3 x 3 per-type-pair matrix, types 1, 2 grains, 3 wall
+        m = [[pp, pp, pw], [pp, pp, pw], [pw, pw, pw]]
+        return "3 " + " ".join(f"{v:.10g}" for row in m for v in row)
     lo, hi = case.box_lo, case.box_hi
-    lines = ["atom_style granular", "atom_modify map array", "boundary f f f", "newton off",
+    lines = ["atom_style granular", "atom_modify map array", f"boundary {_boundary(case)}", "newton off",
              "communicate single vel yes", "units si", "hard_particles yes", f"read_data {data}",
              f"neighbor {_skin(case):.6g} bin", "neigh_modify delay 0", "thermo_modify lost ignore norm no",
-             f"fix m1 all property/global youngsModulus peratomtype {E:.10g} {WALL_STIFF * E:.10g}",
-             f"fix m2 all property/global poissonsRatio peratomtype {nu:.10g} {nu:.10g}",
-             f"fix m3 all property/global coefficientRestitution peratomtypepair 2 {e:.10g} {e:.10g} {e:.10g} {e:.10g}",
-             f"fix m4 all property/global coefficientFriction peratomtypepair 2 {mu:.10g} {mu:.10g} {mu:.10g} {mu:.10g}"]
-    if "rolling" in model:
-        lines.append(f"fix m5 all property/global coefficientRollingFriction peratomtypepair 2 {rr_pp:.10g} "
-                     f"{rr_pw:.10g} {rr_pw:.10g} {rr_pw:.10g}")
+             f"fix m1 all property/global youngsModulus peratomtype {E:.10g} {E:.10g} {WALL_STIFF * E:.10g}",
+             f"fix m2 all property/global poissonsRatio peratomtype {nu:.10g} {nu:.10g} {nu:.10g}",
+             f"fix m3 all property/global coefficientRestitution peratomtypepair {pairs(e, e)}",
+             f"fix m4 all property/global coefficientFriction peratomtypepair {pairs(mu, mu)}"]
+    if rolling:
+        lines.append(f"fix m5 all property/global coefficientRollingFriction peratomtypepair {pairs(rr_pp, rr_pw)}")
+        if case.liggghts_rolling == "epsd":   # critical rolling dashpot
+            lines.append(f"fix m6 all property/global coefficientRollingViscousDamping peratomtypepair {pairs(1, 1)}")
     lines += [f"pair_style gran {model}", "pair_coeff * *", f"timestep {case.dt:.10g}"]
     if case.zwall is not None:
-        lines.append(f"fix wz all wall/gran {model} primitive type 2 zplane {case.zwall:.10g}")
+        lines.append(f"fix wz all wall/gran {model} primitive type 3 zplane {case.zwall:.10g}")
     if case.side_walls:
         for k, ax in enumerate("xy"):
-            lines.append(f"fix w{ax}lo all wall/gran {model} primitive type 2 {ax}plane {lo[k]:.10g}")
-            lines.append(f"fix w{ax}hi all wall/gran {model} primitive type 2 {ax}plane {hi[k]:.10g}")
+            lines.append(f"fix w{ax}lo all wall/gran {model} primitive type 3 {ax}plane {lo[k]:.10g}")
+            lines.append(f"fix w{ax}hi all wall/gran {model} primitive type 3 {ax}plane {hi[k]:.10g}")
     lines += ["group mobile type 1", "fix integr mobile nve/sphere"]
     if case.gravity:
         lines.append(f"fix grav mobile gravity {case.gravity:.10g} vector 0 0 -1")
-    lines += [f"dump d all custom {case.dump_every} {dump} id type x y z vx vy vz radius",
-              "dump_modify d sort id", f"run {case.steps}"]
+    lines += ["thermo_modify norm no"] + _run_and_dump(case, dump)
     return lines
 
 
@@ -195,9 +246,13 @@ def run_lammps(case: DemCase, workdir: str | None = None) -> DemResult:
         (wd / "in.lammps").write_text("\n".join(deck) + "\n")
         t0 = time.perf_counter()
         with Engine(plugin=False, log=str(wd / "log.lammps")) as e:
-            e.commands(deck)
+            try:                              # lmp.file: the rest loop needs label/jump SELF
+                e.lmp.file(str(wd / "in.lammps"))
+            except Exception as exc:
+                raise RuntimeError(f"lammps failed: {str(exc).strip()}") from None
         res = DemResult("lammps", wall_time=time.perf_counter() - t0)
         res.steps, res.frames = _read_dump(str(wd / "lammps.dump"))
+        _rest(case, res, (wd / "log.lammps").read_text(errors="replace"))
     return res
 
 
@@ -220,7 +275,14 @@ def run_liggghts(case: DemCase, workdir: str | None = None, timeout: float = 360
             raise RuntimeError(f"liggghts failed (rc {proc.returncode}): {' | '.join(err) or proc.stderr[-500:]}")
         res = DemResult("liggghts", wall_time=wall)
         res.steps, res.frames = _read_dump(str(wd / "liggghts.dump"))
+        _rest(case, res, log)
     return res
+
+
+def _rest(case: DemCase, res: DemResult, log: str) -> None:
+    if case.rest_ke is not None:
+        res.ke_per_grain = _ke_from_log(log)
+        res.at_rest = res.ke_per_grain is not None and res.ke_per_grain < case.rest_ke
 
 
 def kinetic_energy(frame: dict, density: float) -> np.ndarray:

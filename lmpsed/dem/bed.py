@@ -11,6 +11,9 @@ up settling, and is removed for the final relaxation). The run stops when the me
 default ke_ratio = 1e-6 that is an rms grain speed sqrt(2e-6 g d) = 0.44 mm/s for d = 0.01 m, measured
 after the drag is off.
 
+MPI: run under ``mpirun -np N``; every rank calls prepare_bed, the grains are gathered by id
+(:func:`gather_grains`, ``gather_atoms``) so every rank returns the whole bed; :func:`save_bed` writes on rank 0.
+
 Output (:func:`save_bed` / :func:`load_bed`): an ``.npz`` with ``positions`` (N, 3) [m], ``radii`` (N,) [m],
 ``density``, ``box_lo``, ``box_hi``, ``porosity``, ``porosity_bulk``, ``height`` and the run metadata.
 Porosity (:func:`bed_statistics`): ``porosity`` = 1 - V_solid / (L W h) with h the mean surface height
@@ -30,14 +33,18 @@ from ..physics import dem as phys
 from .granular import PIER_SCOUR_GRAVEL, GrainMaterial, fix_wall_gran, pair_commands
 from .timestep import contact_report
 
-__all__ = ["BedSpec", "Bed", "prepare_bed", "bed_statistics", "save_bed", "load_bed"]
+__all__ = ["BedSpec", "Bed", "prepare_bed", "bed_statistics", "gather_grains", "save_bed", "load_bed"]
 
 
 @dataclass
 class BedSpec:
-    count: int = 2500
+    """Default: the pier-scour bed of thesis section 6.3, 2,484 grains of d = 0.01 m "in five layers" in the
+    0.15 m wide channel. 2,484 grains cannot cover the whole 0.55 m movable section in 5 layers (that takes
+    ~4,700), so the bed length is chosen for 5 layers: 0.29 m gives a mean height of 5.0 d (and 4.95
+    close-packed monolayers, 2 / (sqrt(3) d^2) grains per m^2)."""
+    count: int = 2484
     diameter: float = 0.01
-    length: float = 0.55          # m, x: pier-scour channel (0.7 m) minus the fixed inflow section (0.15 m)
+    length: float = 0.29          # m, x: 5 layers of 2,484 grains (the movable section is 0.55 m long)
     width: float = 0.15           # m, y
     size_spread: float = 0.0      # relative half-width of a uniform diameter distribution
     material: GrainMaterial = field(default_factory=lambda: PIER_SCOUR_GRAVEL)
@@ -67,8 +74,13 @@ class Bed:
     dt: float
     info: dict = field(default_factory=dict)
 
+    @property
+    def layers(self) -> float:
+        """Mean height in grain diameters."""
+        return self.height / (2.0 * float(np.mean(self.radii)))
+
     def summary(self) -> str:
-        return (f"{len(self.radii)} grains, height {self.height:.4f} m, porosity {self.porosity:.3f} "
+        return (f"{len(self.radii)} grains, height {self.height:.4f} m ({self.layers:.2f} d), porosity {self.porosity:.3f} "
                 f"(bulk {self.porosity_bulk:.3f}), KE/grain {self.ke_per_grain:.2e} J < {self.ke_threshold:.2e} J "
                 f"after {self.simulated_time:.3f} s simulated in {self.wall_time:.0f} s (dt {self.dt:.2e} s)")
 
@@ -126,7 +138,7 @@ def bed_statistics(positions, radii, length, width, diameter=None, spacing=None)
 
 def prepare_bed(spec: BedSpec = BedSpec(), engine=None, log: str | None = None, verbose: bool = False) -> Bed:
     """Deposit and settle ``spec.count`` grains in a ``length`` x ``width`` channel (see module doc)."""
-    from ..engine import Engine
+    from ..engine import Engine, is_root, nprocs
 
     rng = np.random.default_rng(spec.seed)
     pos, radii = _initial(spec, rng)
@@ -168,7 +180,7 @@ def prepare_bed(spec: BedSpec = BedSpec(), engine=None, log: str | None = None, 
         e.command(f"run {chunk} pre no post no")
         t += chunk * dt
         ke = (e.thermo("ke") + e.lmp.extract_compute("erot", 0, 0)) / n
-        if verbose:
+        if verbose and is_root():
             print(f"t = {t:.3f} s  KE/grain = {ke:.3e} J (threshold {threshold:.2e}) drag={drag}", flush=True)
         if drag and ke < 10 * threshold:
             e.command("unfix drag")
@@ -177,21 +189,31 @@ def prepare_bed(spec: BedSpec = BedSpec(), engine=None, log: str | None = None, 
         elif not drag and ke < threshold:
             break
     wall = time.perf_counter() - t0
-    x = np.array(e.lmp.numpy.extract_atom("x")[:n], copy=True)
-    rr = np.array(e.lmp.numpy.extract_atom("radius")[:n], copy=True)
-    ids = np.array(e.lmp.numpy.extract_atom("id")[:n], copy=True)
-    order = np.argsort(ids)
-    x, rr = x[order], rr[order]
+    x, rr = gather_grains(e, n)
     if engine is None:
         e.close()
     st = bed_statistics(x, rr, spec.length, spec.width, spec.diameter)
     info = {"spec": {k: v for k, v in asdict(spec).items() if k != "material"},
-            "material": asdict(spec.material), "contact": rep.as_dict(), "at_rest": bool(ke < threshold)}
+            "material": asdict(spec.material), "contact": rep.as_dict(), "at_rest": bool(ke < threshold),
+            "ranks": nprocs()}
     return Bed(x, rr, mat.density, (0.0, 0.0, 0.0), (spec.length, spec.width, 1.2 * top + 0.01),
                st["porosity"], st["porosity_bulk"], st["height"], float(ke), float(threshold), t, wall, dt, info)
 
 
+def gather_grains(e, n: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (N, 3) and radii (N,) of all atoms, ordered by id, on every rank (``gather_atoms``: works
+    with any number of MPI ranks; needs ``atom_modify map array`` and consecutive ids)."""
+    n = n if n is not None else e.natoms()
+    x = np.ctypeslib.as_array(e.lmp.gather_atoms("x", 1, 3), shape=(n * 3,)).reshape(n, 3).copy()
+    rr = np.ctypeslib.as_array(e.lmp.gather_atoms("radius", 1, 1), shape=(n,)).copy()
+    return x, rr
+
+
 def save_bed(bed: Bed, path) -> None:
+    """Write the bed to ``path`` (.npz); under MPI only rank 0 writes (every rank holds the whole bed)."""
+    from ..engine import is_root
+    if not is_root():
+        return
     np.savez(path, positions=bed.positions, radii=bed.radii, density=bed.density, box_lo=bed.box_lo,
              box_hi=bed.box_hi, porosity=bed.porosity, porosity_bulk=bed.porosity_bulk, height=bed.height,
              ke_per_grain=bed.ke_per_grain, ke_threshold=bed.ke_threshold, simulated_time=bed.simulated_time,

@@ -83,3 +83,19 @@ def test_softened_modulus_reproduces_table_4_1():
         assert abs(hertz_contact_duration(E_wall, r, m, v) / float(row["t_c_s"]) - 1) < 0.05
         rep = contact_report(GRANITE.with_(youngs_modulus=E), r, v)
         assert rep.dt < rep.contact_time / 2  # the thesis' hard limit dt < t_c / 2 (section 4.3.6.2)
+
+
+@pytest.mark.parametrize("target", ["wall", "sphere"])
+def test_2d_disc_impact_matches_closed_form_with_disc_mass(target):
+    # 2D: a disc (fix nve/sphere disc, set density/disc, m = pi r^2 rho); same Hertz law, disc mass
+    from lmpsed.dem.cases import disc_mass
+    v = 0.5
+    res = impact(NODAMP, R, v, target, dimension=2)
+    m = disc_mass(R, NODAMP.density)
+    E_eff = effective_modulus(NODAMP.youngs_modulus, NODAMP.poisson, math.inf if target == "wall" else None)
+    r_eff = R if target == "wall" else R / 2
+    assert abs(res.contact_time / hertz_contact_duration(E_eff, r_eff, m, v) - 1) < 0.02
+    assert abs(res.max_overlap / hertz_max_overlap(E_eff, r_eff, m, v) - 1) < 0.02
+    assert abs(res.restitution - 1) < 0.005
+    damped = impact(NODAMP.with_(restitution=0.5), R, v, target, dimension=2)
+    assert abs(damped.restitution - 0.5) < 0.01

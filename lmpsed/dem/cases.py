@@ -1,6 +1,6 @@
 """Small DEM experiments on LAMMPS: a single grain hitting a rigid wall or a fixed grain, sliding/rolling
 down an incline, rolling to rest on a plane. Each returns measured numbers for the analytic checks in
-tests/test_dem_*.py. All in SI units, 3D, one grain (plus a fixed one), serial.
+tests/test_dem_*.py. All in SI units, 3D (impact also 2D discs), one grain (plus a fixed one), serial.
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from ..physics import dem as phys
 from .granular import GrainMaterial, effective_modulus, fix_wall_gran, pair_commands
 from .timestep import hertz_contact_duration
 
-__all__ = ["ImpactResult", "impact", "incline", "roll", "setup_box"]
+__all__ = ["ImpactResult", "impact", "incline", "roll", "setup_box", "disc_mass"]
 
 
 def setup_box(e: Engine, lo, hi, ntypes: int = 1, dimension: int = 3) -> None:
@@ -58,15 +58,22 @@ class ImpactResult:
 
 
 def impact(mat: GrainMaterial, radius: float, v: float, target: str = "wall", steps_per_contact: int = 400,
-           wall: GrainMaterial | None = None, engine: Engine | None = None) -> ImpactResult:
+           wall: GrainMaterial | None = None, engine: Engine | None = None, dimension: int = 3) -> ImpactResult:
     """A grain flying at speed v [m/s] (no gravity) onto a rigid wall (``target="wall"``) or onto a fixed
     grain of the same size and material (``"sphere"``, LAMMPS ``fix freeze``, so m* = m); ``wall`` is the
     wall material (None: rigid).
 
+    dimension=2: a disc in the xy plane moving along -y (``set density/disc``: m = pi r^2 rho per unit
+    thickness, ``fix nve/sphere disc``, ``fix enforce2d``); the contact law is the same (3D Hertz between
+    the rims), so the closed form holds with the disc's mass (:func:`disc_mass`).
+
     Contact time and maximum overlap are measured from the position sampled every step (the crossing
     times interpolated linearly); v_out is the rebound speed after separation.
     """
-    m = phys.sphere_mass(radius, mat.density)
+    if dimension not in (2, 3):
+        raise ValueError(f"dimension must be 2 or 3, got {dimension}")
+    two_d = dimension == 2
+    m = disc_mass(radius, mat.density) if two_d else phys.sphere_mass(radius, mat.density)
     if target == "wall":
         E_w, nu_w = (math.inf, mat.poisson) if wall is None else (wall.youngs_modulus, wall.poisson)
         E_eff, r_eff = effective_modulus(mat.youngs_modulus, mat.poisson, E_w, nu_w), radius
@@ -80,23 +87,31 @@ def impact(mat: GrainMaterial, radius: float, v: float, target: str = "wall", st
     nsteps = int(round((2 * gap / v + 1.5 * tc) / dt))
     e = engine or Engine(plugin=False)
     L = 4 * radius
-    setup_box(e, (-L, -L, -L), (L, L, L + 4 * radius))
+    up, dens = ("y", "density/disc") if two_d else ("z", "density")
+    def at(h):   # a point at height h along the impact axis
+        return f"0 {h} 0" if two_d else f"0 0 {h}"
+    if two_d:
+        setup_box(e, (-L, -L, -0.5 * radius), (L, L + 4 * radius, 0.5 * radius), dimension=2)
+    else:
+        setup_box(e, (-L, -L, -L), (L, L, L + 4 * radius))
     z0 = radius + gap
-    e.commands([f"create_atoms 1 single 0 0 {z0} units box",
-                f"set atom 1 diameter {2 * radius} density {mat.density}",
-                f"velocity all set 0 0 {-v} units box"])
+    e.commands([f"create_atoms 1 single {at(z0)} units box",
+                f"set atom 1 diameter {2 * radius} {dens} {mat.density}",
+                f"velocity all set {at(-v)} units box"])
     e.commands(pair_commands(mat, radius))
     if target == "wall":
-        e.command(fix_wall_gran("w", "all", mat, radius, "zplane 0.0 NULL", wall=wall))
-        e.command(f"variable d equal {radius}-z[1]")
+        e.command(fix_wall_gran("w", "all", mat, radius, f"{up}plane 0.0 NULL", wall=wall))
+        e.command(f"variable d equal {radius}-{up}[1]")
     else:
-        e.commands([f"create_atoms 1 single 0 0 {-radius} units box",
-                    f"set atom 2 diameter {2 * radius} density {mat.density}",
+        e.commands([f"create_atoms 1 single {at(-radius)} units box",
+                    f"set atom 2 diameter {2 * radius} {dens} {mat.density}",
                     "group fixed id 2", "group mobile id 1", "fix frz fixed freeze"])
-        e.command(f"variable d equal {2 * radius}-(z[1]-z[2])")
+        e.command(f"variable d equal {2 * radius}-({up}[1]-{up}[2])")
     grp = "mobile" if target == "sphere" else "all"
-    e.commands([f"fix nve {grp} nve/sphere", f"timestep {dt}", "variable vz equal vz[1]",
-                ])
+    e.commands([f"fix nve {grp} nve/sphere" + (" disc" if two_d else ""), f"timestep {dt}",
+                f"variable vz equal v{up}[1]"])
+    if two_d:
+        e.command("fix e2d all enforce2d")
     s = _sample(e, 1, ["d", "vz"], nsteps)[1:]
     if engine is None:
         e.close()
@@ -109,6 +124,11 @@ def impact(mat: GrainMaterial, radius: float, v: float, target: str = "wall", st
     t_in = t[i0 - 1] + dt * (-d[i0 - 1]) / (d[i0] - d[i0 - 1])
     t_out = t[i1] + dt * d[i1] / (d[i1] - d[i1 + 1])
     return ImpactResult(v, float(vz[-1]), float(t_out - t_in), float(d.max()), dt)
+
+
+def disc_mass(radius: float, density: float) -> float:
+    """Mass of a 2D disc per unit thickness, pi r^2 rho (LAMMPS ``set density/disc``)."""
+    return math.pi * radius * radius * density
 
 
 def incline(mat: GrainMaterial, radius: float, theta_deg: float, t_end: float = 0.3, dt: float | None = None,

@@ -11,7 +11,8 @@ Runs, one after another (never in parallel), ``lmpsed run`` for
 - noise:    2D tank with particle bottom at alpha = 0.2, where plain LAMMPS survives: pressure noise with and
             without density diffusion;
 - dambreak: cases/dambreak/dambreak_2d.toml with and without density diffusion (alpha = 0.01 and 0.2);
-- tuning:   alternatives tried for the force-law bottoms (Molteni variant, XSPH).
+- tuning:   alternatives tried for the force-law bottoms (Molteni variant, XSPH, Antuono) and alpha_s = 0.25;
+- tank3d_long (not default): the 3D kgrad tank to 0.6 s.
 
 and tabulates results.json metrics (lmpsed/hydrostatic.py) plus, for the dam break, the same noise, mass and
 energy measures computed from its timeseries.h5.
@@ -57,12 +58,15 @@ def plan(groups, time3d):
         for a in ("0.01", "0.2"):
             runs.append((f"dambreak_a{a}_delta", DAM, [f"fluid.alpha={a}"]))
             runs.append((f"dambreak_a{a}_plain", DAM, [f"fluid.alpha={a}"] + NODIFF))
+        runs.append(("dambreak_a0.01_antuono", DAM, ["fluid.density_diffusion_variant=antuono"]))
     if "tuning" in groups:
         for b in ("mlj", "kgrad"):
             runs.append((f"tank2d_{b}_molteni", T2D, [f"tank.bottom={b}", "fluid.density_diffusion_variant=molteni"]))
             runs.append((f"tank2d_{b}_fourtakas_xsph0.5", T2D, [f"tank.bottom={b}", "fluid.xsph_epsilon=0.5"]))
         runs.append(("tank2d_kgrad_antuono", T2D, ["tank.bottom=kgrad", "fluid.density_diffusion_variant=antuono"]))
         runs.append(("tank2d_particles_cfl0.25", T2D, ["tank.bottom=particles", "run.cfl=0.25"]))
+    if "tank3d_long" in groups:   # not in the default set: ~12 min on one core
+        runs.append(("tank3d_kgrad_delta_t0.6", T3D, ["tank.bottom=kgrad", "run.time=0.6"]))
     return runs
 
 
@@ -151,7 +155,7 @@ def main(argv=None):
                 results[name] = json.loads((OUT / name / "results.json").read_text())
                 if case == DAM:
                     results[name]["metrics"].update(dambreak_metrics(case, sets, OUT / name))
-            except FileNotFoundError:
+            except (FileNotFoundError, OSError):
                 continue
         else:
             print(f"run {name}: {case} {' '.join(sets)}", flush=True)

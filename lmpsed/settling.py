@@ -8,6 +8,9 @@ Steady-window criterion (stated once, used everywhere):
 * a window [t_a, t_b] of at least ``min_duration`` (0.1 s, and 20 samples) is *steady* when a linear fit of the
   settling velocity over it changes by less than ``rel_tol`` = 5% of the window mean across the window
   (|slope| (t_b - t_a) <= 0.05 |mean|) — no trend, whatever the noise;
+* the velocity must stay there: after the window, its running mean (over min_duration/4) must not leave the
+  window mean by more than 2 rel_tol (10%) up to the end of the candidates (a plateau followed by further
+  acceleration is not terminal);
 * of all steady windows (starts and ends on a grid of ~ 1/4 of ``min_duration``), the longest is taken; ties
   go to the later one. None: ``steady = False`` and the terminal velocity reported is the mean over the last
   ``min_duration`` before the bottom limit (as the thesis' AA3D, "no constant settling velocity reached").
@@ -62,6 +65,9 @@ def steady_window(t, v, min_duration=MIN_DURATION, rel_tol=REL_TOL, min_samples=
     stats = _linfit_stats(t, v)
     starts = list(range(0, n, step))
     ends = sorted(set(list(range(n, 0, -step)) + [n]))
+    # running mean over ~min_duration/4 for the "it stays there" check after the window
+    k = max(1, int(round(0.25 * min_duration / dt)))
+    smooth = np.convolve(v, np.ones(k) / k, mode="same")
     best, best_len = None, -1.0
     for a in starts:
         for b in ends:
@@ -73,7 +79,12 @@ def steady_window(t, v, min_duration=MIN_DURATION, rel_tol=REL_TOL, min_samples=
             mean, slope = _window(stats, a, b)
             if mean <= 0:
                 continue
-            if abs(slope) * dur <= rel_tol * mean and (dur > best_len + 1e-12 or b > best[1]):
+            if abs(slope) * dur > rel_tol * mean:
+                continue
+            tail = smooth[b:max(b, n - k // 2)]
+            if len(tail) and np.max(np.abs(tail - mean)) > 2.0 * rel_tol * mean:
+                continue     # the velocity leaves the window's level afterwards: not terminal
+            if dur > best_len + 1e-12 or b > best[1]:
                 best, best_len = (a, b), dur
     return best
 
@@ -328,26 +339,29 @@ def collect(run_dirs) -> list[dict]:
                      "dim": p["case"]["dimension"], "ds": p["fluid"]["spacing"], "status": res["status"],
                      "particles": res.get("particles", {}).get("total"), "steps": res.get("steps"),
                      "simulated_time": res.get("simulated_time"), "nprocs": res.get("nprocs"),
-                     "hold_until": p["grains"][0]["hold_until"], **m})
+                     "hold_until": p["grains"][0]["hold_until"],
+                     "depth": (p.get("tank") or {}).get("depth"), **m})
     return rows
 
 
 def markdown_table(rows, thesis=None) -> str:
     thesis = thesis if thesis is not None else thesis_table()
-    out = ["| case | variant | dim | ds [m] | particles | w_s [m/s] | ± | steady | target | error | "
+    out = ["| case | variant | dim | ds [m] | h_f [m] | particles | w_s [m/s] | ± | steady | target | error | "
            "thesis w_s (Tab. 5-8) | wall time [min] (ranks) | thesis time [min] |",
-           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     order = {"A": 0, "AA": 1, "AAA": 2, "AAAA": 3, "A3D": 4, "AA3D": 5}
     for r in sorted(rows, key=lambda r: (order.get(r.get("label"), 9), r.get("variant", ""), r.get("dir"))):
         if "error" in r:
-            out.append(f"| {r['case']} | analysis failed: {r['error']} |" + " |" * 11)
+            out.append(f"| {r['case']} | analysis failed: {r['error']} |" + " |" * 12)
             continue
         th = _thesis_match(thesis, r["label"], r["variant"])
         w, u = r["terminal_velocity"], r["terminal_velocity_uncertainty"]
         f = lambda x, fmt: "–" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, fmt)
         status = "" if r["status"] == "ok" else f" ({r['status']})"
+        if abs(r["hold_until"] - 2.0) > 1e-9:
+            status += f" (calming {r['hold_until']:g} s)"
         out.append(
-            f"| {r['label']} | {r['variant'] or 'standard'}{status} | {r['dim']} | {r['ds']:g} | {r['particles']} | "
+            f"| {r['label']} | {r['variant'] or 'standard'}{status} | {r['dim']} | {r['ds']:g} | {r['depth']} | {r['particles']} | "
             f"{f(w, '.3f')} | {f(u, '.3f')} | {'yes' if r['steady'] else 'no'} | {r['terminal_velocity_target']:.2f} | "
             f"{f(100 * r['relative_error'], '+.1f')}% | {th['w_s_m_per_s'] + (th['note'] or '') if th else '–'} | "
             f"{f(r['wall_time_s'] / 60.0, '.1f')} ({r['nprocs']}) | "

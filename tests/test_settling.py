@@ -50,7 +50,7 @@ def test_report_writes_table_and_plot(run_a, tmp_path):
     out = subprocess.run(lmpsed_cmd("report", "settling", "--runs", d, "--out", tmp_path),
                          check=True, capture_output=True, text=True).stdout
     md = (tmp_path / "settling.md").read_text()
-    assert "| A | standard | 2 |" in md and "0.262" in md       # our row beside Tab. 5-8
+    assert "| A | standard (calming 0.5 s) | 2 | 0.01 |" in md and "0.262" in md       # our row beside Tab. 5-8
     assert (tmp_path / "settling_velocity.png").stat().st_size > 1000
     import h5py
 

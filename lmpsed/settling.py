@@ -375,6 +375,7 @@ def plot(rows, path, thesis=None) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     thesis = thesis if thesis is not None else thesis_table()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
@@ -397,6 +398,9 @@ def plot(rows, path, thesis=None) -> None:
         ax.axhspan(target * (0.95 if dim == 2 else 0.9), target * (1.05 if dim == 2 else 1.1), color="g", alpha=0.15,
                    label=f"target {target} m/s ±{5 if dim == 2 else 10}%")
         ax.set_xscale("log")
+        ticks = [0.01, 0.005, 0.0025, 0.00125] if dim == 2 else [0.01, 0.005]
+        ax.set_xticks(ticks, [f"{x:g}" for x in ticks])
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_xlabel("ds [m]")
         ax.set_ylabel("terminal velocity [m/s]")
         ax.set_title(f"{dim}D {'cylinder' if dim == 2 else 'sphere'}")

@@ -182,7 +182,7 @@ viscosity does not change the static equilibrium force.
 {timing}"""
 
 
-def update_case_files(runs: Path, folder: Path = CASE_DIR) -> dict:
+def update_case_files(runs: Path, folder: Path = CASE_DIR, overrides: dict | None = None) -> dict:
     """Write the case files with the calibrated psi_eq of ``runs/calibrate/<name>`` (where |error| <= 1 %) and,
     for cases B and C, the transferred rule of their (dim, ds) (section 5.2.3: the case-A values are used)."""
     from .reports.buoyancy import transferred_rule
@@ -194,15 +194,23 @@ def update_case_files(runs: Path, folder: Path = CASE_DIR) -> dict:
         cal = Path(runs) / "calibrate" / name / "calibration.json"
         if c["case"] == "A" and cal.exists():
             d = json.loads(cal.read_text())
-            if d.get("best_metric") is not None and abs(d["best_metric"]) <= 1.0:
+            if d.get("best_metric") is not None:
                 psi[name] = d["calibrated_value"]
-                notes[name] = (f"calibrated by `lmpsed calibrate` ({d['n_trials']} trials, error "
-                               f"{d['best_metric']:+.2f} %; see docs/buoyancy.md)")
+                ok = abs(d["best_metric"]) <= 1.0
+                notes[name] = (f"calibrated by `lmpsed calibrate` ({d['n_trials']} trials, best error "
+                               f"{d['best_metric']:+.2f} %{'' if ok else ', NOT within 1 %'}; see docs/buoyancy.md)")
         elif c["case"] != "A" and f"{c['dim']}d_ds{c['ds']:g}" in rule:
             psi[name] = rule[f"{c['dim']}d_ds{c['ds']:g}"]["psi_eq"]
             notes[name] = "the transferred case-A rule for this (dim, ds) (median of the calibrated values)"
+    for name, (value, note) in (overrides or {}).items():
+        psi[name], notes[name] = value, note
     write_case_files(psi, folder, notes)
     return psi
+
+
+OVERRIDES = {"B3d_rho2800_ds0.01": (0.49, "the thesis' value (Tab. 5-4, 3D, ds = 0.01): with the case-A rule "
+                                          "0.649 the support spheres' MLJ pushes fluid through the bottom "
+                                          "at the start (measured: lost particles at step 19)")}
 
 
 def write_case_files(psi: dict | None = None, folder: Path = CASE_DIR, notes: dict | None = None) -> list[Path]:

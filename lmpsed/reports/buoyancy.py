@@ -50,12 +50,14 @@ def collect(runs: Path) -> dict:
             cal = _load(runs / "calibrate" / name / "calibration.json") or {}
             best = _load(runs / "calibrate" / name / "best" / "results.json") or {}
             rule = _load(runs / "rule" / name / "results.json") or {}
-            bm, rm = best.get("metrics", {}), rule.get("metrics", {})
+            speed = _load(runs / "speed" / name / "results.json") or {}
+            bm, rm, sm = best.get("metrics", {}), rule.get("metrics", {}), speed.get("metrics", {})
             rows_a.append({"name": name, **c, "thesis_psi": t.get("psi_eq"), "thesis_error": t.get("error_pct"),
                            "thesis_min": t.get("comp_time_min"), "psi": cal.get("calibrated_value"),
                            "error": bm.get("error_pct"), "drift": bm.get("load_cell_drift_pct"),
                            "F_gstar": bm.get("submerged_weight_exact"), "F_lc": bm.get("load_cell_force"),
-                           "wall_s": bm.get("wall_time_s"), "trials": cal.get("n_trials"),
+                           "wall_s": sm.get("wall_time_s", bm.get("wall_time_s")), "trials": cal.get("n_trials"),
+                           "case_psi": sm.get("psi_eq"), "case_error": sm.get("error_pct"),
                            "cal_wall_s": cal.get("total_wall_time_s"), "rule_psi": rm.get("psi_eq"),
                            "rule_error": rm.get("error_pct"), "rule_wall_s": rm.get("wall_time_s"),
                            "particles": (best.get("particles") or rule.get("particles") or {}).get("total")})
@@ -74,7 +76,8 @@ def collect(runs: Path) -> dict:
         cal = _load(runs / "calibrate" / r["name"] / "calibration.json")
         if cal:
             trials[r["name"]] = cal["trials"]
-    return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs), "trials": trials}
+    return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs), "trials": trials,
+            "speed": _load(runs / "speed" / "speed.json")}
 
 
 def markdown(data: dict) -> str:
@@ -85,16 +88,24 @@ def markdown(data: dict) -> str:
          "simulated; ours: one run, 1 rank of a shared 2-core machine, 6 s (A) / 4 s (B, C) simulated.", "",
          "## Case A (Tab. 5-4)", "",
          "| dim | rho_s | ds [m] | particles | thesis psi_eq | thesis error % | ours psi_eq (calibrated) | ours error % "
-         "| drift % | trials | rule psi_eq | error % with rule | thesis time [min] | our time per run [s] |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| drift % | trials | rule psi_eq | error % with rule | case-file psi_eq | error % (speed run) "
+         "| thesis time [min] | our time per run [s] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["A"]:
         L.append(f"| {r['dim']} | {r['rho_s']} | {r['ds']:g} | {_fmt(r['particles'], '{}')} | "
                  f"{_fmt(r['thesis_psi'])} | {_fmt(r['thesis_error'], '{:+.2f}')} | {_fmt(r['psi'], '{:.4f}')} | "
                  f"{_fmt(r['error'], '{:+.2f}')} | {_fmt(r['drift'], '{:+.1f}')} | {_fmt(r['trials'], '{}')} | "
                  f"{_fmt(r['rule_psi'], '{:.4f}')} | {_fmt(r['rule_error'], '{:+.2f}')} | "
+                 f"{_fmt(r['case_psi'], '{:.4f}')} | {_fmt(r['case_error'], '{:+.2f}')} | "
                  f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} |")
     ok1 = [r for r in data["A"] if r["error"] is not None]
     ok2 = [r for r in data["A"] if r["rule_error"] is not None]
+    spd = data.get("speed") or {}
+    if spd:
+        L += ["", f"Speed benchmark (benchmarks/buoyancy_speed.py): all 12 case-A 2D runs (6 s simulated each) in "
+                  f"{spd['elapsed_s']:.0f} s elapsed with {spd['jobs']} parallel jobs (limit 600 s); sum of the run "
+                  f"wall times {spd['sum_of_run_wall_times_s']:.0f} s. The 'our time per run' column comes from "
+                  f"these runs where present."]
     L += ["", f"Calibrated: {sum(abs(r['error']) <= 1 for r in ok1)} of {len(data['A'])} configurations within 1 %. "
               f"Transferred rule: {sum(abs(r['rule_error']) <= 2 for r in ok2)} of {len(data['A'])} within 2 %.",
           "", "Transferred rule psi_eq(ds, dim) = median of the calibrated values over the densities:", ""]

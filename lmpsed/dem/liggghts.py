@@ -76,6 +76,7 @@ class DemCase:
     check_every: int = 1000               # steps between rest checks
     rest_rotation: bool = True            # False: the rest test uses translational KE only
     periodic: tuple = (False, False, False)
+    twisting: bool = True                 # LAMMPS: twisting marshall with rolling (False: none, as LIGGGHTS 3.8)
 
     def __post_init__(self):
         self.positions = np.asarray(self.positions, float).reshape(-1, 3)
@@ -158,13 +159,14 @@ def lammps_deck(case: DemCase, data: str, dump: str) -> list[str]:
     lines = ["units si", "atom_style sphere", "atom_modify map array", f"boundary {_boundary(case)}", "newton off",
              "comm_modify vel yes", f"read_data {data}", f"neighbor {_skin(case):.6g} bin",
              "neigh_modify delay 0", "thermo_modify lost ignore"]
-    lines += pair_commands(mat, r)
+    model = pair_commands(mat, r)
     if case.zwall is not None:
-        lines.append(fix_wall_gran("wz", "all", mat, r, f"zplane {case.zwall:.10g} NULL"))
+        model.append(fix_wall_gran("wz", "all", mat, r, f"zplane {case.zwall:.10g} NULL"))
     if case.side_walls:
         lo, hi = case.box_lo, case.box_hi
-        lines.append(fix_wall_gran("wx", "all", mat, r, f"xplane {lo[0]:.10g} {hi[0]:.10g}"))
-        lines.append(fix_wall_gran("wy", "all", mat, r, f"yplane {lo[1]:.10g} {hi[1]:.10g}"))
+        model.append(fix_wall_gran("wx", "all", mat, r, f"xplane {lo[0]:.10g} {hi[0]:.10g}"))
+        model.append(fix_wall_gran("wy", "all", mat, r, f"yplane {lo[1]:.10g} {hi[1]:.10g}"))
+    lines += model if case.twisting else [ln.replace(" twisting marshall", "") for ln in model]
     lines += ["group mobile type 1", "fix nve mobile nve/sphere"]
     if case.gravity:
         lines.append(f"fix grav mobile gravity {case.gravity:.10g} vector 0 0 -1")

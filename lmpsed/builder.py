@@ -327,6 +327,8 @@ def _wall_params(case: Case, system: System, w: Wall) -> dict:
     """Force-law wall parameters (section 5.2.2): the force to balance is the weight of the water column on a
     boundary particle, F = h_f rho_f g ds^(dim-1); MLJ: d_w0 = h, k from (4.125); kernel gradient: q = 1/2,
     m_w = fluid particle mass, rho_w from (4.132)."""
+    if case.fluid is None or w.kind == "solid":
+        return {}                         # a wall for the grains only (fix wall/gran/region)
     d, ds, rho_f = case.dimension, case.fluid.spacing, case.fluid.rest_density
     h = smoothing_length(case)
     g = math.sqrt(sum(v * v for v in case.gravity_vector()))

@@ -116,12 +116,25 @@ def region_command(rid: str, reg: Region, dim: int) -> list[str]:
     return lines + [f"region {rid} union {len(names)} {' '.join(names)} side {reg.side}"]
 
 
-def granular_model(case: Case, system: System) -> str:
-    """``granular`` model arguments for the grain material (Hertz, Mindlin tangential with Coulomb limit,
-    SDS rolling resistance; restitution-based damping)."""
+def grain_material(case: Case, system: System, density: float):
+    """The case's grain material as :class:`lmpsed.dem.granular.GrainMaterial` (E softened if asked)."""
+    from .dem.granular import GrainMaterial
+
     m = case.material
-    return (f"hertz/material {system.derived['youngs_modulus']:.6g} {m.restitution:.6g} {m.poisson:.6g} "
-            f"damping coeff_restitution tangential mindlin NULL 1.0 {m.friction:.6g}")
+    return GrainMaterial(density=density, youngs_modulus=system.derived["youngs_modulus"], poisson=m.poisson,
+                         mu_static=m.friction, mu_kinetic=m.friction, mu_rolling=m.rolling_friction,
+                         restitution=m.restitution)
+
+
+def granular_model(case: Case, system: System, wall: bool = False) -> str:
+    """``granular`` model arguments (Hertz, Mindlin tangential with the Coulomb limit, SDS rolling resistance,
+    restitution damping; lmpsed.dem.granular), for grain pairs or, with ``wall``, against a rigid wall (the
+    modulus corrected for LAMMPS' wall mixing rule, lammps issue 4141)."""
+    from .dem.granular import pair_model_args, wall_model_args
+
+    g = min(system.grains, key=lambda s: s.radius)
+    mat = grain_material(case, system, g.density)
+    return wall_model_args(mat, g.radius) if wall else pair_model_args(mat, g.radius)
 
 
 def make_deck(case: Case, system: System, plugin_path: str | None, source: str = "<case>",
@@ -144,9 +157,9 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     groups.append("group mobile union fluid grains")
 
     masses = []
-    if has_fluid:
-        masses.append(f"mass {FLUID} {der['particle_mass']:.12g}")
-        masses.append(f"mass {BOUNDARY} {der['particle_mass']:.12g}")
+    fluid_mass = der["particle_mass"] if has_fluid else 1.0    # without water the fluid types hold no atoms
+    masses.append(f"mass {FLUID} {fluid_mass:.12g}")
+    masses.append(f"mass {BOUNDARY} {fluid_mass:.12g}")
     for g in grains:
         masses.append(f"mass {g.type} {g.mass:.12g}")   # per-type mass is required by hybrid; per-atom rmass is used
 
@@ -191,7 +204,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                           f"{p['D_w']:.10g}{extra}")
     if grains:
         substyles.append("granular")
-        coeffs.append(f"pair_coeff {FIRST_GRAIN}*{ntypes} {FIRST_GRAIN}*{ntypes} granular {granular_model(case, system)}")
+        grain_types = f"{FIRST_GRAIN}*{ntypes}" if has_fluid else "*"   # dry: all (empty fluid types too)
+        coeffs.append(f"pair_coeff {grain_types} {grain_types} granular {granular_model(case, system)}")
     if not substyles:
         raise ValueError("the case has neither fluid nor grains: nothing to simulate")
     coeffs.insert(0, "pair_coeff * * none") if len(substyles) > 1 else None
@@ -231,16 +245,17 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     for w in system.walls:
         fixes += region_command(f"wall{w.index}", w.region, d)
         p = w.params
-        if w.kind == "mlj":
-            law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
-        else:
-            law = f"law kgrad {p['m_w']:.10g} {p['rho_f']:.10g} {p['rho_w']:.10g} {p['h']:.10g} {p['c_s']:.10g}"
-        if has_fluid:
+        if has_fluid and w.kind != "solid":
+            if w.kind == "mlj":
+                law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
+            else:
+                law = (f"law kgrad {p['m_w']:.10g} {p['rho_f']:.10g} {p['rho_w']:.10g} {p['h']:.10g} "
+                       f"{p['c_s']:.10g}")
             fixes.append(f"fix             fluidwall{w.index} fluid wall/mlj wall{w.index} {law}")
             fixes.append(f"fix_modify      fluidwall{w.index} energy yes")
         if w.grains and grains:
             fixes.append(f"fix             grainwall{w.index} grains wall/gran/region granular "
-                         f"{granular_model(case, system)} region wall{w.index}")
+                         f"{granular_model(case, system, wall=True)} region wall{w.index}")
     stages_at: dict[float, list[str]] = {0.0: []}
     disc = " disc" if d == 2 else ""
     for g in grains:

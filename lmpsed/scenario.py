@@ -12,9 +12,9 @@ hand, the deck generator computes them from these physical parameters):
                  ``[[fluid.blocks]]`` of water (lo, hi, hydrostatic, surface)
 ``[tank]``       shorthand for a rectangular tank: water block + side walls of fixed particles + a bottom of
                  the chosen kind (particles, mlj or kgrad); expands into fluid blocks and walls
-``[[walls]]``    walls: ``kind = "particles"`` (layers of fixed fluid particles filling ``region``) or
+``[[walls]]``    walls: ``kind = "particles"`` (layers of fixed fluid particles filling ``region``),
                  ``kind = "mlj"``/``"kgrad"`` (a force law on a LAMMPS region: plane, block, cylinder, prism,
-                 union), with ``grains = true`` to let grains collide with it too
+                 union) with ``grains = true`` to let grains collide with it too, or ``kind = "solid"`` (grains only)
 ``[[grains]]``   DEM spheres: kind = "sphere" (center, radius) or "lattice" (region lo/hi, spacing, radius);
                  density, velocity, hold_until (s: fixed in place until then), load_cell
 ``[material]``   grain material (E, nu, friction, restitution); ``name = "granite"`` takes appendix A.1.5
@@ -145,7 +145,7 @@ class Tank(Strict):
 
 
 class Wall(Strict):
-    kind: Literal["particles", "mlj", "kgrad"]
+    kind: Literal["particles", "mlj", "kgrad", "solid"]   # solid: acts on grains only
     region: Region
     layers: Annotated[int, Field(ge=1, le=6)] | None = None
     grains: bool = True                    # grains collide with it too (fix wall/gran/region)

@@ -151,3 +151,38 @@ def test_named_timeseries_and_dumps(tmp_path):
     assert abs(top[0] - 0.295) < 1e-9 and np.all(np.abs(top - 0.295) < 0.01)
     u = mda.Universe(str(out / "dump.lammpstrj"), format="LAMMPSDUMP")
     assert len(u.trajectory) >= 4 and u.atoms.n_atoms == json.loads((out / "results.json").read_text())["particles"]["total"]
+
+
+def test_dry_grain_case_rests_on_a_solid_wall(tmp_path):
+    """A case with grains and no water (kind = "solid" wall): a sphere dropped on a plane comes to rest at
+    z = r minus the Hertz overlap under its weight, (m g / (4/3 E* sqrt(r)))^(2/3) with E* = E/(1 - nu^2)."""
+    case = tmp_path / "dry.toml"
+    case.write_text("""
+[case]
+name = "dry_drop"
+dimension = 3
+[domain]
+lo = [-0.05, -0.05, 0.0]
+hi = [0.05, 0.05, 0.1]
+[[grains]]
+center = [0.0, 0.0, 0.05]
+radius = 0.005
+density = 2650.0
+[[walls]]
+kind = "solid"
+region = { style = "plane", point = [0.0, 0.0, 0.0], normal = [0.0, 0.0, 1.0] }
+[material]
+youngs_modulus = 1e7
+restitution = 0.5
+[run]
+time = 0.4
+dt = 1e-5
+""")
+    out = tmp_path / "out"
+    subprocess.run(lmpsed_cmd("run", case, "--out", out, "--quiet"), check=True, capture_output=True)
+    m = json.loads((out / "results.json").read_text())["metrics"]
+    r, E, nu = 0.005, 1e7, 0.25
+    mass = 2650.0 * 4.0 / 3.0 * np.pi * r ** 3
+    overlap = (mass * 9.81 / (4.0 / 3.0 * E / (1 - nu ** 2) * np.sqrt(r))) ** (2.0 / 3.0)
+    assert m["grain1_final_vertical_position"] == pytest.approx(r - overlap, abs=0.05 * overlap)
+    assert abs(m["grain1_final_vertical_velocity"]) < 1e-3

@@ -297,7 +297,14 @@ def _grain_mlj(case: Case, gr, centers) -> dict:
     ds, rho_f = case.fluid.spacing, case.fluid.rest_density
     h = smoothing_length(case)
     g = math.sqrt(sum(v * v for v in case.gravity_vector()))
-    if c.reference_force == "hydrostatic":
+    if c.reference_force == "pressure":
+        # section 5.5: k follows each fluid particle's own pressure (pair mlj/pressure); this k (hydrostatic at the
+        # grain's lowest point, the largest static value) is for the time step estimate and the report only
+        surface = case.tank.depth if case.tank else max(b.hi[d - 1] for b in case.fluid.blocks)
+        depth = max(surface - float(centers[0][d - 1]) + gr.radius, ds)
+        force = depth * rho_f * g * ds ** (d - 1)
+        basis = "pressure: F = max(p_f, F_min / ds^(dim-1)) ds^(dim-1) per fluid particle (mlj/pressure)"
+    elif c.reference_force == "hydrostatic":
         surface = case.tank.depth if case.tank else max(b.hi[d - 1] for b in case.fluid.blocks)
         depth = max(surface - float(centers[0][d - 1]), ds)
         force = depth * rho_f * g * ds ** (d - 1)          # section 5.2.1
@@ -314,7 +321,9 @@ def _grain_mlj(case: Case, gr, centers) -> dict:
     k = physics.mlj_stiffness(force, d_w0, c.psi_eq * d_w0, gr.radius)   # (8.28); (5.1) for d_w0 = h
     return {"k": float(k), "d_w0": d_w0, "D_w": D_w, "psi_eq": c.psi_eq, "reference_force": force,
             "reference_force_basis": basis, "friction": c.friction, "friction_slope": c.friction_slope,
-            "damping": c.damping}
+            "damping": c.damping,
+            **({"pressure": {"rho0": rho_f, "c0": case.fluid.sound_speed, "ds": ds, "dim_exponent": d - 1,
+                             "floor": 0.5 * ds * rho_f * g * ds ** (d - 1)}} if c.reference_force == "pressure" else {})}
 
 
 def reference_settling_velocity(radius, rho_s, rho_f, dim, g=9.81) -> float:

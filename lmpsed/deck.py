@@ -192,7 +192,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                       f"{f.artificial_stress:.10g} {f.artificial_stress_exponent:.10g} "
                       f"{der['kernel_support']:.10g} {f.spacing:.10g}")
     if has_fluid and grains:
-        substyles.append("mlj")
+        pressure = [g for g in grains if g.mlj.get("pressure")]
+        substyles += (["mlj"] if len(pressure) < len(grains) else []) + (["mlj/pressure"] if pressure else [])
         for g in grains:
             p = g.mlj
             extra = ""
@@ -200,6 +201,12 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                 extra += f" friction {p['friction']:.10g} {p['friction_slope']:.10g}"
             if p["damping"] > 0:
                 extra += f" damping {p['damping']:.10g}"
+            if p.get("pressure"):   # section 5.5: reference force from the fluid particle's pressure
+                q = p["pressure"]
+                coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {g.type} mlj/pressure {p['psi_eq']:.10g} "
+                              f"{p['d_w0']:.10g} {p['D_w']:.10g} {q['ds']:.10g} {q['dim_exponent']} "
+                              f"{q['rho0']:.10g} {q['c0']:.10g}{extra} floor {q['floor']:.10g}")
+                continue
             coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {g.type} mlj {p['k']:.10g} {p['d_w0']:.10g} "
                           f"{p['D_w']:.10g}{extra}")
     if grains:

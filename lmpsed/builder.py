@@ -297,7 +297,7 @@ def _grain_mlj(case: Case, gr, centers) -> dict:
     ds, rho_f = case.fluid.spacing, case.fluid.rest_density
     h = smoothing_length(case)
     g = math.sqrt(sum(v * v for v in case.gravity_vector()))
-    if c.reference_force == "pressure":
+    if c.reference_force in ("pressure", "pressure_hydrostatic"):
         # section 5.5: k follows each fluid particle's own pressure (pair mlj/pressure); this k (hydrostatic at the
         # grain's lowest point, the largest static value) is for the time step estimate and the report only
         surface = case.tank.depth if case.tank else max(b.hi[d - 1] for b in case.fluid.blocks)
@@ -323,7 +323,10 @@ def _grain_mlj(case: Case, gr, centers) -> dict:
             "reference_force_basis": basis, "friction": c.friction, "friction_slope": c.friction_slope,
             "damping": c.damping,
             **({"pressure": {"rho0": rho_f, "c0": case.fluid.sound_speed, "ds": ds, "dim_exponent": d - 1,
-                             "floor": 0.5 * ds * rho_f * g * ds ** (d - 1)}} if c.reference_force == "pressure" else {})}
+                             "floor": 0.5 * ds * rho_f * g * ds ** (d - 1),
+                             "source": (f"hydrostatic {'xyz'[d - 1]} {surface:.10g} {g:.10g}"
+                                        if c.reference_force == "pressure_hydrostatic" else "tait")}}
+               if c.reference_force in ("pressure", "pressure_hydrostatic") else {})}
 
 
 def reference_settling_velocity(radius, rho_s, rho_f, dim, g=9.81) -> float:

@@ -205,7 +205,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                 q = p["pressure"]
                 coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {g.type} mlj/pressure {p['psi_eq']:.10g} "
                               f"{p['d_w0']:.10g} {p['D_w']:.10g} {q['ds']:.10g} {q['dim_exponent']} "
-                              f"{q['rho0']:.10g} {q['c0']:.10g}{extra} floor {q['floor']:.10g}")
+                              f"{q['rho0']:.10g} {q['c0']:.10g}{extra} floor {q['floor']:.10g} source {q['source']}")
                 continue
             coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {g.type} mlj {p['k']:.10g} {p['d_w0']:.10g} "
                           f"{p['D_w']:.10g}{extra}")

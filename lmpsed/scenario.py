@@ -225,7 +225,7 @@ class Coupling(Strict):
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h
-    reference_force: Pos | Literal["hydrostatic", "dynamic", "pressure"] = "dynamic"   # pressure: mlj/pressure (5.5)
+    reference_force: Pos | Literal["hydrostatic", "dynamic", "pressure", "pressure_hydrostatic"] = "dynamic"   # pressure*: mlj/pressure (5.5)
     reference_velocity: Pos | None = None     # m/s for "dynamic" (default: estimated settling velocity)
     friction: NonNeg = 0.0                    # mu_v (4.133)
     friction_slope: NonNeg = 0.0              # eta (s/m)

@@ -83,6 +83,21 @@ double PairMLJPressure::reference_force(int itype, int jtype, double rho, const 
   return F > fmin[itype][jtype] ? F : fmin[itype][jtype];
 }
 
+void PairMLJPressure::fluid_state(int i, int j, double &rhof, double *xf) const
+{
+  const double *radius = atom->radius;
+  double **x = atom->x;
+  const double *rho = atom->rho;
+  if (radius[i] == radius[j]) {
+    rhof = 0.5 * (rho[i] + rho[j]);
+    for (int d = 0; d < 3; d++) xf[d] = 0.5 * (x[i][d] + x[j][d]);
+    return;
+  }
+  const int fl = (radius[i] < radius[j]) ? i : j;
+  rhof = rho[fl];
+  for (int d = 0; d < 3; d++) xf[d] = x[fl][d];
+}
+
 double PairMLJPressure::stiffness(int itype, int jtype, double rs, double fref) const
 {
   const double R = dcut[itype][jtype] + rs;
@@ -131,9 +146,10 @@ void PairMLJPressure::compute(int eflag, int vflag)
       const double R = dcut[itype][jtype] + rs;
       if (r >= R) continue;
 
-      // the fluid partner is the one with the smaller radius (SPH particles carry radius 0)
-      const int fl = (radius[i] <= radius[j]) ? i : j;
-      const double fref = reference_force(itype, jtype, rho[fl], x[fl]);
+      // the fluid partner is the one with the smaller radius; equal radii: the mean (symmetric in i, j)
+      double rhof, xf[3];
+      fluid_state(i, j, rhof, xf);
+      const double fref = reference_force(itype, jtype, rhof, xf);
       const double r0 = d0[itype][jtype] + rs;
       const double k = stiffness(itype, jtype, rs, fref);
       const double fn = mlj_force(r, R, r0, k);
@@ -320,8 +336,9 @@ double PairMLJPressure::single(int i, int j, int itype, int jtype, double rsq, d
   const double rs = atom->radius[i] + atom->radius[j];
   const double R = dcut[itype][jtype] + rs;
   const double r0 = d0[itype][jtype] + rs;
-  const int fl = (atom->radius[i] <= atom->radius[j]) ? i : j;
-  const double k = stiffness(itype, jtype, rs, reference_force(itype, jtype, atom->rho[fl], atom->x[fl]));
+  double rhof, xf[3];
+  fluid_state(i, j, rhof, xf);
+  const double k = stiffness(itype, jtype, rs, reference_force(itype, jtype, rhof, xf));
   fforce = (r > 0.0 && r < R) ? mlj_force(r, R, r0, k) / r : 0.0;
   return mlj_energy(r, R, r0, k);
 }

@@ -34,6 +34,8 @@ class PairMLJPressure : public PairMLJ {
   // reference force of one pair: max(p * ds^(dim-1), F_min)
   // (source hydrostatic: p = rho0 g (level - x[axis]) at the fluid particle's position instead of Tait)
   double reference_force(int itype, int jtype, double rho, const double *xf) const;
+  // density and position that set the pressure of pair i-j (the smaller-radius partner; equal radii: the mean)
+  void fluid_state(int i, int j, double &rhof, double *xf) const;
   // stiffness k that makes the law give exactly F_ref at the equilibrium gap psi_eq d_w0
   double stiffness(int itype, int jtype, double rs, double fref) const;
 

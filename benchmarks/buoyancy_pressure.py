@@ -73,7 +73,7 @@ def main():
     lines = ["| case | variant | psi_eq | error % | ratio | F_lc [N/m or N] | std | drift % | fluid KE window [J] | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows.values():
-        f = lambda k, fmt: (fmt.format(r[k]) if k in r else "–")   # noqa: E731
+        f = lambda k, fmt: (fmt.format(r[k]) if r.get(k) is not None else "–")   # noqa: E731
         lines.append(f"| {r['case']} | {r['variant']} | {r['psi_eq']:g} | {f('error_pct', '{:+.2f}')} | "
                      f"{f('ratio', '{:.3f}')} | {f('load_cell_force', '{:.4g}')} | {f('load_cell_force_std', '{:.3g}')} | "
                      f"{f('load_cell_drift_pct', '{:+.1f}')} | {f('fluid_kinetic_energy_window', '{:.2g}')} | {r['wall_s']} |")

@@ -76,10 +76,6 @@ void PairMLJ::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
 
   double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
   double *radius = atom->radius;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
@@ -111,69 +107,92 @@ void PairMLJ::compute(int eflag, int vflag)
       if (r >= R) continue;    // (4.115): inactive
 
       const double r0 = d0[itype][jtype] + rs;
-      const double k = kstiff[itype][jtype] * kscale[itype][jtype];
-      const double fn = mlj_force(r, R, r0, k);
-      const double rinv = 1.0 / r;
-      const double nx = delx * rinv, ny = dely * rinv, nz = delz * rinv;
-
-      // relative velocity of i with respect to j at the contact point
-      const double vrx = v[i][0] - v[j][0];
-      const double vry = v[i][1] - v[j][1];
-      const double vrz = v[i][2] - v[j][2];
-      const double vnn = vrx * nx + vry * ny + vrz * nz;
-
-      // normal: MLJ + damping
-      double fnormal = fn - damp[itype][jtype] * vnn;
-      double fx = fnormal * nx, fy = fnormal * ny, fz = fnormal * nz;
-
-      // viscous friction (4.133) at the grain surface, spin included
-      double tx = 0.0, ty = 0.0, tz = 0.0;
-      const double mu = muv[itype][jtype];
-      if (mu > 0.0) {
-        const double wrx = radius[i] * omega[i][0] + radius[j] * omega[j][0];
-        const double wry = radius[i] * omega[i][1] + radius[j] * omega[j][1];
-        const double wrz = radius[i] * omega[i][2] + radius[j] * omega[j][2];
-        // v_rel = v_i - v_j - (R_i w_i + R_j w_j) x n, tangential part
-        const double vtx = vrx - vnn * nx - (wry * nz - wrz * ny);
-        const double vty = vry - vnn * ny - (wrz * nx - wrx * nz);
-        const double vtz = vrz - vnn * nz - (wrx * ny - wry * nx);
-        const double vt = sqrt(vtx * vtx + vty * vty + vtz * vtz);
-        if (vt > 0.0) {
-          const double ft = mu * fabs(fn) * tanh(eta[itype][jtype] * vt) / vt;
-          const double fsx = -ft * vtx, fsy = -ft * vty, fsz = -ft * vtz;
-          fx += fsx;
-          fy += fsy;
-          fz += fsz;
-          // torque = -radius * (n x f_s) on both partners
-          tx = ny * fsz - nz * fsy;
-          ty = nz * fsx - nx * fsz;
-          tz = nx * fsy - ny * fsx;
-        }
-      }
-
-      f[i][0] += fx;
-      f[i][1] += fy;
-      f[i][2] += fz;
-      torque[i][0] -= radius[i] * tx;
-      torque[i][1] -= radius[i] * ty;
-      torque[i][2] -= radius[i] * tz;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
-        torque[j][0] -= radius[j] * tx;
-        torque[j][1] -= radius[j] * ty;
-        torque[j][2] -= radius[j] * tz;
-      }
-
-      if (evflag) {
-        const double evdwl = eflag ? mlj_energy(r, R, r0, k) : 0.0;
-        ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
-      }
+      contact(i, j, itype, jtype, delx, dely, delz, r, R, r0, stiffness_of(i, j, itype, jtype, rs), eflag,
+              nlocal, newton_pair);
     }
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   one fluid-grain contact of stiffness k: MLJ normal force, damping, viscous
+   friction with its torque, Newton's third law, energy and virial tally
+   (shared by mlj and mlj/pressure, which differ only in how k is set)
+------------------------------------------------------------------------- */
+
+double PairMLJ::stiffness_of(int, int, int itype, int jtype, double)
+{
+  return kstiff[itype][jtype] * kscale[itype][jtype];
+}
+
+void PairMLJ::contact(int i, int j, int itype, int jtype, double delx, double dely, double delz, double r,
+                      double R, double r0, double k, int eflag, int nlocal, int newton_pair)
+{
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+
+  const double fn = mlj_force(r, R, r0, k);
+  const double rinv = 1.0 / r;
+  const double nx = delx * rinv, ny = dely * rinv, nz = delz * rinv;
+
+  // relative velocity of i with respect to j at the contact point
+  const double vrx = v[i][0] - v[j][0];
+  const double vry = v[i][1] - v[j][1];
+  const double vrz = v[i][2] - v[j][2];
+  const double vnn = vrx * nx + vry * ny + vrz * nz;
+
+  // normal: MLJ + damping
+  double fnormal = fn - damp[itype][jtype] * vnn;
+  double fx = fnormal * nx, fy = fnormal * ny, fz = fnormal * nz;
+
+  // viscous friction (4.133) at the grain surface, spin included
+  double tx = 0.0, ty = 0.0, tz = 0.0;
+  const double mu = muv[itype][jtype];
+  if (mu > 0.0) {
+    const double wrx = radius[i] * omega[i][0] + radius[j] * omega[j][0];
+    const double wry = radius[i] * omega[i][1] + radius[j] * omega[j][1];
+    const double wrz = radius[i] * omega[i][2] + radius[j] * omega[j][2];
+    // v_rel = v_i - v_j - (R_i w_i + R_j w_j) x n, tangential part
+    const double vtx = vrx - vnn * nx - (wry * nz - wrz * ny);
+    const double vty = vry - vnn * ny - (wrz * nx - wrx * nz);
+    const double vtz = vrz - vnn * nz - (wrx * ny - wry * nx);
+    const double vt = sqrt(vtx * vtx + vty * vty + vtz * vtz);
+    if (vt > 0.0) {
+      const double ft = mu * fabs(fn) * tanh(eta[itype][jtype] * vt) / vt;
+      const double fsx = -ft * vtx, fsy = -ft * vty, fsz = -ft * vtz;
+      fx += fsx;
+      fy += fsy;
+      fz += fsz;
+      // torque = -radius * (n x f_s) on both partners
+      tx = ny * fsz - nz * fsy;
+      ty = nz * fsx - nx * fsz;
+      tz = nx * fsy - ny * fsx;
+    }
+  }
+
+  f[i][0] += fx;
+  f[i][1] += fy;
+  f[i][2] += fz;
+  torque[i][0] -= radius[i] * tx;
+  torque[i][1] -= radius[i] * ty;
+  torque[i][2] -= radius[i] * tz;
+  if (newton_pair || j < nlocal) {
+    f[j][0] -= fx;
+    f[j][1] -= fy;
+    f[j][2] -= fz;
+    torque[j][0] -= radius[j] * tx;
+    torque[j][1] -= radius[j] * ty;
+    torque[j][2] -= radius[j] * tz;
+  }
+
+  if (evflag) {
+    const double evdwl = eflag ? mlj_energy(r, R, r0, k) : 0.0;
+    ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
+  }
 }
 
 void PairMLJ::allocate()

@@ -45,6 +45,10 @@ class PairMLJ : public Pair {
   double *maxrad;     // largest radius per type (for the neighbour cut-off)
 
   void allocate();
+  // stiffness k of the contact of i and j (mlj: the pair coefficient; mlj/pressure: from the fluid pressure)
+  virtual double stiffness_of(int i, int j, int itype, int jtype, double rs);
+  void contact(int i, int j, int itype, int jtype, double delx, double dely, double delz, double r, double R,
+               double r0, double k, int eflag, int nlocal, int newton_pair);
 };
 
 }    // namespace LAMMPS_NS

@@ -106,109 +106,12 @@ double PairMLJPressure::stiffness(int itype, int jtype, double rs, double fref) 
   return fref / mlj_force(xeq, R, r0, 1.0) * kscale[itype][jtype];
 }
 
-void PairMLJPressure::compute(int eflag, int vflag)
+double PairMLJPressure::stiffness_of(int i, int j, int itype, int jtype, double rs)
 {
-  ev_init(eflag, vflag);
-
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  double *radius = atom->radius;
-  double *rho = atom->rho;
-  int *type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int newton_pair = force->newton_pair;
-
-  const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
-
-      const double r = sqrt(rsq);
-      const double rs = radius[i] + radius[j];
-      const double R = dcut[itype][jtype] + rs;
-      if (r >= R) continue;
-
-      // the fluid partner is the one with the smaller radius; equal radii: the mean (symmetric in i, j)
-      double rhof, xf[3];
-      fluid_state(i, j, rhof, xf);
-      const double fref = reference_force(itype, jtype, rhof, xf);
-      const double r0 = d0[itype][jtype] + rs;
-      const double k = stiffness(itype, jtype, rs, fref);
-      const double fn = mlj_force(r, R, r0, k);
-      const double rinv = 1.0 / r;
-      const double nx = delx * rinv, ny = dely * rinv, nz = delz * rinv;
-
-      const double vrx = v[i][0] - v[j][0];
-      const double vry = v[i][1] - v[j][1];
-      const double vrz = v[i][2] - v[j][2];
-      const double vnn = vrx * nx + vry * ny + vrz * nz;
-
-      double fnormal = fn - damp[itype][jtype] * vnn;
-      double fx = fnormal * nx, fy = fnormal * ny, fz = fnormal * nz;
-
-      double tx = 0.0, ty = 0.0, tz = 0.0;
-      const double mu = muv[itype][jtype];
-      if (mu > 0.0) {
-        const double wrx = radius[i] * omega[i][0] + radius[j] * omega[j][0];
-        const double wry = radius[i] * omega[i][1] + radius[j] * omega[j][1];
-        const double wrz = radius[i] * omega[i][2] + radius[j] * omega[j][2];
-        const double vtx = vrx - vnn * nx - (wry * nz - wrz * ny);
-        const double vty = vry - vnn * ny - (wrz * nx - wrx * nz);
-        const double vtz = vrz - vnn * nz - (wrx * ny - wry * nx);
-        const double vt = sqrt(vtx * vtx + vty * vty + vtz * vtz);
-        if (vt > 0.0) {
-          const double ft = mu * fabs(fn) * tanh(eta[itype][jtype] * vt) / vt;
-          const double fsx = -ft * vtx, fsy = -ft * vty, fsz = -ft * vtz;
-          fx += fsx;
-          fy += fsy;
-          fz += fsz;
-          tx = ny * fsz - nz * fsy;
-          ty = nz * fsx - nx * fsz;
-          tz = nx * fsy - ny * fsx;
-        }
-      }
-
-      f[i][0] += fx;
-      f[i][1] += fy;
-      f[i][2] += fz;
-      torque[i][0] -= radius[i] * tx;
-      torque[i][1] -= radius[i] * ty;
-      torque[i][2] -= radius[i] * tz;
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
-        torque[j][0] -= radius[j] * tx;
-        torque[j][1] -= radius[j] * ty;
-        torque[j][2] -= radius[j] * tz;
-      }
-
-      if (evflag) {
-        const double evdwl = eflag ? mlj_energy(r, R, r0, k) : 0.0;
-        ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fx, fy, fz, delx, dely, delz);
-      }
-    }
-  }
-
-  if (vflag_fdotr) virial_fdotr_compute();
+  // the fluid partner is the one with the smaller radius; equal radii: the mean (symmetric in i, j)
+  double rhof, xf[3];
+  fluid_state(i, j, rhof, xf);
+  return stiffness(itype, jtype, rs, reference_force(itype, jtype, rhof, xf));
 }
 
 void PairMLJPressure::settings(int narg, char ** /*arg*/)

@@ -21,8 +21,8 @@ class PairMLJPressure : public PairMLJ {
  public:
   PairMLJPressure(class LAMMPS *);
   ~PairMLJPressure() override;
-  void compute(int, int) override;
   void settings(int, char **) override;
+  double stiffness_of(int i, int j, int itype, int jtype, double rs) override;
   void coeff(int, char **) override;
   void init_style() override;
   double init_one(int, int) override;

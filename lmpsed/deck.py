@@ -233,6 +233,11 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             for s in grains:
                 if s.fixed and s.type != g.type:
                     neighbor.append(f"neigh_modify    exclude type {min(g.type, s.type)} {max(g.type, s.type)}")
+    # domain decomposition: the default even grid splits the box, not the particles (AA3D on 2 ranks: the z cut
+    # leaves 46656 / 34273 atoms, and sph/delta's two communications inside the pair step make the light rank wait);
+    # one static shift balance by atom count before the first run gives the same results up to round-off and
+    # 5-22% (median 17%) more steps/s there (benchmarks/settling_speed.py case, 200 steps). A no-op on one rank.
+    neighbor.append(f"balance         1.0 shift {'xyz' if d == 3 else 'xy'} 20 1.01")
 
     # fixes
     g_vec = der["gravity_vector"]

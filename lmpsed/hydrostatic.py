@@ -14,7 +14,7 @@ Everything is computed from the run's final per-particle snapshot (``final/x``, 
 - ``pressure_error_max_pct``: max |p(z) - rho0 g (H - z)| on the vertical line through the tank centre, from
   the first particle layer (z = ds/2) up to one smoothing length h below the nominal free surface H, in % of
   the bottom pressure rho0 g H (also the signed error at the bottom, ``pressure_error_bottom_pct``);
-- ``free_surface_deviation_m``: max - min over columns of width ds (2D: x bins, 3D: x-y bins) of the height of
+- ``free_surface_deviation_m``: max - min over columns of width 2 ds (2D: x bins, 3D: x-y bins) of the height of
   the highest fluid particle of the column; ``free_surface_mean_m`` their mean;
 - ``particles_outside_walls``: fluid particles beyond the water region of the tank by more than ds/2 (the
   centre line of the first wall-particle layer) sideways, or below the bottom (particle bottom: z < -ds/2;
@@ -167,9 +167,11 @@ def hydrostatic_metrics(case, system, series) -> tuple[dict, dict]:
     err = p_line - p_ref
     i_max = int(np.nanargmax(np.abs(err)))
 
-    # free surface: highest particle per column of width ds
-    cols = np.floor(xf[:, :up] / ds).astype(int)
-    ncol = [int(round(s / ds)) for s in size]
+    # free surface: highest particle per column of width 2 ds (in 3D a ds-wide column can hold no particle of the
+    # top layer once the lattice has relaxed, which reads as a hole of several ds in a level surface)
+    wcol = 2.0 * ds
+    cols = np.floor(xf[:, :up] / wcol).astype(int)
+    ncol = [max(1, int(round(s / wcol))) for s in size]
     inside = np.all((cols >= 0) & (cols < np.array(ncol)), axis=1)
     key = cols[inside] @ np.array([1, ncol[0]][:up]) if up > 0 else np.zeros(int(inside.sum()), int)
     top = np.full(int(np.prod(ncol)), -np.inf)

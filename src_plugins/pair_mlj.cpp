@@ -218,6 +218,31 @@ void PairMLJ::settings(int narg, char ** /*arg*/)
   if (narg != 0) error->all(FLERR, "Illegal pair_style mlj command: no arguments expected");
 }
 
+/* ----------------------------------------------------------------------
+   the optional "friction mu_v eta" and "damping d" keywords of pair_coeff
+   (mlj and mlj/pressure); returns the index after the keyword, or iarg if
+   arg[iarg] is neither
+------------------------------------------------------------------------- */
+
+int PairMLJ::contact_keyword(int iarg, int narg, char **arg, const char *style, double &mu, double &eta_,
+                             double &dmp)
+{
+  if (strcmp(arg[iarg], "friction") == 0) {
+    if (iarg + 3 > narg) error->all(FLERR, "pair_coeff {}: friction needs mu_v eta", style);
+    mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    eta_ = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+    if (mu < 0.0 || eta_ < 0.0) error->all(FLERR, "pair_coeff {}: mu_v and eta must be >= 0", style);
+    return iarg + 3;
+  }
+  if (strcmp(arg[iarg], "damping") == 0) {
+    if (iarg + 2 > narg) error->all(FLERR, "pair_coeff {}: damping needs a coefficient", style);
+    dmp = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (dmp < 0.0) error->all(FLERR, "pair_coeff {}: damping must be >= 0", style);
+    return iarg + 2;
+  }
+  return iarg;
+}
+
 /* pair_coeff I J k d_w0 D_w [friction mu_v eta] [damping d] */
 void PairMLJ::coeff(int narg, char **arg)
 {
@@ -238,17 +263,9 @@ void PairMLJ::coeff(int narg, char **arg)
 
   int iarg = 5;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "friction") == 0) {
-      if (iarg + 3 > narg) error->all(FLERR, "pair_coeff mlj: friction needs mu_v eta");
-      mu_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      eta_one = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      if (mu_one < 0.0 || eta_one < 0.0) error->all(FLERR, "pair_coeff mlj: mu_v and eta must be >= 0");
-      iarg += 3;
-    } else if (strcmp(arg[iarg], "damping") == 0) {
-      if (iarg + 2 > narg) error->all(FLERR, "pair_coeff mlj: damping needs a coefficient");
-      damp_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (damp_one < 0.0) error->all(FLERR, "pair_coeff mlj: damping must be >= 0");
-      iarg += 2;
+    const int next = contact_keyword(iarg, narg, arg, "mlj", mu_one, eta_one, damp_one);
+    if (next > iarg) {
+      iarg = next;
     } else
       error->all(FLERR, "pair_coeff mlj: unknown keyword {}", arg[iarg]);
   }

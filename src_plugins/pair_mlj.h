@@ -47,6 +47,7 @@ class PairMLJ : public Pair {
   void allocate();
   // stiffness k of the contact of i and j (mlj: the pair coefficient; mlj/pressure: from the fluid pressure)
   virtual double stiffness_of(int i, int j, int itype, int jtype, double rs);
+  int contact_keyword(int iarg, int narg, char **arg, const char *style, double &mu, double &eta_, double &dmp);
   void contact(int i, int j, int itype, int jtype, double delx, double dely, double delz, double r, double R,
                double r0, double k, int eflag, int nlocal, int newton_pair);
 };

@@ -150,17 +150,9 @@ void PairMLJPressure::coeff(int narg, char **arg)
   int ax_one = 2;
   int iarg = 9;
   while (iarg < narg) {
-    if (strcmp(arg[iarg], "friction") == 0) {
-      if (iarg + 3 > narg) error->all(FLERR, "pair_coeff mlj/pressure: friction needs mu_v eta");
-      mu_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      eta_one = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-      if (mu_one < 0.0 || eta_one < 0.0) error->all(FLERR, "pair_coeff mlj/pressure: mu_v and eta must be >= 0");
-      iarg += 3;
-    } else if (strcmp(arg[iarg], "damping") == 0) {
-      if (iarg + 2 > narg) error->all(FLERR, "pair_coeff mlj/pressure: damping needs a coefficient");
-      damp_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (damp_one < 0.0) error->all(FLERR, "pair_coeff mlj/pressure: damping must be >= 0");
-      iarg += 2;
+    const int next = contact_keyword(iarg, narg, arg, "mlj/pressure", mu_one, eta_one, damp_one);
+    if (next > iarg) {
+      iarg = next;
     } else if (strcmp(arg[iarg], "source") == 0) {
       if (iarg + 2 > narg) error->all(FLERR, "pair_coeff mlj/pressure: source needs tait or hydrostatic axis level g");
       if (strcmp(arg[iarg + 1], "tait") == 0) {

@@ -120,11 +120,13 @@ def expand_tank(case: Case) -> tuple[list, list, list]:
         walls.append({"lo": [-n * ds] * (d - 1) + [-nb * ds], "hi": [s + n * ds for s in size] + [0.0]})
     else:
         h = smoothing_length(case)
-        z0 = 0.5 * ds - 0.5 * h
+        # "law": the plane ds/2 - h/2 below z = 0, so that the first layer sits at d_weq = h/2; "kernel": the plane at
+        # z = 0, the edge of the water, where the particle bottom's first boundary row (at -ds/2) would begin
+        z0 = 0.5 * ds - 0.5 * h if t.bottom_support == "law" else 0.0
         point = [0.0] * (d - 1) + [z0]
         normal = [0.0] * (d - 1) + [1.0]
         laws.append(Wall(kind=t.bottom, region=Region(style="plane", point=point, normal=normal),
-                         psi_eq=0.5, water_column=t.depth - z0))
+                         psi_eq=0.5, water_column=t.depth - z0, support=t.bottom_support))
     return blocks, walls, laws
 
 
@@ -347,6 +349,8 @@ def _wall_params(case: Case, system: System, w: Wall) -> dict:
     column = w.water_column or (case.tank.depth if case.tank else system.derived.get("water_surface") or h)
     force = w.reference_force if w.reference_force != "water_column" else column * rho_f * g * ds ** (d - 1)
     d_eq = w.psi_eq * h
+    if w.support == "kernel":
+        return _kernel_wall_params(case, system, w, force)
     if w.kind == "mlj":
         k = physics.mlj_stiffness(force, h, d_eq)
         return {"k": float(k), "d_w0": h, "D_w": h, "reference_force": force, "d_weq": d_eq}
@@ -354,6 +358,29 @@ def _wall_params(case: Case, system: System, w: Wall) -> dict:
     rho_w = physics.kernel_gradient_wall_density(force, d_eq, m_w, rho_f, h, case.fluid.sound_speed)
     return {"m_w": m_w, "rho_f": rho_f, "rho_w": float(rho_w), "h": h, "c_s": case.fluid.sound_speed,
             "reference_force": force, "d_weq": d_eq}
+
+
+def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> dict:
+    """``support = "kernel"``: the wall supplies what the boundary particles of a particle wall would, the SPH
+    pressure force (and continuity term) of the rows of boundary particles missing behind the plane, at ds/2, 3ds/2,
+    ... (as many rows as reach into the kernel support 2h), each of the fluid particle mass, with the fluid particle's
+    own Tait pressure continued hydrostatically into the wall (``fix wall/mlj law kpress``). In a still tank this
+    is, layer by layer, the force that the fluid particles within 2h of the wall lack (measured on the 2D tank's
+    hydrostatic lattice, ds = 0.005 m: the first layer 77 %, the second 23 % of the column weight), which no law
+    acting on the first layer alone can supply. kgrad: that force alone; mlj: plus the repulsive MLJ law as a
+    barrier, d_w0 = D_w = ds/2 (zero force at the first layer: the rows carry the load there), k from (4.125)
+    for the column weight at psi_eq d_w0."""
+    d, ds, rho_f = case.dimension, case.fluid.spacing, case.fluid.rest_density
+    support = system.derived["kernel_support"]
+    out = {"support": "kernel", "rho0": rho_f, "c_s": case.fluid.sound_speed, "kernel_support": support,
+           "spacing": ds, "m_w": system.derived["particle_mass"],
+           "rows": int(math.ceil(support / ds - 0.5 - 1e-9)), "gravity": list(case.gravity_vector()),
+           "reference_force": force}
+    if w.kind == "mlj":
+        d_w0 = 0.5 * ds
+        out.update(k=float(physics.mlj_stiffness(force, d_w0, w.psi_eq * d_w0)), d_w0=d_w0, D_w=d_w0,
+                   d_weq=w.psi_eq * d_w0)
+    return out
 
 
 def _check_inside(case: Case, system: System) -> None:

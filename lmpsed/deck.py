@@ -258,13 +258,22 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         fixes += region_command(f"wall{w.index}", w.region, d)
         p = w.params
         if has_fluid and w.kind != "solid":
+            rows = None
+            if p.get("support") == "kernel":   # the missing boundary-particle rows (builder._kernel_wall_params)
+                gw = p["gravity"]
+                rows = (f"law kpress {p['rho0']:.10g} {p['c_s']:.10g} {p['kernel_support']:.10g} "
+                        f"{p['spacing']:.10g} {p['m_w']:.10g} {p['rows']} {gw[0]:.10g} {gw[1]:.10g} {gw[2]:.10g}")
             if w.kind == "mlj":
                 law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
+            elif rows:
+                law, rows = rows, None
             else:
                 law = (f"law kgrad {p['m_w']:.10g} {p['rho_f']:.10g} {p['rho_w']:.10g} {p['h']:.10g} "
                        f"{p['c_s']:.10g}")
             fixes.append(f"fix             fluidwall{w.index} fluid wall/mlj wall{w.index} {law}")
             fixes.append(f"fix_modify      fluidwall{w.index} energy yes")
+            if rows:
+                fixes.append(f"fix             fluidwall{w.index}rows fluid wall/mlj wall{w.index} {rows}")
         if w.grains and grains:
             fixes.append(f"fix             grainwall{w.index} grains wall/gran/region granular "
                          f"{granular_model(case, system, wall=True)} region wall{w.index}")

@@ -142,6 +142,10 @@ class Tank(Strict):
     wall_layers: Annotated[int, Field(ge=1, le=6)] = 3      # >= kernel support 2h = 3 ds
     bottom: Literal["particles", "mlj", "kgrad"] = "kgrad"
     bottom_layers: Annotated[int, Field(ge=1, le=6)] = 3
+    # force-law bottom (mlj, kgrad): "law" = the thesis' law alone carries the column (section 5.2.2); "kernel" =
+    # the bottom gives each fluid particle within the kernel support the SPH pressure force of the boundary-particle
+    # rows missing below it (fix wall/mlj law kpress, the particle's own pressure), see Wall.support
+    bottom_support: Literal["law", "kernel"] = "law"
 
 
 class Wall(Strict):
@@ -152,6 +156,11 @@ class Wall(Strict):
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5    # d_weq / d_w0 (section 5.2.2: 1/2)
     reference_force: Pos | Literal["water_column"] = "water_column"
     water_column: Pos | None = None        # m of water above the wall (default: the tank depth)
+    # mlj/kgrad: "law" = the force law alone carries the water (thesis); "kernel" = the wall also supplies the SPH
+    # pressure force of the boundary-particle rows missing behind it (law kpress: rows at ds/2, 3ds/2, ... behind
+    # the plane, the particle's own Tait pressure continued hydrostatically); kgrad is then that force alone, mlj
+    # adds the repulsive MLJ law as a barrier with its zero-force distance at the first layer (ds/2)
+    support: Literal["law", "kernel"] = "law"
 
 
 class LoadCell(Strict):

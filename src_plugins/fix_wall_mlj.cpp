@@ -10,6 +10,13 @@
                                      (4.120) when D_w = d_w0; energy
                                      V = int_delta^D_w F (consistent with 4.119)
      law kgrad m_w rho_f rho_w h c_s kernel-gradient force (4.130-4.131)
+     law kpress rho0 c0 H ds m_w rows gx gy gz
+                                     SPH pressure force (and continuity term)
+                                     of `rows` rows of boundary particles at
+                                     spacing ds behind the wall (the first at
+                                     ds/2), each row smeared over its plane,
+                                     with the particle's own Tait pressure
+                                     continued hydrostatically into the wall
      friction mu_v eta               viscous friction (4.133) at the contact
      damping d                       normal damping (4.49)
    delta = (distance of the particle centre from the wall) - radius; fluid
@@ -31,12 +38,14 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+static constexpr double MY_PI = 3.14159265358979323846;
 
 FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), idregion(nullptr), region(nullptr)
 {
   const char *usage =
-      "fix ID group wall/mlj REGION law mlj k d_w0 D_w | law kgrad m_w rho_f rho_w h c_s "
+      "fix ID group wall/mlj REGION law mlj k d_w0 D_w | law kgrad m_w rho_f rho_w h c_s | "
+      "law kpress rho0 c0 H ds m_w rows gx gy gz "
       "[friction mu_v eta] [damping d] [outside error|ignore]";
   if (narg < 5) error->all(FLERR, "Illegal fix wall/mlj command: {}", usage);
 
@@ -56,6 +65,9 @@ FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
 
   kstiff = d0 = dcut = 0.0;
   m_w = rho_f = rho_w = hsm = c_s = kgA = 0.0;
+  kp_rho0 = kp_B = kp_H = kp_ds = kp_mw = 0.0;
+  kp_g[0] = kp_g[1] = kp_g[2] = 0.0;
+  kp_rows = 0;
   muv = eta = damp = 0.0;
   outside_error = 1;
   law = -1;
@@ -89,6 +101,23 @@ FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
         kgA = alpha / (1.0 + alpha) * m_w * 0.02 * c_s * c_s;
         cutoff = 2.0 * hsm;
         iarg += 7;
+      } else if (strcmp(arg[iarg + 1], "kpress") == 0) {
+        if (iarg + 11 > narg)
+          error->all(FLERR, "fix wall/mlj law kpress needs rho0 c0 H ds m_w rows gx gy gz");
+        law = KPRESS;
+        kp_rho0 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        const double c0 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+        kp_H = utils::numeric(FLERR, arg[iarg + 4], false, lmp);
+        kp_ds = utils::numeric(FLERR, arg[iarg + 5], false, lmp);
+        kp_mw = utils::numeric(FLERR, arg[iarg + 6], false, lmp);
+        kp_rows = utils::inumeric(FLERR, arg[iarg + 7], false, lmp);
+        for (int k = 0; k < 3; k++) kp_g[k] = utils::numeric(FLERR, arg[iarg + 8 + k], false, lmp);
+        if (kp_rho0 <= 0.0 || c0 <= 0.0 || kp_H <= 0.0 || kp_ds <= 0.0 || kp_mw <= 0.0 || kp_rows < 1)
+          error->all(FLERR, "fix wall/mlj: law kpress parameters must be > 0");
+        kp_B = c0 * c0 * kp_rho0 / 7.0;    // Tait B of sph/taitwater (gamma = 7)
+        cutoff = kp_H - 0.5 * kp_ds;       // the first row lies ds/2 behind the wall
+        if (cutoff <= 0.0) error->all(FLERR, "fix wall/mlj: law kpress needs H > ds/2");
+        iarg += 11;
       } else
         error->all(FLERR, "fix wall/mlj: unknown law {}", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "friction") == 0) {
@@ -137,6 +166,8 @@ void FixWallMLJ::init()
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "fix wall/mlj does not support run_style respa");
   if ((muv > 0.0 || damp > 0.0) && !atom->v) error->all(FLERR, "fix wall/mlj needs velocities");
+  if (law == KPRESS && (!atom->rho_flag || !atom->drho || !atom->vest))
+    error->all(FLERR, "fix wall/mlj law kpress needs an SPH atom style (rho, drho, vest)");
 }
 
 void FixWallMLJ::setup(int vflag)
@@ -187,6 +218,27 @@ double FixWallMLJ::kgrad_energy(double delta, double h, double A)
   return A * G;
 }
 
+/* d omega/ds, omega(s) = integral of the Lucy kernel W = C/H^d (1+3q)(1-q)^3 (q = r/H, support H, the kernel of
+   LAMMPS' SPH package) over a plane (dim 3) or a line (dim 2) at distance s from the particle.
+   dim 3: omega = 2 pi int_s^H W r dr, so omega' = -2 pi s W(s).
+   dim 2: omega = int W(sqrt(x^2+s^2)) dx, omega' = s int W'(r)/r dx with W'/r = -12 C/H^4 (1 - r/H)^2,
+   integrated in closed form over |x| < a = sqrt(H^2 - s^2). */
+double FixWallMLJ::lucy_plane_dgrad(double s, double H, int dim)
+{
+  if (s >= H) return 0.0;
+  if (s <= 0.0) return 0.0;
+  const double q = s / H;
+  if (dim == 3) {
+    const double C = 105.0 / (16.0 * MY_PI);
+    const double W = C / (H * H * H) * (1.0 + 3.0 * q) * (1.0 - q) * (1.0 - q) * (1.0 - q);
+    return -2.0 * MY_PI * s * W;
+  }
+  const double C = 5.0 / MY_PI;
+  const double a = sqrt(H * H - s * s);
+  const double I = -(s * s / H) * log((a + H) / s) + (s * s * a + a * a * a / 3.0) / (H * H);
+  return -24.0 * C * s / (H * H * H * H) * I;
+}
+
 void FixWallMLJ::post_force(int vflag)
 {
   double **x = atom->x;
@@ -198,6 +250,15 @@ void FixWallMLJ::post_force(int vflag)
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   const int sphere = (radius && omega && torque) ? 1 : 0;
+  double *rho = atom->rho;
+  double *drho = atom->drho;
+  double **vest = atom->vest;
+  int *type = atom->type;
+  double *mass = atom->mass;
+  double *rmass = atom->rmass;
+  const int dim = domain->dimension;
+  // law kpress: boundary-particle mass per area of a row (per length in 2D)
+  const double kp_K = (law == KPRESS) ? kp_mw / (dim == 3 ? kp_ds * kp_ds : kp_ds) : 0.0;
 
   region->prematch();
   v_init(vflag);
@@ -232,6 +293,36 @@ void FixWallMLJ::post_force(int vflag)
         // (4.118) in x = delta: R = D_w, r0 = d_w0 (no sphere radius)
         fn = PairMLJ::mlj_force(delta, dcut, d0, kstiff);
         eng = PairMLJ::mlj_energy(delta, dcut, d0, kstiff);
+      } else if (law == KPRESS) {
+        if (delta <= 0.0) {
+          noutside++;
+          continue;
+        }
+        // rows of boundary particles (mass m_w, spacing ds) at s_k = delta + (k + 1/2) ds behind the wall, each
+        // smeared over its plane: sum_j m_j grad_i W_ij = -K omega'(s_k) (-n) per row, K = m_w / ds^(d-1).
+        // Pressure of row k: the particle's own Tait pressure continued hydrostatically, p_k = p_i + rho_i
+        // (-g.n) s_k, density rho_k from the Tait EOS; force as in sph/taitwater,
+        // F = m_i K sum_k (p_i/rho_i^2 + p_k/rho_k^2) |omega'(s_k)| n, and the rows' continuity term
+        // drho_i/dt += K sum_k |omega'(s_k)| (-vest_i . n) (rows at rest).
+        const double mi = mass ? mass[type[i]] : rmass[i];
+        const double rhoi = rho[i];
+        const double ri = rhoi / kp_rho0;
+        const double pres = kp_B * (ri * ri * ri * ri * ri * ri * ri - 1.0);
+        const double gam = -(kp_g[0] * nx + kp_g[1] * ny + kp_g[2] * nz);
+        double sw = 0.0, sf = 0.0;
+        for (int k = 0; k < kp_rows; k++) {
+          const double s = delta + (k + 0.5) * kp_ds;
+          if (s >= kp_H) break;
+          const double w = -lucy_plane_dgrad(s, kp_H, dim);
+          double pk = pres + rhoi * gam * s;
+          if (pk < -0.999 * kp_B) pk = -0.999 * kp_B;
+          const double rhok = kp_rho0 * pow(1.0 + pk / kp_B, 1.0 / 7.0);
+          sf += (pres / (rhoi * rhoi) + pk / (rhok * rhok)) * w;
+          sw += w;
+        }
+        fn = mi * kp_K * sf;
+        eng = 0.0;
+        drho[i] -= kp_K * sw * (vest[i][0] * nx + vest[i][1] * ny + vest[i][2] * nz);
       } else {
         if (delta <= 0.0) {
           noutside++;

@@ -1,7 +1,9 @@
 /* -*- c++ -*- ----------------------------------------------------------
    lmpsed plugin: fluid-wall interaction of Vetsch (2012), section 4.4,
    on a LAMMPS region: MLJ wall force (4.118/4.120) or kernel-gradient
-   wall force (4.130-4.131), viscous friction (4.133), normal damping (4.49).
+   wall force (4.130-4.131), or the kernel-gradient force of the missing
+   boundary-particle rows driven by the particle's own pressure (law kpress),
+   viscous friction (4.133), normal damping (4.49).
    Documentation: fix_wall_mlj.md
 ------------------------------------------------------------------------- */
 
@@ -35,14 +37,19 @@ class FixWallMLJ : public Fix {
   // F(delta) = A Gamma(q)/delta, q = delta/h; energy V = int_delta^{2h} F = A G(q)
   static double kgrad_force(double delta, double h, double A);
   static double kgrad_energy(double delta, double h, double A);
+  // law kpress: d omega / ds of the Lucy kernel (support H) integrated over a plane at distance s,
+  // omega(s) = int_plane W dA (dim 2: a line); <= 0, zero for s >= H
+  static double lucy_plane_dgrad(double s, double H, int dim);
 
  protected:
-  enum { MLJ, KGRAD };
+  enum { MLJ, KGRAD, KPRESS };
   int law;
   char *idregion;
   class Region *region;
   double kstiff, d0, dcut;                    // law mlj: k [N], d_w0 [m], D_w [m]
   double m_w, rho_f, rho_w, hsm, c_s, kgA;    // law kgrad
+  double kp_rho0, kp_B, kp_H, kp_ds, kp_mw, kp_g[3];    // law kpress: rho0, Tait B, support, row spacing,
+  int kp_rows;                                          // boundary-particle mass, gravity; number of rows
   double muv, eta, damp;                      // friction mu_v [-], eta [s/m]; damping d [N s/m]
   double cutoff;                              // interaction range from the wall [m]
   int outside_error;

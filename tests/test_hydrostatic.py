@@ -1,6 +1,7 @@
 """Still 2D tank (cases/hydrostatic/tank_2d.toml, coarsened to ds = 0.01 m; c_s = 14 m/s, alpha = 0.01,
 Fourtakas density diffusion 0.1, alpha_s = 0.125), 2 s: the hydrostatic criteria of issue 5 computed by
-lmpsed/hydrostatic.py from ``lmpsed run``'s results.json, for the particle and kernel-gradient bottoms.
+lmpsed/hydrostatic.py from ``lmpsed run``'s results.json, for the particle bottom, the force-law bottoms with the
+missing boundary rows (``tank.bottom_support = "kernel"``) and the thesis' kernel-gradient law alone (``"law"``).
 
 The full-size runs (ds = 0.005 m, 2D and 3D, all bottoms, with and without density diffusion) are in
 benchmarks/hydrostatic.py; their table is in docs/sph.md.
@@ -35,10 +36,17 @@ def particles(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def kgrad(tmp_path_factory):
-    return run(tmp_path_factory, "kgrad")
+    """the thesis' kernel-gradient law alone (tank.bottom_support = "law")"""
+    return run(tmp_path_factory, "kgrad", "tank.bottom_support=law")
 
 
-def check_common(res):
+@pytest.fixture(scope="module", params=["kgrad", "mlj"])
+def kernel_bottom(tmp_path_factory, request):
+    """force-law bottom with the missing boundary-particle rows (tank.bottom_support = "kernel", the case's)"""
+    return run(tmp_path_factory, request.param, "tank.bottom_support=kernel")
+
+
+def check_common(res, energy=True):
     m = res["metrics"]
     print({k: v for k, v in m.items() if not k.startswith("pressure_line")})
     assert res["simulated_time"] == pytest.approx(2.0, abs=1e-3)
@@ -49,8 +57,9 @@ def check_common(res):
     assert abs(m["free_surface_mean_m"] - (0.1 - DS / 2)) <= DS
     # total energy (kinetic + potential + Tait elastic + wall law) falls, and never rises by more than
     # 1e-5 of itself between two samples (the density diffusion term is not exactly energy-neutral)
-    assert m["energy_change_j"] < 0
-    assert m["energy_max_increase_j"] <= 1e-5 * abs(m["energy_start_j"])
+    if energy:
+        assert m["energy_change_j"] < 0
+        assert m["energy_max_increase_j"] <= 1e-5 * abs(m["energy_start_j"])
     assert m["kinetic_energy_end_j"] < 1e-3 * m["energy_start_j"]   # still water
 
 
@@ -59,11 +68,20 @@ def test_particle_bottom_hydrostatic(particles):
     assert particles["metrics"]["pressure_error_max_pct"] <= 2.0
 
 
+def test_kernel_bottom_hydrostatic(kernel_bottom):
+    """mlj and kgrad bottoms with the rows' pressure force (law kpress): the 2% criterion met. The rows' force
+    follows the particle's pressure and has no potential, the energy it exchanges is not in the budget, so the
+    energy criterion is not asserted (measured here: mlj +2.4e-4 J over 2 s, largest rise 2.1e-3 J per sample;
+    see docs/sph.md)."""
+    check_common(kernel_bottom, energy=False)
+    assert kernel_bottom["metrics"]["pressure_error_max_pct"] <= 2.0
+
+
 def test_kgrad_bottom_stable_and_level(kgrad):
     check_common(kgrad)
 
 
-@pytest.mark.xfail(strict=True, reason="the kernel-gradient bottom does not meet the 2% criterion: the "
+@pytest.mark.xfail(strict=True, reason="the thesis' kernel-gradient law alone does not meet the 2% criterion: the "
                    "pressure rises next to the force-law bottom (thesis Fig. 5-4 remarks); measured 7.0% here "
                    "(ds = 0.01 m) and 4.9% at ds = 0.005 m after 2 s, see docs/sph.md")
 def test_kgrad_bottom_pressure(kgrad):

@@ -5,13 +5,15 @@
 Runs, one after another (never in parallel), ``lmpsed run`` for
 
 - tank2d:   cases/hydrostatic/tank_2d.toml, bottom = particles | mlj | kgrad, density diffusion on (the case:
-            Fourtakas, delta = 0.1) and off (plain sph/taitwater), 2 s;
+            Fourtakas, delta = 0.1) and off (plain sph/taitwater), 2 s; the force-law bottoms with the case's
+            bottom_support = "kernel" and, as "_law", with the thesis' law alone (bottom_support = "law");
 - tank3d:   cases/hydrostatic/tank_3d.toml, the same matrix over ``--time3d`` seconds (a 2 s 3D run takes
             about 25 min on one shared core: 16,652 particles, ~20 steps/s);
 - noise:    2D tank with particle bottom at alpha = 0.2, where plain LAMMPS survives: pressure noise with and
             without density diffusion;
 - dambreak: cases/dambreak/dambreak_2d.toml with and without density diffusion (alpha = 0.01 and 0.2);
-- tuning:   alternatives tried for the force-law bottoms (Molteni variant, XSPH, Antuono) and alpha_s = 0.25;
+- tuning:   alternatives tried for the thesis' force-law bottoms (bottom_support = "law": Molteni variant, XSPH,
+            Antuono) and alpha_s = 0.25;
 - tank3d_long (not default): the 3D kgrad tank to 0.6 s.
 
 and tabulates results.json metrics (lmpsed/hydrostatic.py) plus, for the dam break, the same noise, mass and
@@ -47,6 +49,8 @@ def plan(groups, time3d):
         for b in BOTTOMS:
             runs.append((f"tank2d_{b}_delta", T2D, [f"tank.bottom={b}"]))
             runs.append((f"tank2d_{b}_plain", T2D, [f"tank.bottom={b}"] + NODIFF))
+            if b != "particles":
+                runs.append((f"tank2d_{b}_law_delta", T2D, [f"tank.bottom={b}", "tank.bottom_support=law"]))
     if "tank3d" in groups:
         for b in BOTTOMS:
             runs.append((f"tank3d_{b}_delta", T3D, [f"tank.bottom={b}", f"run.time={time3d}"]))
@@ -61,12 +65,14 @@ def plan(groups, time3d):
         runs.append(("dambreak_a0.01_antuono", DAM, ["fluid.density_diffusion_variant=antuono"]))
     if "tuning" in groups:
         for b in ("mlj", "kgrad"):
-            runs.append((f"tank2d_{b}_molteni", T2D, [f"tank.bottom={b}", "fluid.density_diffusion_variant=molteni"]))
-            runs.append((f"tank2d_{b}_fourtakas_xsph0.5", T2D, [f"tank.bottom={b}", "fluid.xsph_epsilon=0.5"]))
-        runs.append(("tank2d_kgrad_antuono", T2D, ["tank.bottom=kgrad", "fluid.density_diffusion_variant=antuono"]))
+            law = [f"tank.bottom={b}", "tank.bottom_support=law"]
+            runs.append((f"tank2d_{b}_molteni", T2D, law + ["fluid.density_diffusion_variant=molteni"]))
+            runs.append((f"tank2d_{b}_fourtakas_xsph0.5", T2D, law + ["fluid.xsph_epsilon=0.5"]))
+        runs.append(("tank2d_kgrad_antuono", T2D, ["tank.bottom=kgrad", "tank.bottom_support=law",
+                                                   "fluid.density_diffusion_variant=antuono"]))
         runs.append(("tank2d_particles_cfl0.25", T2D, ["tank.bottom=particles", "run.cfl=0.25"]))
     if "tank3d_long" in groups:   # not in the default set: ~12 min on one core
-        runs.append(("tank3d_kgrad_delta_t0.6", T3D, ["tank.bottom=kgrad", "run.time=0.6"]))
+        runs.append(("tank3d_kgrad_delta_t0.6", T3D, ["tank.bottom=kgrad", "tank.bottom_support=law", "run.time=0.6"]))
     return runs
 
 

@@ -5,7 +5,8 @@ masses, SPH densities), the grains, the force-law walls and every derived number
 stiffnesses, time step with the limit that set it), each computed by :mod:`lmpsed.physics`.
 
 LAMMPS types: 1 = fluid, 2 = fixed boundary particles (fix sph/stationary), 3.. = one type per grain
-(so each grain's MLJ stiffness, which depends on its radius (5.1), has its own pair coefficients).
+(so each grain's MLJ stiffness, which depends on its radius (5.1), has its own pair coefficients); with
+``coupling.method = "boundary_particles"`` one more type after the grains for the grains' surface particles.
 """
 from __future__ import annotations
 
@@ -34,6 +35,7 @@ class GrainSpec:
     velocity: list
     load_cell: dict | None     # {"stiffness", "anchor", "initial_force"}
     mlj: dict                  # k, d_w0, D_w, friction, friction_slope, damping, reference_force
+    surface: tuple | None = None   # boundary_particles coupling: (first, last) atom ID of its surface particles
 
 
 @dataclass
@@ -59,15 +61,20 @@ class System:
     grains: list = field(default_factory=list)
     walls: list = field(default_factory=list)
     derived: dict = field(default_factory=dict)
+    surface_type: int = 0      # LAMMPS type of the grains' surface particles (0: MLJ coupling, none)
 
     @property
     def ntypes(self) -> int:
-        return max(FIRST_GRAIN - 1 + len(self.grains), BOUNDARY)
+        return max(FIRST_GRAIN - 1 + len(self.grains) + (1 if self.surface_type else 0), BOUNDARY)
 
     @property
     def counts(self) -> dict:
-        return {"fluid": int(np.sum(self.type == FLUID)), "boundary": int(np.sum(self.type == BOUNDARY)),
-                "grains": int(np.sum(self.type >= FIRST_GRAIN)), "total": int(len(self.type))}
+        grains = (self.type >= FIRST_GRAIN) & (self.type != self.surface_type)
+        out = {"fluid": int(np.sum(self.type == FLUID)), "boundary": int(np.sum(self.type == BOUNDARY)),
+               "grains": int(np.sum(grains)), "total": int(len(self.type))}
+        if self.surface_type:
+            out["grain_surface"] = int(np.sum(self.type == self.surface_type))
+        return out
 
 
 def lattice(lo, hi, ds) -> np.ndarray:
@@ -183,7 +190,11 @@ def build_system(case: Case) -> System:
     system = System(d, list(case.domain.lo), list(case.domain.hi),
                     list(case.domain.periodic or [False] * d), x, typ, diameter, mass, rho, derived=derived)
     _add_grains(case, system)
+    if case.coupling.method == "boundary_particles" and system.grains and fluid is not None:
+        _body_fitted_fluid(case, system, blocks)
     _remove_fluid_inside_grains(system)
+    if case.coupling.method == "boundary_particles" and system.grains:
+        _add_grain_surfaces(case, system)
     if system.grains:
         gs = min(system.grains, key=lambda s: s.radius)
         derived["youngs_modulus"] = case.material.effective_youngs_modulus(gs.radius, gs.density)
@@ -291,9 +302,122 @@ def _remove_fluid_inside_grains(system: System) -> None:
     system.derived["fluid_removed_inside_grains"] = n
 
 
+def _shell(r: float, ds: float, dim: int, k: int) -> np.ndarray:
+    """Points on a circle (2D, equal angles) or sphere (3D, Fibonacci lattice) of radius r about the origin,
+    round(area / ds^(dim-1)) of them, turned by the shell number k against the neighbouring shells."""
+    if dim == 2:
+        n = max(3, int(round(2.0 * math.pi * r / ds)))
+        a = 2.0 * math.pi * (np.arange(n) + 0.5 * (k % 2)) / n
+        return np.stack([r * np.cos(a), r * np.sin(a), np.zeros(n)], axis=1)
+    n = max(4, int(round(4.0 * math.pi * r * r / (ds * ds))))
+    i = np.arange(n)
+    z = 1.0 - (2.0 * i + 1.0) / n
+    rho = np.sqrt(1.0 - z * z)
+    phi = math.pi * (3.0 - math.sqrt(5.0)) * i + k * 1.0
+    return r * np.stack([rho * np.cos(phi), rho * np.sin(phi), z], axis=1)
+
+
+def surface_points(radius: float, ds: float, dim: int, depth: float) -> np.ndarray:
+    """Boundary particles resolving a sphere (3D) or disc (2D) of ``radius`` centred at the origin: shells at
+    r_k = radius - (k + 1/2) ds, k = 0, 1, ..., as long as (k + 1/2) ds < ``depth`` (the kernel support: deeper
+    particles have no fluid neighbour), each with round(area / ds^(dim-1)) points (:func:`_shell`), and one
+    point at the centre where the innermost shell would have a radius below ds/2. Each particle then stands
+    for a volume ~ ds^dim, as a fluid particle does. Shape (n, 3)."""
+    pts = []
+    k = 0
+    while (k + 0.5) * ds < depth:
+        r = radius - (k + 0.5) * ds
+        if r < 0.5 * ds * (1.0 - 1e-9):        # (r = ds/2 exactly: a disc/ball of radius ds is left, a shell)
+            if r > -0.5 * ds:
+                pts.append(np.zeros((1, 3)))
+            break
+        pts.append(_shell(r, ds, dim, k))
+        k += 1
+    return np.concatenate(pts) if pts else np.zeros((0, 3))
+
+
+def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
+    """coupling.method = "boundary_particles": replace the lattice fluid within r_s + n ds of each grain centre
+    (n ds >= the kernel support) by n shells of fluid particles at r_s + (k + 1/2) ds, laid out as the grain's
+    surface shells (:func:`surface_points`), where they fall inside a fluid block. On the lattice, the number
+    of fluid particles removed from a grain's place is whatever lattice points lie inside r_s (4 or 32 where
+    pi r^2 / ds^2 = 7.07 or 28.3, by the lattice's offset), and the water at rest keeps that hole: the
+    buoyancy came out as rho g (removed particles) ds^dim, 14% low or 13% high (measured, 2D). Body-fitted
+    shells hold one particle per ds^dim of their annulus, so the hole the water leaves is the grain's
+    volume to within the shells' rounding; the lattice's mismatch is moved beyond the kernel's reach. Only for
+    grains whose ball of radius r_s + n ds lies inside one fluid block (a grain held above the surface or
+    near a wall keeps the plain lattice)."""
+    d, ds = case.dimension, case.fluid.spacing
+    der = system.derived
+    support = der["kernel_support"]
+    n = int(math.ceil(support / ds - 1e-9))
+    g = float(np.linalg.norm(case.gravity_vector()))
+    up = d - 1
+    remove = np.zeros(len(system.x), bool)
+    new = []
+    for gs in system.grains:
+        c = gs.centers[0]
+        outer = gs.radius + n * ds
+        if not any(np.all((c[:d] - outer >= np.asarray(b["lo"], float)) & (c[:d] + outer <= np.asarray(b["hi"], float)))
+                   for b in blocks):
+            continue        # not surrounded by water (e.g. held above the surface): the lattice is left as it is
+        r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
+        remove |= (system.type == FLUID) & (r2 < outer ** 2)
+        for k in range(n):
+            r = gs.radius + (k + 0.5) * ds
+            pts = _shell(r, ds, d, k) + c
+            ok = np.zeros(len(pts), bool)
+            for b in blocks:
+                lo, hi = np.asarray(b["lo"], float), np.asarray(b["hi"], float)
+                ok |= np.all((pts[:, :d] >= lo) & (pts[:, :d] < hi), axis=1)
+            for b in blocks:
+                surf = b.get("surface") if b.get("surface") is not None else b["hi"][up]
+                sel = ok & np.all((pts[:, :d] >= np.asarray(b["lo"])) & (pts[:, :d] < np.asarray(b["hi"])), axis=1)
+                if np.any(sel):
+                    rho = (_hydrostatic(pts[sel, up], surf, case.fluid.rest_density, der["tait_B"], g)
+                           if b.get("hydrostatic", True) else np.full(int(sel.sum()), case.fluid.rest_density))
+                    new.append((pts[sel], rho))
+                    ok &= ~sel
+    keep = ~remove
+    for name in ("x", "type", "diameter", "mass", "rho"):
+        setattr(system, name, getattr(system, name)[keep])
+    if new:
+        xs = np.concatenate([p for p, _ in new])
+        system.x = np.vstack([system.x, xs])
+        system.type = np.concatenate([system.type, np.full(len(xs), FLUID)])
+        system.diameter = np.concatenate([system.diameter, np.zeros(len(xs))])
+        system.mass = np.concatenate([system.mass, np.full(len(xs), der["particle_mass"])])
+        system.rho = np.concatenate([system.rho, np.concatenate([r for _, r in new])])
+    der["fluid_body_fitted"] = {"removed": int(remove.sum()), "added": int(sum(len(p) for p, _ in new)),
+                                "shells": n}
+
+
+def _add_grain_surfaces(case: Case, system: System) -> None:
+    """coupling.method = "boundary_particles": append each grain's surface particles (one extra LAMMPS type,
+    fluid particle mass, hydrostatic density at their depth) and record their atom IDs."""
+    d, ds = case.dimension, case.fluid.spacing
+    der = system.derived
+    system.surface_type = FIRST_GRAIN + len(system.grains)
+    g = float(np.linalg.norm(case.gravity_vector()))
+    surface = der.get("water_surface")
+    for gs in system.grains:
+        pts = surface_points(gs.radius, ds, d, der["kernel_support"]) + gs.centers[0]
+        first = len(system.x) + 1
+        system.x = np.vstack([system.x, pts])
+        system.type = np.concatenate([system.type, np.full(len(pts), system.surface_type)])
+        system.diameter = np.concatenate([system.diameter, np.zeros(len(pts))])
+        system.mass = np.concatenate([system.mass, np.full(len(pts), der["particle_mass"])])
+        z = pts[:, d - 1]
+        rho = (_hydrostatic(z, surface, case.fluid.rest_density, der["tait_B"], g) if surface is not None
+               else np.full(len(pts), case.fluid.rest_density))
+        system.rho = np.concatenate([system.rho, rho])
+        gs.surface = (first, len(system.x))
+    der["surface_particles_per_grain"] = [g.surface[1] - g.surface[0] + 1 for g in system.grains]
+
+
 def _grain_mlj(case: Case, gr, centers) -> dict:
     """MLJ parameters of the fluid-grain law, eq. (5.1): k = F ((h + r) / (h (1 - psi_eq)))^4."""
-    if case.fluid is None:
+    if case.fluid is None or case.coupling.method != "mlj":
         return {}
     c, d = case.coupling, case.dimension
     ds, rho_f = case.fluid.spacing, case.fluid.rest_density

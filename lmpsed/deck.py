@@ -35,6 +35,7 @@ class Deck:
     dt: float
     data: str                    # contents of the data file
     variables: dict[str, str]    # time-series name -> LAMMPS equal-style variable name
+    files: dict[str, str] = field(default_factory=dict)   # further input files (name -> contents)
 
     def text(self) -> str:
         out = [self.setup]
@@ -47,6 +48,8 @@ class Deck:
     def write(self, folder: Path, name: str = "in.lmpsed") -> Path:
         folder.mkdir(parents=True, exist_ok=True)
         (folder / DATA_FILE).write_text(self.data)
+        for fname, text in self.files.items():
+            (folder / fname).write_text(text)
         path = folder / name
         path.write_text(self.text())
         return path
@@ -148,10 +151,16 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
 
     # groups
     groups = [f"group fluid type {FLUID}", f"group boundary type {BOUNDARY}"]
+    S = system.surface_type
     if grains:
-        groups.append(f"group grains type {FIRST_GRAIN}:{ntypes}")
+        groups.append(f"group grains type {FIRST_GRAIN}:{FIRST_GRAIN + len(grains) - 1}")
         for g in grains:
             groups.append(f"group grain{g.index} type {g.type}")
+        if S:   # boundary-particle coupling: each grain + its surface particles are one rigid body
+            groups.append(f"group grain_surface type {S}")
+            for g in grains:
+                groups.append(f"group grain{g.index}_surface id {g.surface[0]}:{g.surface[1]}")
+                groups.append(f"group grain{g.index}_body union grain{g.index} grain{g.index}_surface")
     else:
         groups.append("group grains empty")
     groups.append("group mobile union fluid grains")
@@ -162,6 +171,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     masses.append(f"mass {BOUNDARY} {fluid_mass:.12g}")
     for g in grains:
         masses.append(f"mass {g.type} {g.mass:.12g}")   # per-type mass is required by hybrid; per-atom rmass is used
+    if S:
+        masses.append(f"mass {S} {fluid_mass:.12g}")    # the SPH sums read the per-type mass
 
     # pair styles
     substyles, coeffs = [], []
@@ -170,12 +181,17 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         support = der["kernel_support"]
         if f.viscosity == "artificial":
             substyles.append("sph/taitwater")
-            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/taitwater {f.rest_density:.10g} "
-                          f"{f.sound_speed:.10g} {der['lammps_alpha']:.10g} {support:.10g}")
+            sph_args = (f"sph/taitwater {f.rest_density:.10g} {f.sound_speed:.10g} {der['lammps_alpha']:.10g} "
+                        f"{support:.10g}")
         else:
             substyles.append("sph/taitwater/morris")
-            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/taitwater/morris {f.rest_density:.10g} "
-                          f"{f.sound_speed:.10g} {f.dynamic_viscosity:.10g} {support:.10g}")
+            sph_args = (f"sph/taitwater/morris {f.rest_density:.10g} {f.sound_speed:.10g} "
+                        f"{f.dynamic_viscosity:.10g} {support:.10g}")
+        coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} {sph_args}")
+        if S:   # grain surface particles: SPH pressure and viscous forces with fluid and wall particles
+            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {S} {sph_args}")
+            # (S S sets the type's rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded)
+            coeffs.append(f"pair_coeff {S} {S} {sph_args}")
     if has_fluid and case.fluid.density_diffusion > 0:
         f = case.fluid
         variant = f.density_diffusion_variant
@@ -193,9 +209,12 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                       f"{der['kernel_support']:.10g} {f.spacing:.10g}")
     if has_fluid and grains:
         pressure = [g for g in grains if g.mlj.get("pressure")]
-        substyles += (["mlj"] if len(pressure) < len(grains) else []) + (["mlj/pressure"] if pressure else [])
+        plain = [g for g in grains if g.mlj and not g.mlj.get("pressure")]
+        substyles += (["mlj"] if plain else []) + (["mlj/pressure"] if pressure else [])
         for g in grains:
             p = g.mlj
+            if not p:
+                continue
             extra = ""
             if p["friction"] > 0:
                 extra += f" friction {p['friction']:.10g} {p['friction_slope']:.10g}"
@@ -211,7 +230,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                           f"{p['D_w']:.10g}{extra}")
     if grains:
         substyles.append("granular")
-        grain_types = f"{FIRST_GRAIN}*{ntypes}" if has_fluid else "*"   # dry: all (empty fluid types too)
+        last = FIRST_GRAIN + len(grains) - 1
+        grain_types = f"{FIRST_GRAIN}*{last}" if has_fluid else "*"   # dry: all (empty fluid types too)
         coeffs.append(f"pair_coeff {grain_types} {grain_types} granular {granular_model(case, system)}")
     if not substyles:
         raise ValueError("the case has neither fluid nor grains: nothing to simulate")
@@ -228,6 +248,10 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     neighbor = [f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"]
     if has_fluid:
         neighbor.append(f"neigh_modify    exclude type {BOUNDARY} {BOUNDARY}")
+    if S:   # surface particles: no pairs within a body, none with the grain centres (granular only)
+        neighbor.append(f"neigh_modify    exclude type {S} {S}")
+        for g in grains:
+            neighbor.append(f"neigh_modify    exclude type {g.type} {S}")
     for g in grains:   # a load cell measures the fluid force only: no contact with fixed supports (5.2.3)
         if g.load_cell:
             for s in grains:
@@ -246,6 +270,12 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     if has_fluid:
         fixes.append("fix             integrate_fluid fluid sph")
         fixes.append("fix             integrate_boundary boundary sph/stationary")
+        if S:   # surface particles: density from the surrounding fluid's pressure (Adami et al. 2012),
+            # velocity (vest) from the rigid motion
+            gv = der["gravity_vector"]
+            fixes.append(f"fix             integrate_surface grain_surface sph/moving extrapolate fluid "
+                         f"{case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
+                         f"{der['kernel_support']:.10g} {gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}")
         fixes.append("fix             vestsync all sph/vestsync")
     if has_fluid and case.fluid.xsph_epsilon > 0:
         fixes.append(f"fix             xsph fluid sph/xsph {case.fluid.xsph_epsilon:.10g} {der['kernel_support']:.10g}")
@@ -278,6 +308,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             fixes.append(f"fix             grainwall{w.index} grains wall/gran/region granular "
                          f"{granular_model(case, system, wall=True)} region wall{w.index}")
     stages_at: dict[float, list[str]] = {0.0: []}
+    files: dict[str, str] = {}
     disc = " disc" if d == 2 else ""
     for g in grains:
         if g.load_cell:
@@ -289,8 +320,22 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             continue
         t = round(g.hold_until / dt) * dt
         cmds = stages_at.setdefault(t, [])
-        cmds.append(f"fix             integrate_grain{g.index} grain{g.index} nve/sphere{disc}")
-        if any(abs(v) > 0 for v in g.velocity):
+        if S:
+            # one rigid body (grain centre + surface particles) with the grain's exact mass and inertia
+            # (the surface particles' masses are SPH weights, not inertia): fix rigid infile
+            fname = f"rigid_grain{g.index}.txt"
+            c = g.centers[0]
+            inertia = (0.5 if d == 2 else 0.4) * g.mass * g.radius ** 2
+            files[fname] = ("# lmpsed: grain rigid body, ID mass xcm ycm zcm ixx iyy izz ixy ixz iyz "
+                            "vxcm vycm vzcm lx ly lz ix iy iz\n1\n"
+                            f"1 {g.mass:.12g} {c[0]:.12g} {c[1]:.12g} {c[2]:.12g} {inertia:.12g} "
+                            f"{inertia:.12g} {inertia:.12g} 0 0 0 {g.velocity[0]:.12g} {g.velocity[1]:.12g} "
+                            f"{g.velocity[2]:.12g} 0 0 0 0 0 0\n")
+            cmds.append(f"fix             integrate_grain{g.index} grain{g.index}_body rigid single "
+                        f"infile {fname}")
+        else:
+            cmds.append(f"fix             integrate_grain{g.index} grain{g.index} nve/sphere{disc}")
+        if any(abs(v) > 0 for v in g.velocity) and not S:   # (rigid body: its vcm in the infile)
             cmds.append(f"velocity        grain{g.index} set {g.velocity[0]:.10g} {g.velocity[1]:.10g} "
                         f"{g.velocity[2]:.10g}")
     if d == 2:
@@ -303,9 +348,11 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         if len(g.centers) != 1:
             continue
         for quant, fn in (("position", "xcm"), ("velocity", "vcm"), ("force_total", "fcm")):
+            # the force on a boundary-particle grain acts on its surface particles: sum over the whole body
+            grp = f"grain{g.index}_body" if (S and fn == "fcm") else f"grain{g.index}"
             for ax in axes:
                 name = f"g{g.index}_{fn}_{ax}"
-                outputs.append(f"variable        {name} equal {fn}(grain{g.index},{ax})")
+                outputs.append(f"variable        {name} equal {fn}({grp},{ax})")
                 variables[f"grain{g.index}/{quant}_{ax}"] = name
         if g.load_cell:
             for i, ax in enumerate(axes):
@@ -373,4 +420,4 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         pair_style=pair_style, pair_coeffs="\n".join(coeffs), neighbor="\n".join(neighbor),
         dt=f"{dt:.10g}", fixes="\n".join(fixes), output="\n".join(outputs),
     )
-    return Deck(setup, stages, dt, data_file(system), variables)
+    return Deck(setup, stages, dt, data_file(system), variables, files)

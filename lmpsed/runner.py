@@ -104,7 +104,10 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
         t_run0 = time.perf_counter()
         last_print = t_run0
         for stage in deck.stages:
-            eng.commands(stage.commands)
+            cmds = stage.commands
+            for fname in deck.files:     # further input files (fix rigid infile), absolute in-process
+                cmds = [c.replace(f" infile {fname}", f" infile {out.resolve() / fname}") for c in cmds]
+            eng.commands(cmds)
             if stage.commands:
                 eng.command("run 0 post no")
             left = stage.steps

@@ -230,7 +230,13 @@ class Material(Strict):
 
 
 class Coupling(Strict):
-    """MLJ fluid-grain force law (section 4.4.1, eq. 5.1)."""
+    """Fluid-grain coupling. ``method = "mlj"`` (default, the thesis): the MLJ force law between fluid particles
+    and the grain centre (section 4.4.1, eq. 5.1), parameterised by the fields below. ``method =
+    "boundary_particles"``: the grain surface is resolved by SPH boundary particles (shells at r_s - ds/2,
+    r_s - 3ds/2, ...) that move with the grain as one rigid body (LAMMPS ``fix rigid``) and take part in the SPH
+    momentum and continuity equations like the tank's wall particles; the fluid force on the grain is then the
+    SPH pressure and viscous force on them, with no force-law parameter (the MLJ fields are ignored)."""
+    method: Literal["mlj", "boundary_particles"] = "mlj"
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h
@@ -319,6 +325,16 @@ class Case(Strict):
             for name in ("center", "velocity", "lo", "hi", "offset"):
                 if getattr(g, name) is not None:
                     _dim_check(f"grains.{i}.{name}", getattr(g, name), d)
+        if self.coupling.method == "boundary_particles":
+            if self.fluid is None:
+                raise ValueError("coupling.method = 'boundary_particles' needs a [fluid] table")
+            for i, g in enumerate(self.grains):
+                if g.kind != "sphere":
+                    raise ValueError(f"grains.{i}.kind = '{g.kind}': coupling.method = 'boundary_particles' "
+                                     "supports grains of kind 'sphere' only (one rigid body each)")
+                if g.radius < self.fluid.spacing:
+                    raise ValueError(f"grains.{i}.radius = {g.radius} must be >= fluid.spacing = "
+                                     f"{self.fluid.spacing} for coupling.method = 'boundary_particles'")
         return self
 
     # -- derived ------------------------------------------------------------------------------------

@@ -199,7 +199,9 @@ def settling_metrics(case, system, series) -> tuple[dict, dict]:
         m["reynolds_number_artificial"] = float(abs(w) * 2.0 * g.radius / nu_art) if math.isfinite(w) else None
     mp = system.derived["particle_mass"]
     m["grain_to_fluid_particle_mass"] = g.mass / mp
-    m["mlj_stiffness"] = g.mlj["k"]
+    if g.mlj:
+        m["mlj_stiffness"] = g.mlj["k"]
+    m["coupling_method"] = case.coupling.method
     # fluid force on the sphere over the window (section 5.3.3: its spectrum)
     ff = fluid_force(case, system, series)
     key = f"grain1/force_fluid_{up}"

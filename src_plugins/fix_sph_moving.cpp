@@ -1,0 +1,265 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: fix sph/moving
+
+   Boundary particles whose positions and velocities are set by another
+   fix (fix rigid for the surface particles of a grain, fix move for a
+   moving wall). LAMMPS' SPH pair styles read the velocity estimate vest,
+   which only fix sph sets; for atoms integrated by another fix it would
+   stay zero, so that the fluid would see a moving body as a fixed one
+   (no relative velocity in the artificial viscosity and in the continuity
+   equation). This fix
+     - integrates density and internal energy in two half steps, as fix
+       sph/stationary does (d rho/dt from the continuity equation, 4.14),
+     - sets vest = v after the positions are updated (post_integrate),
+       before the ghost atoms are communicated, and at set-up.
+   Define it after the fix that moves the atoms and before
+   fix sph/vestsync (which sends vest to the ghosts at set-up).
+------------------------------------------------------------------------- */
+
+#include "fix_sph_moving.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
+    list(nullptr), sums(nullptr), nmax(0)
+{
+  gvec[0] = gvec[1] = gvec[2] = 0.0;
+  if ((atom->esph_flag != 1) || (atom->rho_flag != 1) || (atom->vest_flag != 1))
+    error->all(FLERR, "Fix sph/moving requires atom attributes esph, rho and vest (atom_style sph)");
+  if (narg == 3) {
+    extrapolate = 0;
+  } else if (narg == 11 && strcmp(arg[3], "extrapolate") == 0) {
+    extrapolate = 1;
+    const int ig = group->find(arg[4]);
+    if (ig < 0) error->all(FLERR, "Fix sph/moving: fluid group {} does not exist", arg[4]);
+    fluidbit = group->bitmask[ig];
+    rho0 = utils::numeric(FLERR, arg[5], false, lmp);
+    const double c0 = utils::numeric(FLERR, arg[6], false, lmp);
+    cut = utils::numeric(FLERR, arg[7], false, lmp);
+    for (int k = 0; k < 3; k++) gvec[k] = utils::numeric(FLERR, arg[8 + k], false, lmp);
+    if (rho0 <= 0.0 || c0 <= 0.0 || cut <= 0.0)
+      error->all(FLERR, "Fix sph/moving extrapolate: rho0, c0 and H must be > 0");
+    B = c0 * c0 * rho0 / 7.0;
+    comm_forward = 1;
+    comm_reverse = 3;
+  } else {
+    error->all(FLERR, "Illegal fix sph/moving command: fix ID group sph/moving "
+                      "[extrapolate fluid-group rho0 c0 H gx gy gz]");
+  }
+  time_integrate = 0;    // positions are integrated by another fix
+}
+
+FixSPHMoving::~FixSPHMoving()
+{
+  memory->destroy(sums);
+}
+
+int FixSPHMoving::setmask()
+{
+  return INITIAL_INTEGRATE | POST_INTEGRATE | FINAL_INTEGRATE | PRE_FORCE;
+}
+
+void FixSPHMoving::init()
+{
+  dtf = 0.5 * update->dt * force->ftm2v;
+  if (extrapolate) {
+    if (!force->pair) error->all(FLERR, "Fix sph/moving extrapolate requires a pair style");
+    if (cut > force->pair->cutforce + neighbor->skin)
+      error->all(FLERR, "Fix sph/moving: H = {} exceeds the neighbour list cut-off {}", cut,
+                 force->pair->cutforce + neighbor->skin);
+    neighbor->add_request(this);    // half list (shared with the pair style's)
+  }
+}
+
+void FixSPHMoving::init_list(int, NeighList *ptr)
+{
+  list = ptr;
+}
+
+void FixSPHMoving::pre_force(int)
+{
+  if (extrapolate) extrapolate_density();
+}
+
+void FixSPHMoving::extrapolate_density()
+{
+  // sums over the fluid neighbours of each of the group's atoms, from a half list: a pair is seen once
+  // (with newton on possibly on the processor that holds the atom as a ghost), so the sums are
+  // accumulated for owned and ghost atoms and the ghosts' parts are sent back to their owners
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(sums);
+    memory->create(sums, nmax, 3, "sph/moving:sums");
+  }
+  double **x = atom->x;
+  double *rho = atom->rho;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const double cutsq = cut * cut;
+  for (int i = 0; i < nall; i++) sums[i][0] = sums[i][1] = sums[i][2] = 0.0;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int ib = mask[i] & groupbit, ifl = mask[i] & fluidbit;
+    if (!ib && !ifl) continue;
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      int b, f;
+      if (ib && (mask[j] & fluidbit)) {
+        b = i;
+        f = j;
+      } else if (ifl && (mask[j] & groupbit)) {
+        if (!newton_pair && j >= nlocal) continue;    // the owner of j sees this pair too
+        b = j;
+        f = i;
+      } else
+        continue;
+      const double dx = x[b][0] - x[f][0];
+      const double dy = x[b][1] - x[f][1];
+      const double dz = x[b][2] - x[f][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq) continue;
+      const double q = sqrt(rsq) / cut;
+      const double u = 1.0 - q;
+      const double w = (1.0 + 3.0 * q) * u * u * u;    // Lucy kernel; its norm cancels
+      const double r = rho[f] / rho0;
+      const double r2 = r * r;
+      const double pf = B * (r2 * r2 * r2 * r - 1.0);
+      sums[b][0] += w;
+      sums[b][1] += pf * w;
+      sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
+    }
+  }
+  if (newton_pair) comm->reverse_comm(this);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double p = (sums[i][0] > 0.0) ? (sums[i][1] + sums[i][2]) / sums[i][0] : 0.0;
+    if (p < 0.0) p = 0.0;
+    rho[i] = rho0 * pow(p / B + 1.0, 1.0 / 7.0);
+  }
+  comm->forward_comm(this);
+}
+
+int FixSPHMoving::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) {
+    buf[m++] = sums[i][0];
+    buf[m++] = sums[i][1];
+    buf[m++] = sums[i][2];
+  }
+  return m;
+}
+
+void FixSPHMoving::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list_[i];
+    sums[j][0] += buf[m++];
+    sums[j][1] += buf[m++];
+    sums[j][2] += buf[m++];
+  }
+}
+
+double FixSPHMoving::memory_usage()
+{
+  return 3.0 * nmax * sizeof(double);
+}
+
+int FixSPHMoving::pack_forward_comm(int n, int *list_, double *buf, int, int *)
+{
+  double *rho = atom->rho;
+  for (int i = 0; i < n; i++) buf[i] = rho[list_[i]];
+  return n;
+}
+
+void FixSPHMoving::unpack_forward_comm(int n, int first, double *buf)
+{
+  double *rho = atom->rho;
+  for (int i = 0; i < n; i++) rho[first + i] = buf[i];
+}
+
+void FixSPHMoving::reset_dt()
+{
+  dtf = 0.5 * update->dt * force->ftm2v;
+}
+
+void FixSPHMoving::copy_velocity()
+{
+  double **v = atom->v;
+  double **vest = atom->vest;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      vest[i][0] = v[i][0];
+      vest[i][1] = v[i][1];
+      vest[i][2] = v[i][2];
+    }
+}
+
+void FixSPHMoving::setup_pre_force(int)
+{
+  copy_velocity();
+  if (extrapolate) extrapolate_density();
+}
+
+void FixSPHMoving::initial_integrate(int)
+{
+  if (extrapolate) return;
+  double *rho = atom->rho, *drho = atom->drho, *esph = atom->esph, *desph = atom->desph;
+  const int *mask = atom->mask;
+  int nlocal = atom->nlocal;
+  if (igroup == atom->firstgroup) nlocal = atom->nfirst;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      esph[i] += dtf * desph[i];
+      rho[i] += dtf * drho[i];
+    }
+}
+
+void FixSPHMoving::post_integrate()
+{
+  copy_velocity();
+}
+
+void FixSPHMoving::final_integrate()
+{
+  if (extrapolate) return;
+  double *rho = atom->rho, *drho = atom->drho, *esph = atom->esph, *desph = atom->desph;
+  const int *mask = atom->mask;
+  int nlocal = atom->nlocal;
+  if (igroup == atom->firstgroup) nlocal = atom->nfirst;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) {
+      esph[i] += dtf * desph[i];
+      rho[i] += dtf * drho[i];
+    }
+}

@@ -1,0 +1,56 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   lmpsed plugin: SPH boundary particles moved by another fix (e.g. the
+   surface particles of a rigid grain under fix rigid): sets their density
+   (by continuity, or from the surrounding fluid's pressure) and hands their
+   velocity to the SPH pair styles. Documentation: fix_sph_moving.md
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sph/moving,FixSPHMoving);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPH_MOVING_H
+#define LMP_FIX_SPH_MOVING_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSPHMoving : public Fix {
+ public:
+  FixSPHMoving(class LAMMPS *, int, char **);
+  ~FixSPHMoving() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup_pre_force(int) override;
+  void initial_integrate(int) override;
+  void post_integrate() override;
+  void pre_force(int) override;
+  void final_integrate() override;
+  void reset_dt() override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
+
+ private:
+  double dtf;
+  int extrapolate;           // 0: continuity (like sph/stationary); 1: pressure from the fluid
+  int fluidbit;              // group of the fluid particles the pressure is taken from
+  double rho0, B, cut;       // Tait EOS of the fluid, kernel support
+  double gvec[3];            // gravity acceleration (hydrostatic term of the extrapolation)
+  class NeighList *list;
+  double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W
+  int nmax;
+  void copy_velocity();
+  void extrapolate_density();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

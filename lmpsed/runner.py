@@ -127,7 +127,7 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
                     root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
                                f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
                     last_print = now
-                if step % (chunk * 20) == 0:
+                if len(series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
                     _write_h5(h5, series)
         series.update(snapshot(eng, "final"))
     except LammpsError as exc:

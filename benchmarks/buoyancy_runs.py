@@ -8,6 +8,8 @@
   on 2 cores).
 * ``bc``: cases B and C with the rule's psi_eq for their (ds, dim) (section 5.2.3: the case-A values are used)
   into RUNS/plain/<name>.
+* ``boundary``: every configuration (A, B, C) with ``coupling.method = "boundary_particles"`` (no force-law
+  parameter, nothing calibrated) into RUNS/boundary/<name>.
 Then ``lmpsed report buoyancy --runs RUNS``.
 """
 import argparse
@@ -24,8 +26,8 @@ from lmpsed.reports.buoyancy import transferred_rule  # noqa: E402
 LMPSED = str(Path(sys.executable).parent / "lmpsed")
 
 
-def run(case_file, out, psi, np_):
-    cmd = [LMPSED, "run", str(case_file), "--out", str(out), "--quiet", "--np", str(np_)]
+def run(case_file, out, psi, np_, extra=()):
+    cmd = [LMPSED, "run", str(case_file), "--out", str(out), "--quiet", "--np", str(np_), *extra]
     if psi is not None:
         cmd += ["--set", f"coupling.psi_eq={psi!r}"]
     t0 = time.perf_counter()
@@ -51,6 +53,14 @@ def main():
         psi = rule.get(key, {}).get("psi_eq")
         if not name.startswith(a.only):
             continue
+        if "boundary" in a.what:
+            out = runs / "boundary" / name
+            rc, wall = run(B.case_path(c["case"], c["dim"], c["rho_s"], c["ds"]), out, None, a.np,
+                           ["--set", "coupling.method=boundary_particles"])
+            res = json.loads((out / "results.json").read_text()) if (out / "results.json").exists() else {}
+            m = res.get("metrics", {})
+            print(f"{name}: boundary particles rc = {rc} error = {m.get('error_pct')} ratio = {m.get('ratio')} "
+                  f"({wall:.1f} s)", flush=True)
         if c["case"] == "A" and "rule" in a.what and psi is not None:
             out = runs / "rule" / name
         elif c["case"] != "A" and "bc" in a.what:

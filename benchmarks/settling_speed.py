@@ -33,9 +33,9 @@ def load_avg():
         return float("nan")
 
 
-def run(sim_time: float, np_: int, out: Path, hold: float) -> dict:
+def run(sim_time: float, np_: int, out: Path, hold: float, coupling: str = "mlj") -> dict:
     sets = THESIS_TANK + [f"run.time={sim_time}", f"grains.0.hold_until={hold}",
-                          f"run.output_interval={min(0.01, sim_time / 2)}"]
+                          f"run.output_interval={min(0.01, sim_time / 2)}", f"coupling.method={coupling}"]
     cmd = [str(Path(sys.executable).parent / "lmpsed"), "run", str(CASE), "--out", str(out), "--np", str(np_),
            "--quiet"] + sum((["--set", s] for s in sets), [])
     load0 = load_avg()
@@ -60,10 +60,21 @@ def main(argv=None) -> int:
     p.add_argument("--piece", type=float, default=0.02, help="simulated seconds of the short piece")
     p.add_argument("--full", action="store_true", help="also run the whole 4.5 s")
     p.add_argument("--out", default=str(ROOT / "runs" / "benchmarks"))
+    p.add_argument("--coupling", default="mlj", choices=["mlj", "boundary_particles", "both"],
+                   help="fluid-grain coupling; 'both' times the two in the same command (ratio reported)")
     a = p.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    piece = run(a.piece, a.np, out / "settling_speed_piece", hold=2.0)
+    if a.coupling == "both":
+        r = {c: run(a.piece, a.np, out / f"settling_speed_piece_{c}", hold=2.0, coupling=c)
+             for c in ("mlj", "boundary_particles", "mlj")}
+        ratio = r["boundary_particles"]["steps_per_s"] / r["mlj"]["steps_per_s"]
+        (out / "settling_speed_coupling.json").write_text(json.dumps({"runs": r, "bp_over_mlj_steps_per_s": ratio},
+                                                                      indent=2) + "\n")
+        print(f"steps/s: mlj {r['mlj']['steps_per_s']:.2f}, boundary_particles "
+              f"{r['boundary_particles']['steps_per_s']:.2f}, ratio {ratio:.2f}")
+        return 0
+    piece = run(a.piece, a.np, out / "settling_speed_piece", hold=2.0, coupling=a.coupling)
     steps_full = round(THESIS["simulated_s"] / piece["dt"])
     est_min = steps_full / piece["steps_per_s"] / 60.0
     report = {"case": "AA3D (thesis tank 0.15 x 0.15 x 0.3 m)", "piece": piece,

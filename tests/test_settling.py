@@ -66,3 +66,18 @@ def test_steady_window_criterion():
     assert t[a] >= 0.2 and t[b - 1] == pytest.approx(1.0)
     assert np.mean(v[a:b]) == pytest.approx(0.8, rel=0.03)
     assert steady_window(t, 0.1 + 2.0 * t) is None                     # accelerating all the way: none
+
+
+def test_boundary_particle_coupling_case_a(tmp_path):
+    """cases/settling/A_bp.toml (the sphere resolved by boundary particles, coupling.method =
+    "boundary_particles"; calming 0.5 s): measured 0.580 +- 0.011 m/s (-24 %; the MLJ law of the thesis gives
+    0.34 here and AA_bp 0.768, +1 %). Band 0.50 .. 0.70 m/s: surface particles whose density is integrated by
+    continuity instead of extrapolated from the water (plain dynamic boundary particles) gave 0.07 m/s, and a
+    body without fluid force falls through the tank at > 1 m/s, both far outside."""
+    subprocess.run(lmpsed_cmd("run", ROOT / "cases" / "settling" / "A_bp.toml", "--out", tmp_path, "--quiet"),
+                   check=True, capture_output=True)
+    m = json.loads((tmp_path / "results.json").read_text())["metrics"]
+    assert m["coupling_method"] == "boundary_particles"
+    assert m["steady"] is True
+    assert 0.50 <= m["terminal_velocity"] <= 0.70
+    assert m["fluid_force_over_weight"] == pytest.approx(1.0, abs=0.15)

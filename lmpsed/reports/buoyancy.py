@@ -6,6 +6,7 @@ Layout of the runs folder (written by ``benchmarks/buoyancy_calibrate.py`` and `
 * ``calibrate/<name>/calibration.json`` and ``calibrate/<name>/best/results.json``: per-configuration calibration
 * ``rule/<name>/results.json``: case A with the transferred rule psi_eq(ds, dim) (``rule.json``)
 * ``plain/<name>/results.json``: cases B and C (psi_eq of the rule, else the case file's value)
+* ``boundary/<name>/results.json``: any case with ``coupling.method = "boundary_particles"`` (nothing calibrated)
 """
 from __future__ import annotations
 
@@ -45,6 +46,7 @@ def collect(runs: Path) -> dict:
     rows_a, rows_bc = [], []
     for c in B.configurations():
         name = B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
+        bp = (_load(runs / "boundary" / name / "results.json") or {}).get("metrics", {})
         if c["case"] == "A":
             t = thesis_a.get((c["dim"], c["rho_s"], c["ds"]), {})
             cal = _load(runs / "calibrate" / name / "calibration.json") or {}
@@ -60,7 +62,8 @@ def collect(runs: Path) -> dict:
                            "case_psi": sm.get("psi_eq"), "case_error": sm.get("error_pct"),
                            "cal_wall_s": cal.get("total_wall_time_s"), "rule_psi": rm.get("psi_eq"),
                            "rule_error": rm.get("error_pct"), "rule_wall_s": rm.get("wall_time_s"),
-                           "particles": (best.get("particles") or rule.get("particles") or {}).get("total")})
+                           "particles": (best.get("particles") or rule.get("particles") or {}).get("total"),
+                           "bp_error": bp.get("error_pct"), "bp_wall_s": bp.get("wall_time_s")})
         else:
             t = thesis_bc.get((c["case"], c["dim"], c["ds"]), {})
             res = _load(runs / "plain" / name / "results.json") or {}
@@ -70,7 +73,8 @@ def collect(runs: Path) -> dict:
                             "dry_eq": m.get("ratio_dry_below_equator"), "psi": m.get("psi_eq"),
                             "F_lc": m.get("load_cell_force"), "drift": m.get("load_cell_drift_pct"),
                             "disp": m.get("sphere_displacement_after_release"), "wall_s": m.get("wall_time_s"),
-                            "status": res.get("status")})
+                            "status": res.get("status"), "bp_ratio": bp.get("ratio"),
+                            "bp_wall_s": bp.get("wall_time_s")})
     trials = {}
     for r in rows_a:
         cal = _load(runs / "calibrate" / r["name"] / "calibration.json")
@@ -89,15 +93,16 @@ def markdown(data: dict) -> str:
          "## Case A (Tab. 5-4)", "",
          "| dim | rho_s | ds [m] | particles | thesis psi_eq | thesis error % | ours psi_eq (calibrated) | ours error % "
          "| drift % | trials | rule psi_eq | error % with rule | case-file psi_eq | error % (speed run) "
-         "| thesis time [min] | our time per run [s] |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| thesis time [min] | our time per run [s] | boundary particles error % | its time [s] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["A"]:
         L.append(f"| {r['dim']} | {r['rho_s']} | {r['ds']:g} | {_fmt(r['particles'], '{}')} | "
                  f"{_fmt(r['thesis_psi'])} | {_fmt(r['thesis_error'], '{:+.2f}')} | {_fmt(r['psi'], '{:.4f}')} | "
                  f"{_fmt(r['error'], '{:+.2f}')} | {_fmt(r['drift'], '{:+.1f}')} | {_fmt(r['trials'], '{}')} | "
                  f"{_fmt(r['rule_psi'], '{:.4f}')} | {_fmt(r['rule_error'], '{:+.2f}')} | "
                  f"{_fmt(r['case_psi'], '{:.4f}')} | {_fmt(r['case_error'], '{:+.2f}')} | "
-                 f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} |")
+                 f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} | "
+                 f"{_fmt(r['bp_error'], '{:+.2f}')} | {_fmt(r['bp_wall_s'], '{:.1f}')} |")
     ok1 = [r for r in data["A"] if r["error"] is not None]
     ok2 = [r for r in data["A"] if r["rule_error"] is not None]
     spd = data.get("speed") or {}
@@ -106,8 +111,12 @@ def markdown(data: dict) -> str:
                   f"{spd['elapsed_s']:.0f} s elapsed with {spd['jobs']} parallel jobs (limit 600 s); sum of the run "
                   f"wall times {spd['sum_of_run_wall_times_s']:.0f} s. The 'our time per run' column comes from "
                   f"these runs where present."]
+    okb = [r for r in data["A"] if r["bp_error"] is not None]
     L += ["", f"Calibrated: {sum(abs(r['error']) <= 1 for r in ok1)} of {len(data['A'])} configurations within 1 %. "
-              f"Transferred rule: {sum(abs(r['rule_error']) <= 2 for r in ok2)} of {len(data['A'])} within 2 %.",
+              f"Transferred rule: {sum(abs(r['rule_error']) <= 2 for r in ok2)} of {len(data['A'])} within 2 %. "
+              f"Boundary particles (coupling.method = \"boundary_particles\", nothing calibrated): "
+              f"{sum(abs(r['bp_error']) <= 1 for r in okb)} within 1 %, {sum(abs(r['bp_error']) <= 2 for r in okb)} "
+              f"within 2 % of {len(okb)} run.",
           "", "Transferred rule psi_eq(ds, dim) = median of the calibrated values over the densities:", ""]
     for k, v in data["rule"].items():
         L.append(f"- {k}: psi_eq = {v['psi_eq']:.4f} (from {', '.join(f'{x:.4f}' for x in v['from'])})")
@@ -117,13 +126,15 @@ def markdown(data: dict) -> str:
           "generalisation of eqs. 3.40-3.45); 'dry below equator': no fluid on the lower half (3.40 applied to "
           "the sphere); 1 is the exact value with fluid all around.", "",
           "| case | dim | ds [m] | psi_eq | thesis ratio | ours ratio | dry below contacts | dry below equator | drift % | displacement "
-          "after release [mm] | thesis time [min] | our time [s] |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "after release [mm] | thesis time [min] | our time [s] | boundary particles ratio |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["BC"]:
         L.append(f"| {r['case']} | {r['dim']} | {r['ds']:g} | {_fmt(r['psi'], '{:.4f}')} | "
                  f"{_fmt(r['thesis_ratio'], '{:.2f}')} | {_fmt(r['ratio'], '{:.3f}')} | {_fmt(r['dry'], '{:.3f}')} | {_fmt(r['dry_eq'], '{:.3f}')} | "
                  f"{_fmt(r['drift'], '{:+.1f}')} | "
                  f"{_fmt(None if r['disp'] is None else 1e3 * r['disp'], '{:+.3f}')} | "
-                 f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} |")
+                 f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} | "
+                 f"{_fmt(r['bp_ratio'], '{:.3f}')} |")
     return "\n".join(L) + "\n"
 
 
@@ -149,11 +160,14 @@ def plot(data: dict, path: Path) -> None:
     ax[0].legend(fontsize=6, ncol=2)
     labels = [f"{r['dim']}D {r['rho_s']}\n{r['ds']:g}" for r in data["A"]]
     x = range(len(labels))
-    w = 0.27
-    ax[1].bar([i - w for i in x], [r["thesis_error"] or 0 for r in data["A"]], w, label="thesis (calibrated)")
-    ax[1].bar(list(x), [r["error"] if r["error"] is not None else 0 for r in data["A"]], w, label="ours calibrated")
-    ax[1].bar([i + w for i in x], [r["rule_error"] if r["rule_error"] is not None else 0 for r in data["A"]], w,
-              label="ours transferred rule")
+    w = 0.2
+    ax[1].bar([i - 1.5 * w for i in x], [r["thesis_error"] or 0 for r in data["A"]], w, label="thesis (calibrated)")
+    ax[1].bar([i - 0.5 * w for i in x], [r["error"] if r["error"] is not None else 0 for r in data["A"]], w,
+              label="ours calibrated")
+    ax[1].bar([i + 0.5 * w for i in x], [r["rule_error"] if r["rule_error"] is not None else 0 for r in data["A"]],
+              w, label="ours transferred rule")
+    ax[1].bar([i + 1.5 * w for i in x], [r["bp_error"] if r["bp_error"] is not None else 0 for r in data["A"]], w,
+              label="ours boundary particles (not calibrated)")
     for y in (-1, 1):
         ax[1].axhline(y, color="k", lw=0.6, ls=":")
     for y in (-2, 2):
@@ -166,6 +180,7 @@ def plot(data: dict, path: Path) -> None:
     ax[2].bar([i - w for i in xb], [r["thesis_ratio"] or 0 for r in data["BC"]], w, label="thesis")
     ax[2].bar(list(xb), [r["ratio"] or 0 for r in data["BC"]], w, label="ours")
     ax[2].bar([i + w for i in xb], [r["dry"] or 0 for r in data["BC"]], w, label="exact, dry below contacts")
+    ax[2].bar([i + 2 * w for i in xb], [r["bp_ratio"] or 0 for r in data["BC"]], w, label="ours boundary particles")
     ax[2].axhline(1, color="k", lw=0.8, ls="--")
     ax[2].set_xticks(list(xb), bl, fontsize=7)
     ax[2].set(ylabel="F_lc / F_g*", title="cases B and C")

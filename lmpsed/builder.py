@@ -355,8 +355,7 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     up = d - 1
     remove = np.zeros(len(system.x), bool)
     new = []
-    for gs in system.grains:
-        c = gs.centers[0]
+    for gs, c in [(gs, c) for gs in system.grains for c in gs.centers]:
         outer = gs.radius + n * ds
         if not any(np.all((c[:d] - outer >= np.asarray(b["lo"], float)) & (c[:d] + outer <= np.asarray(b["hi"], float)))
                    for b in blocks):
@@ -401,7 +400,8 @@ def _add_grain_surfaces(case: Case, system: System) -> None:
     g = float(np.linalg.norm(case.gravity_vector()))
     surface = der.get("water_surface")
     for gs in system.grains:
-        pts = surface_points(gs.radius, ds, d, der["kernel_support"]) + gs.centers[0]
+        shell = surface_points(gs.radius, ds, d, der["kernel_support"])
+        pts = np.concatenate([shell + c for c in gs.centers])     # (several centres: a fixed lattice or bed)
         first = len(system.x) + 1
         system.x = np.vstack([system.x, pts])
         system.type = np.concatenate([system.type, np.full(len(pts), system.surface_type)])
@@ -412,7 +412,7 @@ def _add_grain_surfaces(case: Case, system: System) -> None:
                else np.full(len(pts), case.fluid.rest_density))
         system.rho = np.concatenate([system.rho, rho])
         gs.surface = (first, len(system.x))
-    der["surface_particles_per_grain"] = [g.surface[1] - g.surface[0] + 1 for g in system.grains]
+    der["surface_particles_per_grain"] = [(g.surface[1] - g.surface[0] + 1) // len(g.centers) for g in system.grains]
 
 
 def _grain_mlj(case: Case, gr, centers) -> dict:
@@ -487,8 +487,9 @@ def _wall_params(case: Case, system: System, w: Wall) -> dict:
 def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> dict:
     """``support = "kernel"``: the wall supplies what the boundary particles of a particle wall would, the SPH
     pressure force (and continuity term) of the rows of boundary particles missing behind the plane, at ds/2, 3ds/2,
-    ... (as many rows as reach into the kernel support 2h), each of the fluid particle mass, with the fluid particle's
-    own Tait pressure continued hydrostatically into the wall (``fix wall/mlj law kpress``). In a still tank this
+    ... (as many rows as reach into the kernel support 2h), each of the fluid particle mass, at rest at the
+    hydrostatic pressure of their depth below the water surface (as the particle bottom's boundary particles start),
+    against the fluid particle's own Tait pressure (``fix wall/mlj law kpress``). In a still tank this
     is, layer by layer, the force that the fluid particles within 2h of the wall lack (measured on the 2D tank's
     hydrostatic lattice, ds = 0.005 m: the first layer 77 %, the second 23 % of the column weight), which no law
     acting on the first layer alone can supply. kgrad: that force alone; mlj: plus the repulsive MLJ law as a
@@ -499,6 +500,7 @@ def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> di
     out = {"support": "kernel", "rho0": rho_f, "c_s": case.fluid.sound_speed, "kernel_support": support,
            "spacing": ds, "m_w": system.derived["particle_mass"],
            "rows": int(math.ceil(support / ds - 0.5 - 1e-9)), "gravity": list(case.gravity_vector()),
+           "surface": float(case.tank.depth if case.tank else system.derived.get("water_surface") or 0.0),
            "reference_force": force}
     if w.kind == "mlj":
         d_w0 = 0.5 * ds

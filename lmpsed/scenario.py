@@ -158,8 +158,8 @@ class Wall(Strict):
     water_column: Pos | None = None        # m of water above the wall (default: the tank depth)
     # mlj/kgrad: "law" = the force law alone carries the water (thesis); "kernel" = the wall also supplies the SPH
     # pressure force of the boundary-particle rows missing behind it (law kpress: rows at ds/2, 3ds/2, ... behind
-    # the plane, the particle's own Tait pressure continued hydrostatically); kgrad is then that force alone, mlj
-    # adds the repulsive MLJ law as a barrier with its zero-force distance at the first layer (ds/2)
+    # the plane at the hydrostatic pressure of their depth, against the particle's own Tait pressure); kgrad is then
+    # that force alone, mlj adds the repulsive MLJ law as a barrier with its zero-force distance at the first layer
     support: Literal["law", "kernel"] = "law"
 
 
@@ -329,10 +329,11 @@ class Case(Strict):
             if self.fluid is None:
                 raise ValueError("coupling.method = 'boundary_particles' needs a [fluid] table")
             for i, g in enumerate(self.grains):
-                if g.kind != "sphere":
+                if g.kind == "bed" or (g.kind != "sphere" and not g.fixed):
                     raise ValueError(f"grains.{i}.kind = '{g.kind}': coupling.method = 'boundary_particles' "
-                                     "supports grains of kind 'sphere' only (one rigid body each)")
-                if g.radius < self.fluid.spacing:
+                                     "moves grains of kind 'sphere' only (one rigid body each) and resolves fixed "
+                                     "lattices (fixed = true); beds are not supported yet")
+                if g.radius is not None and g.radius < self.fluid.spacing:
                     raise ValueError(f"grains.{i}.radius = {g.radius} must be >= fluid.spacing = "
                                      f"{self.fluid.spacing} for coupling.method = 'boundary_particles'")
         return self

@@ -292,7 +292,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             if p.get("support") == "kernel":   # the missing boundary-particle rows (builder._kernel_wall_params)
                 gw = p["gravity"]
                 rows = (f"law kpress {p['rho0']:.10g} {p['c_s']:.10g} {p['kernel_support']:.10g} "
-                        f"{p['spacing']:.10g} {p['m_w']:.10g} {p['rows']} {gw[0]:.10g} {gw[1]:.10g} {gw[2]:.10g}")
+                        f"{p['spacing']:.10g} {p['m_w']:.10g} {p['rows']} {gw[0]:.10g} {gw[1]:.10g} {gw[2]:.10g} "
+                        f"{p['surface']:.10g}")
             if w.kind == "mlj":
                 law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
             elif rows:
@@ -304,6 +305,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             fixes.append(f"fix_modify      fluidwall{w.index} energy yes")
             if rows:
                 fixes.append(f"fix             fluidwall{w.index}rows fluid wall/mlj wall{w.index} {rows}")
+                fixes.append(f"fix_modify      fluidwall{w.index}rows energy yes")
         if w.grains and grains:
             fixes.append(f"fix             grainwall{w.index} grains wall/gran/region granular "
                          f"{granular_model(case, system, wall=True)} region wall{w.index}")
@@ -380,7 +382,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         outputs.append("variable        e_tait_sum equal c_e_tait")
         variables["sph/elastic_energy"] = "e_tait_sum"
         for w in system.walls:
-            outputs.append(f"variable        e_wall{w.index} equal f_fluidwall{w.index}")
+            rows = f"+f_fluidwall{w.index}rows" if w.kind == "mlj" and w.params.get("support") == "kernel" else ""
+            outputs.append(f"variable        e_wall{w.index} equal f_fluidwall{w.index}{rows}")
             variables[f"walls/wall{w.index}_energy"] = f"e_wall{w.index}"
     thermo_every = max(1, int(round(case.run.thermo_interval / dt)))
     outputs.append(f"thermo          {thermo_every}")

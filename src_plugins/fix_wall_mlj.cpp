@@ -10,13 +10,14 @@
                                      (4.120) when D_w = d_w0; energy
                                      V = int_delta^D_w F (consistent with 4.119)
      law kgrad m_w rho_f rho_w h c_s kernel-gradient force (4.130-4.131)
-     law kpress rho0 c0 H ds m_w rows gx gy gz
+     law kpress rho0 c0 H ds m_w rows gx gy gz zs
                                      SPH pressure force (and continuity term)
                                      of `rows` rows of boundary particles at
                                      spacing ds behind the wall (the first at
                                      ds/2), each row smeared over its plane,
-                                     with the particle's own Tait pressure
-                                     continued hydrostatically into the wall
+                                     the rows at the hydrostatic pressure of
+                                     water up to the level zs (along -g):
+                                     conservative, energy = the rows' part
      friction mu_v eta               viscous friction (4.133) at the contact
      damping d                       normal damping (4.49)
    delta = (distance of the particle centre from the wall) - radius; fluid
@@ -45,7 +46,7 @@ FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
 {
   const char *usage =
       "fix ID group wall/mlj REGION law mlj k d_w0 D_w | law kgrad m_w rho_f rho_w h c_s | "
-      "law kpress rho0 c0 H ds m_w rows gx gy gz "
+      "law kpress rho0 c0 H ds m_w rows gx gy gz zs "
       "[friction mu_v eta] [damping d] [outside error|ignore]";
   if (narg < 5) error->all(FLERR, "Illegal fix wall/mlj command: {}", usage);
 
@@ -102,8 +103,8 @@ FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
         cutoff = 2.0 * hsm;
         iarg += 7;
       } else if (strcmp(arg[iarg + 1], "kpress") == 0) {
-        if (iarg + 11 > narg)
-          error->all(FLERR, "fix wall/mlj law kpress needs rho0 c0 H ds m_w rows gx gy gz");
+        if (iarg + 12 > narg)
+          error->all(FLERR, "fix wall/mlj law kpress needs rho0 c0 H ds m_w rows gx gy gz zs");
         law = KPRESS;
         kp_rho0 = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
         const double c0 = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
@@ -112,12 +113,15 @@ FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
         kp_mw = utils::numeric(FLERR, arg[iarg + 6], false, lmp);
         kp_rows = utils::inumeric(FLERR, arg[iarg + 7], false, lmp);
         for (int k = 0; k < 3; k++) kp_g[k] = utils::numeric(FLERR, arg[iarg + 8 + k], false, lmp);
+        kp_zs = utils::numeric(FLERR, arg[iarg + 11], false, lmp);
+        kp_gmag = sqrt(kp_g[0] * kp_g[0] + kp_g[1] * kp_g[1] + kp_g[2] * kp_g[2]);
+        for (int k = 0; k < 3; k++) kp_up[k] = kp_gmag > 0.0 ? -kp_g[k] / kp_gmag : 0.0;
         if (kp_rho0 <= 0.0 || c0 <= 0.0 || kp_H <= 0.0 || kp_ds <= 0.0 || kp_mw <= 0.0 || kp_rows < 1)
           error->all(FLERR, "fix wall/mlj: law kpress parameters must be > 0");
         kp_B = c0 * c0 * kp_rho0 / 7.0;    // Tait B of sph/taitwater (gamma = 7)
         cutoff = kp_H - 0.5 * kp_ds;       // the first row lies ds/2 behind the wall
         if (cutoff <= 0.0) error->all(FLERR, "fix wall/mlj: law kpress needs H > ds/2");
-        iarg += 11;
+        iarg += 12;
       } else
         error->all(FLERR, "fix wall/mlj: unknown law {}", arg[iarg + 1]);
     } else if (strcmp(arg[iarg], "friction") == 0) {
@@ -144,6 +148,20 @@ FixWallMLJ::FixWallMLJ(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "Illegal fix wall/mlj keyword {}: {}", arg[iarg], usage);
   }
   if (law < 0) error->all(FLERR, "fix wall/mlj needs a law: {}", usage);
+  if (law == KPRESS) {
+    // omega(s) = int_s^H |omega'| ds', trapezoidal rule on the closed-form omega' (sub-steps per table interval)
+    const int dim = domain->dimension, sub = 8;
+    kp_omega[KP_NTAB] = 0.0;
+    const double hs = kp_H / KP_NTAB / sub;
+    for (int i = KP_NTAB - 1; i >= 0; i--) {
+      double acc = 0.0;
+      for (int j = 0; j < sub; j++) {
+        const double s0 = kp_H * i / KP_NTAB + j * hs;
+        acc += 0.5 * hs * (-lucy_plane_dgrad(s0, kp_H, dim) - lucy_plane_dgrad(s0 + hs, kp_H, dim));
+      }
+      kp_omega[i] = kp_omega[i + 1] + acc;
+    }
+  }
 
   eflag = 0;
   for (int m = 0; m < 9; m++) ewall[m] = ewall_all[m] = 0.0;
@@ -239,6 +257,17 @@ double FixWallMLJ::lucy_plane_dgrad(double s, double H, int dim)
   return -24.0 * C * s / (H * H * H * H) * I;
 }
 
+double FixWallMLJ::kpress_omega(double s) const
+{
+  if (s >= kp_H) return 0.0;
+  if (s <= 0.0) return kp_omega[0];
+  const double u = s / kp_H * KP_NTAB;
+  const int i = (int) u;
+  if (i >= KP_NTAB) return 0.0;
+  const double t = u - i;
+  return (1.0 - t) * kp_omega[i] + t * kp_omega[i + 1];
+}
+
 void FixWallMLJ::post_force(int vflag)
 {
   double **x = atom->x;
@@ -298,30 +327,37 @@ void FixWallMLJ::post_force(int vflag)
           noutside++;
           continue;
         }
-        // rows of boundary particles (mass m_w, spacing ds) at s_k = delta + (k + 1/2) ds behind the wall, each
-        // smeared over its plane: sum_j m_j grad_i W_ij = -K omega'(s_k) (-n) per row, K = m_w / ds^(d-1).
-        // Pressure of row k: the particle's own Tait pressure continued hydrostatically, p_k = p_i + rho_i
-        // (-g.n) s_k, density rho_k from the Tait EOS; force as in sph/taitwater,
-        // F = m_i K sum_k (p_i/rho_i^2 + p_k/rho_k^2) |omega'(s_k)| n, and the rows' continuity term
-        // drho_i/dt += K sum_k |omega'(s_k)| (-vest_i . n) (rows at rest).
+        // rows of boundary particles (mass m_w, spacing ds) at s_k = delta + (k + 1/2) ds behind the particle, each
+        // smeared over its plane: sum_j m_j grad_i W_ij = K omega'(s_k) n per row (omega' <= 0), K = m_w / ds^(d-1).
+        // The rows are boundary particles at rest at the hydrostatic pressure of their depth below the level zs,
+        // p_k = rho0 |g| (zs - z_k), rho_k from the Tait EOS (as the particle bottom's initial densities), fixed.
+        // As in sph/taitwater, F = m_i K sum_k (p_i/rho_i^2 + p_k/rho_k^2) |omega'(s_k)| n, and the rows' continuity
+        // term drho_i/dt += K sum_k |omega'(s_k)| (-vest_i . n). The p_i part and the continuity term exchange
+        // energy with the particle's Tait energy exactly; the p_k part is -dV/ddelta of
+        // V = m_i K sum_k (p_k/rho_k^2) omega(s_k) (the rows fixed), the fix's energy.
         const double mi = mass ? mass[type[i]] : rmass[i];
         const double rhoi = rho[i];
         const double ri = rhoi / kp_rho0;
         const double pres = kp_B * (ri * ri * ri * ri * ri * ri * ri - 1.0);
-        const double gam = -(kp_g[0] * nx + kp_g[1] * ny + kp_g[2] * nz);
-        double sw = 0.0, sf = 0.0;
+        // contact point on the wall, its level along up
+        const double zc = (x[i][0] - region->contact[m].delx) * kp_up[0] +
+            (x[i][1] - region->contact[m].dely) * kp_up[1] + (x[i][2] - region->contact[m].delz) * kp_up[2];
+        const double nup = nx * kp_up[0] + ny * kp_up[1] + nz * kp_up[2];
+        double sw = 0.0, sf = 0.0, se = 0.0;
         for (int k = 0; k < kp_rows; k++) {
-          const double s = delta + (k + 0.5) * kp_ds;
+          const double sk = (k + 0.5) * kp_ds;       // depth of the row behind the wall
+          const double s = delta + sk;
           if (s >= kp_H) break;
           const double w = -lucy_plane_dgrad(s, kp_H, dim);
-          double pk = pres + rhoi * gam * s;
-          if (pk < -0.999 * kp_B) pk = -0.999 * kp_B;
+          const double zk = zc - sk * nup;
+          const double pk = kp_zs > zk ? kp_rho0 * kp_gmag * (kp_zs - zk) : 0.0;
           const double rhok = kp_rho0 * pow(1.0 + pk / kp_B, 1.0 / 7.0);
           sf += (pres / (rhoi * rhoi) + pk / (rhok * rhok)) * w;
+          se += pk / (rhok * rhok) * kpress_omega(s);
           sw += w;
         }
         fn = mi * kp_K * sf;
-        eng = 0.0;
+        eng = mi * kp_K * se;
         drho[i] -= kp_K * sw * (vest[i][0] * nx + vest[i][1] * ny + vest[i][2] * nz);
       } else {
         if (delta <= 0.0) {

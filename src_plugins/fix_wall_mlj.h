@@ -1,8 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    lmpsed plugin: fluid-wall interaction of Vetsch (2012), section 4.4,
    on a LAMMPS region: MLJ wall force (4.118/4.120) or kernel-gradient
-   wall force (4.130-4.131), or the kernel-gradient force of the missing
-   boundary-particle rows driven by the particle's own pressure (law kpress),
+   wall force (4.130-4.131), or the SPH pressure force of the missing
+   boundary-particle rows (hydrostatic) on the particle (law kpress),
    viscous friction (4.133), normal damping (4.49).
    Documentation: fix_wall_mlj.md
 ------------------------------------------------------------------------- */
@@ -50,6 +50,10 @@ class FixWallMLJ : public Fix {
   double m_w, rho_f, rho_w, hsm, c_s, kgA;    // law kgrad
   double kp_rho0, kp_B, kp_H, kp_ds, kp_mw, kp_g[3];    // law kpress: rho0, Tait B, support, row spacing,
   int kp_rows;                                          // boundary-particle mass, gravity; number of rows
+  double kp_zs, kp_gmag, kp_up[3];                      // hydrostatic rows: surface level along up = -g/|g|
+  static const int KP_NTAB = 4000;
+  double kp_omega[KP_NTAB + 1];                         // omega(s), s = H i / KP_NTAB (energy)
+  double kpress_omega(double s) const;
   double muv, eta, damp;                      // friction mu_v [-], eta [s/m]; damping d [N s/m]
   double cutoff;                              // interaction range from the wall [m]
   int outside_error;

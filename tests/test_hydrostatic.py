@@ -69,11 +69,9 @@ def test_particle_bottom_hydrostatic(particles):
 
 
 def test_kernel_bottom_hydrostatic(kernel_bottom):
-    """mlj and kgrad bottoms with the rows' pressure force (law kpress): the 2% criterion met. The rows' force
-    follows the particle's pressure and has no potential, the energy it exchanges is not in the budget, so the
-    energy criterion is not asserted (measured here: mlj +2.4e-4 J over 2 s, largest rise 2.1e-3 J per sample;
-    see docs/sph.md)."""
-    check_common(kernel_bottom, energy=False)
+    """mlj and kgrad bottoms with the rows' pressure force (law kpress, conservative: the rows' potential is in the
+    wall energy): the 2% criterion and the energy criterion met."""
+    check_common(kernel_bottom)
     assert kernel_bottom["metrics"]["pressure_error_max_pct"] <= 2.0
 
 

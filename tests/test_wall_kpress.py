@@ -1,6 +1,7 @@
-"""fix wall/mlj law kpress (the SPH pressure force of the boundary-particle rows missing behind a wall, with the
-particle's own pressure): the closed-form force and continuity term against a numerical integration of the Lucy
-kernel over the rows, and the reason it exists: on the still tank's hydrostatic lattice it leaves every fluid
+"""fix wall/mlj law kpress (the SPH pressure force of the boundary-particle rows missing behind a wall, the rows at
+the hydrostatic pressure of their depth, against the particle's own pressure): the closed-form force, energy and
+continuity term against a numerical integration of the Lucy kernel over the rows, F = -dV/ddelta of the rows' part,
+and the reason it exists: on the still tank's hydrostatic lattice it leaves every fluid
 layer next to the bottom at rest, where the thesis' MLJ bottom (acting on the first layer only) leaves the second
 layer falling at about 4.5 g (docs/sph.md)."""
 import math
@@ -14,6 +15,7 @@ from conftest import ROOT
 
 RHO0, C0, H, DS, MW, ROWS = 1000.0, 20.0, 0.03, 0.01, 1e-3, 3
 G = np.array([0.0, 0.0, -9.81])
+ZS = 0.1           # water surface level (m): the rows' hydrostatic pressure
 B = C0 * C0 * RHO0 / 7
 
 
@@ -38,19 +40,21 @@ def domega(s, dim, e=1e-7):
 
 
 def reference(delta, rho, vz, mass, dim=3):
+    """force, energy and drho/dt of a particle at delta above the plane z = 0 (rows at z = -(k + 1/2) ds)."""
     p = B * ((rho / RHO0) ** 7 - 1)
     K = MW / DS ** (dim - 1)
-    f = dr = 0.0
+    f = en = dr = 0.0
     for k in range(ROWS):
         s = delta + (k + 0.5) * DS
         if s >= H:
             break
         w = -domega(s, dim)
-        pk = p + rho * 9.81 * s
+        pk = RHO0 * 9.81 * (ZS + (k + 0.5) * DS)
         rk = RHO0 * (1 + pk / B) ** (1 / 7)
         f += mass * K * (p / rho ** 2 + pk / rk ** 2) * w
+        en += mass * K * pk / rk ** 2 * omega(s, dim)
         dr += -K * w * vz
-    return f, dr
+    return f, en, dr
 
 
 def test_kpress_force_and_continuity_closed_form():
@@ -61,7 +65,7 @@ set atom 1 diameter 0
 mass 1 2e-3
 region bed plane 0 0 0 0 0 1
 fix integ all sph
-fix w all wall/mlj bed law kpress {RHO0} {C0} {H} {DS} {MW} {ROWS} {G[0]} {G[1]} {G[2]}
+fix w all wall/mlj bed law kpress {RHO0} {C0} {H} {DS} {MW} {ROWS} {G[0]} {G[1]} {G[2]} {ZS}
 fix_modify w energy yes
 """)
     for delta, rho, vz in [(1e-4, 1001.0, -0.3), (0.005, 1000.5, 0.2), (0.012, 1002.0, 0.0), (0.021, 999.5, -1.0),
@@ -69,12 +73,40 @@ fix_modify w energy yes
         e.command(f"set atom 1 z {fmt(delta)} vx 0.7 vy 0 vz {fmt(vz)} sph/rho {fmt(rho)}")
         e.command("run 0")
         f = atom_vec(e, "f")[0]
-        fref, dref = reference(delta, rho, vz, 2e-3)
+        fref, eref, dref = reference(delta, rho, vz, 2e-3)
         assert abs(f[2] - fref) <= 1e-6 * abs(fref) + 1e-15, (delta, f, fref)
         assert f[0] == 0 and f[1] == 0
+        ew = float(e.lmp.extract_fix("w", 0, 0))
+        assert abs(ew - eref) <= 1e-5 * abs(eref) + 1e-13, (delta, ew, eref)   # table near the cut-off
         # drho of the force computation of run 0 (fix sph sets vest = v in its setup)
         assert abs(atom_vec(e, "drho")[0] - dref) <= 1e-6 * abs(dref) + 1e-12, (delta, dref)
     e.close()
+
+
+def test_kpress_rows_part_is_conservative():
+    """At p_i = 0 (rho = rho0) the force is the rows' part alone: F = -dV/ddelta of the fix's energy."""
+    e = engine()
+    e.commands(header(ntypes=1) + f"""
+create_atoms 1 single 0.1 0.2 0.5
+set atom 1 diameter 0
+mass 1 2e-3
+region bed plane 0 0 0 0 0 1
+fix integ all sph
+fix w all wall/mlj bed law kpress {RHO0} {C0} {H} {DS} {MW} {ROWS} {G[0]} {G[1]} {G[2]} {ZS}
+""")
+    hstep = 1e-6
+    pairs = []
+    for delta in [0.002, 0.006, 0.011, 0.018, 0.023]:
+        vals = []
+        for d in (delta - hstep, delta, delta + hstep):
+            e.command(f"set atom 1 z {fmt(d)} vx 0 vy 0 vz 0 sph/rho {RHO0}")
+            e.command("run 0")
+            vals.append((float(e.lmp.extract_fix("w", 0, 0)), atom_vec(e, "f")[0][2]))
+        pairs.append((-(vals[2][0] - vals[0][0]) / (2 * hstep), vals[1][1]))
+    e.close()
+    scale = max(abs(f) for _, f in pairs)
+    for fd, f in pairs:     # omega is tabulated (4000 intervals over the support): 1e-3 of the largest force
+        assert f > 0 and abs(fd - f) <= 1e-3 * scale, (fd, f)
 
 
 def _initial_accelerations(bottom, support):

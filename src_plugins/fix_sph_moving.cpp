@@ -233,16 +233,7 @@ void FixSPHMoving::setup_pre_force(int)
 
 void FixSPHMoving::initial_integrate(int)
 {
-  if (extrapolate) return;
-  double *rho = atom->rho, *drho = atom->drho, *esph = atom->esph, *desph = atom->desph;
-  const int *mask = atom->mask;
-  int nlocal = atom->nlocal;
-  if (igroup == atom->firstgroup) nlocal = atom->nfirst;
-  for (int i = 0; i < nlocal; i++)
-    if (mask[i] & groupbit) {
-      esph[i] += dtf * desph[i];
-      rho[i] += dtf * drho[i];
-    }
+  half_step_density();
 }
 
 void FixSPHMoving::post_integrate()
@@ -251,6 +242,12 @@ void FixSPHMoving::post_integrate()
 }
 
 void FixSPHMoving::final_integrate()
+{
+  half_step_density();
+}
+
+// continuity mode: half a step of d rho/dt and d e/dt (as fix sph/stationary); nothing when extrapolating
+void FixSPHMoving::half_step_density()
 {
   if (extrapolate) return;
   double *rho = atom->rho, *drho = atom->drho, *esph = atom->esph, *desph = atom->desph;

@@ -47,6 +47,7 @@ class FixSPHMoving : public Fix {
   double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W
   int nmax;
   void copy_velocity();
+  void half_step_density();
   void extrapolate_density();
 };
 

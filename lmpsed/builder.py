@@ -492,9 +492,12 @@ def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> di
     against the fluid particle's own Tait pressure (``fix wall/mlj law kpress``). In a still tank this
     is, layer by layer, the force that the fluid particles within 2h of the wall lack (measured on the 2D tank's
     hydrostatic lattice, ds = 0.005 m: the first layer 77 %, the second 23 % of the column weight), which no law
-    acting on the first layer alone can supply. kgrad: that force alone; mlj: plus the repulsive MLJ law as a
-    barrier, d_w0 = D_w = ds/2 (zero force at the first layer: the rows carry the load there), k from (4.125)
-    for the column weight at psi_eq d_w0."""
+    acting on the first layer alone can supply. Each kind adds its own law as a barrier below the first layer, zero
+    from the first layer's height ds/2 up (the rows carry the load there; the rows' pressure is fixed, so they do not
+    push back harder on a layer that sinks as a whole, as a real row of boundary particles would), the column weight
+    at psi_eq ds/2: mlj the repulsive MLJ law, d_w0 = D_w = ds/2, k from (4.125); kgrad the kernel-gradient law
+    (4.130-4.131) with support 2h_b = ds/2 (h_b = ds/4, q = 2 psi_eq at the equilibrium), m_w = the fluid particle
+    mass, rho_w from (4.132) (its 1/delta growth makes the plane impenetrable)."""
     d, ds, rho_f = case.dimension, case.fluid.spacing, case.fluid.rest_density
     support = system.derived["kernel_support"]
     out = {"support": "kernel", "rho0": rho_f, "c_s": case.fluid.sound_speed, "kernel_support": support,
@@ -502,10 +505,14 @@ def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> di
            "rows": int(math.ceil(support / ds - 0.5 - 1e-9)), "gravity": list(case.gravity_vector()),
            "surface": float(case.tank.depth if case.tank else system.derived.get("water_surface") or 0.0),
            "reference_force": force}
+    d_w0 = 0.5 * ds              # the first layer's height above the plane: the barrier is zero from there up
     if w.kind == "mlj":
-        d_w0 = 0.5 * ds
         out.update(k=float(physics.mlj_stiffness(force, d_w0, w.psi_eq * d_w0)), d_w0=d_w0, D_w=d_w0,
                    d_weq=w.psi_eq * d_w0)
+    else:
+        h_b, m_w = 0.5 * d_w0, system.derived["particle_mass"]
+        rho_w = physics.kernel_gradient_wall_density(force, w.psi_eq * d_w0, m_w, rho_f, h_b, case.fluid.sound_speed)
+        out.update(rho_f=rho_f, rho_w=float(rho_w), h=h_b, d_weq=w.psi_eq * d_w0)
     return out
 
 

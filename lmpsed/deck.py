@@ -275,7 +275,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             gv = der["gravity_vector"]
             fixes.append(f"fix             integrate_surface grain_surface sph/moving extrapolate fluid "
                          f"{case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
-                         f"{der['kernel_support']:.10g} {gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}")
+                         f"{der['kernel_support']:.10g} {gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}"
+                         + (" noslip" if case.coupling.no_slip else ""))
         fixes.append("fix             vestsync all sph/vestsync")
     if has_fluid and case.fluid.xsph_epsilon > 0:
         fixes.append(f"fix             xsph fluid sph/xsph {case.fluid.xsph_epsilon:.10g} {der['kernel_support']:.10g}")
@@ -294,10 +295,9 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                 rows = (f"law kpress {p['rho0']:.10g} {p['c_s']:.10g} {p['kernel_support']:.10g} "
                         f"{p['spacing']:.10g} {p['m_w']:.10g} {p['rows']} {gw[0]:.10g} {gw[1]:.10g} {gw[2]:.10g} "
                         f"{p['surface']:.10g}")
+            # kernel support: the kind's law is the barrier below the first layer, the rows a second fix
             if w.kind == "mlj":
                 law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
-            elif rows:
-                law, rows = rows, None
             else:
                 law = (f"law kgrad {p['m_w']:.10g} {p['rho_f']:.10g} {p['rho_w']:.10g} {p['h']:.10g} "
                        f"{p['c_s']:.10g}")
@@ -382,7 +382,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         outputs.append("variable        e_tait_sum equal c_e_tait")
         variables["sph/elastic_energy"] = "e_tait_sum"
         for w in system.walls:
-            rows = f"+f_fluidwall{w.index}rows" if w.kind == "mlj" and w.params.get("support") == "kernel" else ""
+            rows = f"+f_fluidwall{w.index}rows" if w.params.get("support") == "kernel" else ""
             outputs.append(f"variable        e_wall{w.index} equal f_fluidwall{w.index}{rows}")
             variables[f"walls/wall{w.index}_energy"] = f"e_wall{w.index}"
     thermo_every = max(1, int(round(case.run.thermo_interval / dt)))

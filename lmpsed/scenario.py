@@ -237,6 +237,7 @@ class Coupling(Strict):
     momentum and continuity equations like the tank's wall particles; the fluid force on the grain is then the
     SPH pressure and viscous force on them, with no force-law parameter (the MLJ fields are ignored)."""
     method: Literal["mlj", "boundary_particles"] = "mlj"
+    no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h

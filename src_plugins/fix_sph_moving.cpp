@@ -37,7 +37,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
+    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), noslip(0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
     list(nullptr), sums(nullptr), nmax(0)
 {
   gvec[0] = gvec[1] = gvec[2] = 0.0;
@@ -45,8 +45,13 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix sph/moving requires atom attributes esph, rho and vest (atom_style sph)");
   if (narg == 3) {
     extrapolate = 0;
-  } else if (narg == 11 && strcmp(arg[3], "extrapolate") == 0) {
+  } else if ((narg == 11 || narg == 12) && strcmp(arg[3], "extrapolate") == 0) {
     extrapolate = 1;
+    if (narg == 12) {
+      if (strcmp(arg[11], "noslip") != 0)
+        error->all(FLERR, "Fix sph/moving extrapolate: unknown keyword {} (expected noslip)", arg[11]);
+      noslip = 1;
+    }
     const int ig = group->find(arg[4]);
     if (ig < 0) error->all(FLERR, "Fix sph/moving: fluid group {} does not exist", arg[4]);
     fluidbit = group->bitmask[ig];
@@ -57,11 +62,11 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     if (rho0 <= 0.0 || c0 <= 0.0 || cut <= 0.0)
       error->all(FLERR, "Fix sph/moving extrapolate: rho0, c0 and H must be > 0");
     B = c0 * c0 * rho0 / 7.0;
-    comm_forward = 1;
-    comm_reverse = 3;
+    comm_forward = 4;    // rho and vest
+    comm_reverse = NSUM;
   } else {
     error->all(FLERR, "Illegal fix sph/moving command: fix ID group sph/moving "
-                      "[extrapolate fluid-group rho0 c0 H gx gy gz]");
+                      "[extrapolate fluid-group rho0 c0 H gx gy gz [noslip]]");
   }
   time_integrate = 0;    // positions are integrated by another fix
 }
@@ -106,7 +111,7 @@ void FixSPHMoving::extrapolate_density()
   if (atom->nmax > nmax) {
     nmax = atom->nmax;
     memory->destroy(sums);
-    memory->create(sums, nmax, 3, "sph/moving:sums");
+    memory->create(sums, nmax, NSUM, "sph/moving:sums");
   }
   double **x = atom->x;
   double *rho = atom->rho;
@@ -115,7 +120,9 @@ void FixSPHMoving::extrapolate_density()
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const double cutsq = cut * cut;
-  for (int i = 0; i < nall; i++) sums[i][0] = sums[i][1] = sums[i][2] = 0.0;
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
+  double **vest = atom->vest;
 
   const int inum = list->inum;
   int *ilist = list->ilist;
@@ -153,6 +160,9 @@ void FixSPHMoving::extrapolate_density()
       sums[b][0] += w;
       sums[b][1] += pf * w;
       sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
+      sums[b][3] += vest[f][0] * w;
+      sums[b][4] += vest[f][1] * w;
+      sums[b][5] += vest[f][2] * w;
     }
   }
   if (newton_pair) comm->reverse_comm(this);
@@ -161,6 +171,10 @@ void FixSPHMoving::extrapolate_density()
     double p = (sums[i][0] > 0.0) ? (sums[i][1] + sums[i][2]) / sums[i][0] : 0.0;
     if (p < 0.0) p = 0.0;
     rho[i] = rho0 * pow(p / B + 1.0, 1.0 / 7.0);
+    // noslip: the velocity the fluid sees is the body's mirrored about the surface, 2 v_b - <v_f>
+    // (Adami et al. 2012, eq. 23), so that the viscous term drives the fluid at the surface to the body's velocity
+    if (noslip && sums[i][0] > 0.0)
+      for (int k = 0; k < 3; k++) vest[i][k] = 2.0 * atom->v[i][k] - sums[i][3 + k] / sums[i][0];
   }
   comm->forward_comm(this);
 }
@@ -169,11 +183,8 @@ int FixSPHMoving::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   const int last = first + n;
-  for (int i = first; i < last; i++) {
-    buf[m++] = sums[i][0];
-    buf[m++] = sums[i][1];
-    buf[m++] = sums[i][2];
-  }
+  for (int i = first; i < last; i++)
+    for (int k = 0; k < NSUM; k++) buf[m++] = sums[i][k];
   return m;
 }
 
@@ -182,28 +193,41 @@ void FixSPHMoving::unpack_reverse_comm(int n, int *list_, double *buf)
   int m = 0;
   for (int i = 0; i < n; i++) {
     const int j = list_[i];
-    sums[j][0] += buf[m++];
-    sums[j][1] += buf[m++];
-    sums[j][2] += buf[m++];
+    for (int k = 0; k < NSUM; k++) sums[j][k] += buf[m++];
   }
 }
 
 double FixSPHMoving::memory_usage()
 {
-  return 3.0 * nmax * sizeof(double);
+  return (double) NSUM * nmax * sizeof(double);
 }
 
 int FixSPHMoving::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   double *rho = atom->rho;
-  for (int i = 0; i < n; i++) buf[i] = rho[list_[i]];
-  return n;
+  double **vest = atom->vest;
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list_[i];
+    buf[m++] = rho[j];
+    buf[m++] = vest[j][0];
+    buf[m++] = vest[j][1];
+    buf[m++] = vest[j][2];
+  }
+  return m;
 }
 
 void FixSPHMoving::unpack_forward_comm(int n, int first, double *buf)
 {
   double *rho = atom->rho;
-  for (int i = 0; i < n; i++) rho[first + i] = buf[i];
+  double **vest = atom->vest;
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    rho[i] = buf[m++];
+    vest[i][0] = buf[m++];
+    vest[i][1] = buf[m++];
+    vest[i][2] = buf[m++];
+  }
 }
 
 void FixSPHMoving::reset_dt()

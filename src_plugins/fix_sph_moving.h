@@ -39,12 +39,14 @@ class FixSPHMoving : public Fix {
 
  private:
   double dtf;
+  static constexpr int NSUM = 6;
   int extrapolate;           // 0: continuity (like sph/stationary); 1: pressure from the fluid
+  int noslip;                // with extrapolate: vest = 2 v - <v_fluid> (no-slip surface)
   int fluidbit;              // group of the fluid particles the pressure is taken from
   double rho0, B, cut;       // Tait EOS of the fluid, kernel support
   double gvec[3];            // gravity acceleration (hydrostatic term of the extrapolation)
   class NeighList *list;
-  double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W
+  double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W, sum vest_f W (3)
   int nmax;
   void copy_velocity();
   void half_step_density();

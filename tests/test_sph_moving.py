@@ -98,6 +98,26 @@ def test_velocity_estimate_follows_the_motion():
         assert abs(by_id(e, "drho")[0]) > 0
 
 
+def test_noslip_mirrors_the_fluid_velocity():
+    """noslip: the surface particle's velocity estimate is 2 v_b - sum v_f W / sum W (Adami et al. 2012)."""
+    vf = [(0.1, 0.0), (0.2, 0.05), (-0.1, 0.02), (5.0, 5.0)]          # the last one lies beyond H
+    vb = (0.3, -0.2)
+    with Engine() as e:
+        _few(e, wall_vel=vb)
+        e.command("unfix b")
+        for k, v in enumerate(vf):
+            e.command(f"group f{k} id {k + 1}")
+            e.command(f"velocity f{k} set {v[0]!r} {v[1]!r} 0.0")
+        e.command("fix sf fluid sph")                                  # sets the fluid's vest = v at set-up
+        e.command(f"fix b wall sph/moving extrapolate fluid {RHO0} {C0} {H} {G[0]} {G[1]} {G[2]} noslip")
+        e.command("run 0")
+        pf = np.array(FLUID_POS)
+        w = lucy_w(np.linalg.norm(pf - np.array(WALL_POS), axis=1), H)
+        mean = (np.array(vf) * w[:, None]).sum(axis=0) / w.sum()
+        np.testing.assert_allclose(by_id(e, "vest")[4][:2], 2 * np.array(vb) - mean, rtol=1e-12)
+        assert by_id(e, "rho")[4] == pytest.approx(_adami(FLUID_POS, FLUID_RHO, WALL_POS)[0], rel=1e-13)
+
+
 def test_continuity_mode_is_sph_stationary_bitwise():
     plain = run_tank_state()
     with Engine() as e:

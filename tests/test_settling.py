@@ -70,7 +70,7 @@ def test_steady_window_criterion():
 
 def test_boundary_particle_coupling_case_a(tmp_path):
     """cases/settling/A_bp.toml (the sphere resolved by boundary particles, coupling.method =
-    "boundary_particles"; calming 0.5 s): measured 0.580 +- 0.011 m/s (-24 %; the MLJ law of the thesis gives
+    "boundary_particles"; calming 0.5 s): measured 0.550 +- 0.048 m/s (-28 %; the MLJ law of the thesis gives
     0.34 here; at finer ds the boundary-particle cylinder accelerates through the tank, docs/settling.md).
     Band 0.50 .. 0.70 m/s: surface particles whose density is integrated by
     continuity instead of extrapolated from the water (plain dynamic boundary particles) gave 0.07 m/s, and a

@@ -148,3 +148,27 @@ def test_thesis_mlj_bottom_leaves_the_second_layer_unsupported():
     print("mlj law: a_z / g per layer", np.round(a / 9.81, 3).tolist())
     assert a[0] > 2 * 9.81          # the first layer carries the whole column and is pushed up
     assert a[1] < -2 * 9.81         # the second lies beyond D_w = h and falls: it lacks the rows below it
+
+
+@pytest.mark.mpi
+@pytest.mark.parametrize("bottom", ["mlj", "kgrad"])
+def test_kernel_bottom_one_vs_two_ranks(tmp_path, bottom):
+    """The 2D tank (ds = 0.01 m) with a kernel-supported force-law bottom (law kpress rows + the kind's barrier)
+    on 1 and 2 ranks: the same particle positions and densities after 0.2 s (the wall laws act on owned atoms;
+    the rows add to the continuity equation of each fluid particle)."""
+    import subprocess
+    import h5py
+    from conftest import ROOT, lmpsed_cmd
+
+    snaps = []
+    for n in (1, 2):
+        out = tmp_path / f"np{n}"
+        subprocess.run(lmpsed_cmd("run", ROOT / "cases/hydrostatic/tank_2d.toml", "--out", out, "--np", n,
+                                  "--set", f"tank.bottom={bottom}", "--set", "fluid.spacing=0.01",
+                                  "--set", "run.time=0.2", "--quiet"), check=True, capture_output=True, timeout=300)
+        with h5py.File(out / "timeseries.h5") as f:
+            snaps.append((f["final/x"][:], f["final/rho"][:]))
+    (x1, r1), (x2, r2) = snaps
+    assert np.max(np.abs(x1 - x1[0])) > 0                       # a real tank, not an empty snapshot
+    np.testing.assert_allclose(x2, x1, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(r2, r1, rtol=1e-10)

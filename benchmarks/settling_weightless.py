@@ -59,15 +59,12 @@ def main(argv=None) -> int:
     zvar, wvar = deck.variables[f"grain1/position_{up}"], deck.variables[f"grain1/velocity_{up}"]
     rows = []
     with Engine(log=out / "log.lammps", plugin=False) as e:
-        e.commands(deck.setup.replace("read_data       particles.data", f"read_data       {out.resolve() / 'particles.data'}"))
+        e.commands(deck.setup_in(out))
         e.command("run 0")
         step = 0
         chunk = max(1, int(round(case.run.output_interval / deck.dt)))
         for st in deck.stages:
-            cmds = list(st.commands)
-            for f in deck.files:                   # fix rigid infile: absolute in-process
-                cmds = [c.replace(f" infile {f}", f" infile {out.resolve() / f}") for c in cmds]
-            e.commands(cmds)
+            e.commands(deck.stage_commands_in(st, out))
             if st.commands:
                 e.command("run 0 post no")
             left = st.steps

@@ -357,26 +357,18 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     new = []
     for gs, c in [(gs, c) for gs in system.grains for c in gs.centers]:
         outer = gs.radius + n * ds
-        if not any(np.all((c[:d] - outer >= np.asarray(b["lo"], float)) & (c[:d] + outer <= np.asarray(b["hi"], float)))
-                   for b in blocks):
+        block = next((b for b in blocks if np.all(c[:d] - outer >= np.asarray(b["lo"], float))
+                      and np.all(c[:d] + outer <= np.asarray(b["hi"], float))), None)
+        if block is None:
             continue        # not surrounded by water (e.g. held above the surface): the lattice is left as it is
         r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
         remove |= (system.type == FLUID) & (r2 < outer ** 2)
-        for k in range(n):
-            r = gs.radius + (k + 0.5) * ds
-            pts = _shell(r, ds, d, k) + c
-            ok = np.zeros(len(pts), bool)
-            for b in blocks:
-                lo, hi = np.asarray(b["lo"], float), np.asarray(b["hi"], float)
-                ok |= np.all((pts[:, :d] >= lo) & (pts[:, :d] < hi), axis=1)
-            for b in blocks:
-                surf = b.get("surface") if b.get("surface") is not None else b["hi"][up]
-                sel = ok & np.all((pts[:, :d] >= np.asarray(b["lo"])) & (pts[:, :d] < np.asarray(b["hi"])), axis=1)
-                if np.any(sel):
-                    rho = (_hydrostatic(pts[sel, up], surf, case.fluid.rest_density, der["tait_B"], g)
-                           if b.get("hydrostatic", True) else np.full(int(sel.sum()), case.fluid.rest_density))
-                    new.append((pts[sel], rho))
-                    ok &= ~sel
+        # the shells lie inside the ball of radius `outer`, hence inside `block`
+        pts = np.concatenate([_shell(gs.radius + (k + 0.5) * ds, ds, d, k) + c for k in range(n)])
+        surf = block.get("surface") if block.get("surface") is not None else block["hi"][up]
+        rho = (_hydrostatic(pts[:, up], surf, case.fluid.rest_density, der["tait_B"], g)
+               if block.get("hydrostatic", True) else np.full(len(pts), case.fluid.rest_density))
+        new.append((pts, rho))
     keep = ~remove
     for name in ("x", "type", "diameter", "mass", "rho"):
         setattr(system, name, getattr(system, name)[keep])

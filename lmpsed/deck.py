@@ -45,6 +45,21 @@ class Deck:
             out.append(f"run             {st.steps}")
         return "\n".join(out) + "\n"
 
+    def setup_in(self, folder: Path) -> str:
+        """The set-up lines with the deck's own files (data file, dump) named by absolute paths in ``folder``,
+        for running in-process from another working directory."""
+        folder = Path(folder).resolve()
+        return (self.setup.replace(f"read_data       {DATA_FILE}", f"read_data       {folder / DATA_FILE}")
+                .replace(" dump.lammpstrj", f" {folder / 'dump.lammpstrj'}"))
+
+    def stage_commands_in(self, stage: Stage, folder: Path) -> list[str]:
+        """A stage's commands with the further input files (fix rigid infiles) named by absolute paths."""
+        folder = Path(folder).resolve()
+        cmds = list(stage.commands)
+        for fname in self.files:
+            cmds = [c.replace(f" infile {fname}", f" infile {folder / fname}") for c in cmds]
+        return cmds
+
     def write(self, folder: Path, name: str = "in.lmpsed") -> Path:
         folder.mkdir(parents=True, exist_ok=True)
         (folder / DATA_FILE).write_text(self.data)

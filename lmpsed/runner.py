@@ -96,18 +96,13 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
     try:
         eng = Engine(log=out / "log.lammps", plugin=False)
         # the deck names its files relative to its folder; in-process they are made absolute
-        eng.commands(deck.setup.replace("read_data       particles.data",
-                                        f"read_data       {out.resolve() / 'particles.data'}")
-                     .replace(" dump.lammpstrj", f" {out.resolve() / 'dump.lammpstrj'}"))
+        eng.commands(deck.setup_in(out))
         eng.command("run 0")
         _sample(eng, deck, series, 0)
         t_run0 = time.perf_counter()
         last_print = t_run0
         for stage in deck.stages:
-            cmds = stage.commands
-            for fname in deck.files:     # further input files (fix rigid infile), absolute in-process
-                cmds = [c.replace(f" infile {fname}", f" infile {out.resolve() / fname}") for c in cmds]
-            eng.commands(cmds)
+            eng.commands(deck.stage_commands_in(stage, out))
             if stage.commands:
                 eng.command("run 0 post no")
             left = stage.steps

@@ -57,7 +57,8 @@ def reference(delta, rho, vz, mass, dim=3):
     return f, en, dr
 
 
-def test_kpress_force_and_continuity_closed_form():
+def one_particle_over_kpress_wall():
+    """One SPH particle (mass 2e-3) integrated by fix sph above a law-kpress wall on the plane z = 0 (fix w)."""
     e = engine()
     e.commands(header(ntypes=1) + f"""
 create_atoms 1 single 0.1 0.2 0.5
@@ -66,8 +67,13 @@ mass 1 2e-3
 region bed plane 0 0 0 0 0 1
 fix integ all sph
 fix w all wall/mlj bed law kpress {RHO0} {C0} {H} {DS} {MW} {ROWS} {G[0]} {G[1]} {G[2]} {ZS}
-fix_modify w energy yes
 """)
+    return e
+
+
+def test_kpress_force_and_continuity_closed_form():
+    e = one_particle_over_kpress_wall()
+    e.command("fix_modify w energy yes")
     for delta, rho, vz in [(1e-4, 1001.0, -0.3), (0.005, 1000.5, 0.2), (0.012, 1002.0, 0.0), (0.021, 999.5, -1.0),
                            (0.0249, 1000.0, 0.1), (0.026, 1001.0, -0.1)]:
         e.command(f"set atom 1 z {fmt(delta)} vx 0.7 vy 0 vz {fmt(vz)} sph/rho {fmt(rho)}")
@@ -85,15 +91,7 @@ fix_modify w energy yes
 
 def test_kpress_rows_part_is_conservative():
     """At p_i = 0 (rho = rho0) the force is the rows' part alone: F = -dV/ddelta of the fix's energy."""
-    e = engine()
-    e.commands(header(ntypes=1) + f"""
-create_atoms 1 single 0.1 0.2 0.5
-set atom 1 diameter 0
-mass 1 2e-3
-region bed plane 0 0 0 0 0 1
-fix integ all sph
-fix w all wall/mlj bed law kpress {RHO0} {C0} {H} {DS} {MW} {ROWS} {G[0]} {G[1]} {G[2]} {ZS}
-""")
+    e = one_particle_over_kpress_wall()
     hstep = 1e-6
     pairs = []
     for delta in [0.002, 0.006, 0.011, 0.018, 0.023]:

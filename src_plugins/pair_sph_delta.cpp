@@ -19,6 +19,12 @@
                rho^H_ji = rho0 [(1 + gamma g.r_ji / c0^2)^(1/gamma) - 1]
                (Fourtakas et al. 2019)
    r_ji = r_j - r_i. Nothing is added to forces or energies.
+   Keyword dissipative [pair]: each pair's flux is made antisymmetric and
+   dropped where it would run from the lighter to the denser particle;
+   dissipative global (fourtakas): the pairs that raise the Tait elastic
+   energy are scaled by one factor lambda <= 1 so that the term summed over
+   all pairs never raises it. Either way the term never raises the elastic
+   energy (see pair_sph_delta.md).
 ------------------------------------------------------------------------- */
 
 #include "pair_sph_delta.h"
@@ -64,12 +70,17 @@ PairSPHDelta::PairSPHDelta(LAMMPS *lmp) : Pair(lmp)
   single_enable = 0;
   writedata = 0;
   variant = ANTUONO;
+  dissipative = 0;
   grav[0] = grav[1] = grav[2] = 0.0;
   rho0ref = 0.0;
   gamma = 7.0;
   cut = delta = csound = nullptr;
   nmax = 0;
   renorm = grad = nullptr;
+  dpos = dneg = nullptr;
+  commstage = 0;
+  lambda = 1.0;
+  power_pos = power_neg = 0.0;
   comm_forward = 3;
   comm_reverse = 9;
 }
@@ -87,6 +98,8 @@ PairSPHDelta::~PairSPHDelta()
   }
   memory->destroy(renorm);
   memory->destroy(grad);
+  memory->destroy(dpos);
+  memory->destroy(dneg);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -97,8 +110,12 @@ void PairSPHDelta::grow_work()
     nmax = atom->nmax;
     memory->destroy(renorm);
     memory->destroy(grad);
+    memory->destroy(dpos);
+    memory->destroy(dneg);
     memory->create(renorm, nmax, 9, "pair:sph/delta:renorm");
     memory->create(grad, nmax, 3, "pair:sph/delta:grad");
+    memory->create(dpos, nmax, "pair:sph/delta:dpos");
+    memory->create(dneg, nmax, "pair:sph/delta:dneg");
   }
 }
 
@@ -217,6 +234,13 @@ void PairSPHDelta::compute(int eflag, int vflag)
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  power_pos = power_neg = 0.0;
+  if (dissipative == GLOBAL) {
+    grow_work();
+    const int nall = nlocal + atom->nghost;
+    for (int i = 0; i < nall; i++) dpos[i] = dneg[i] = 0.0;
+  }
+
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
@@ -261,9 +285,45 @@ void PairSPHDelta::compute(int eflag, int vflag)
         sj = -2.0 * wfd * (-drhoij - rhoh_ij);
       }
 
+      if (dissipative == PAIRWISE) {
+        // one antisymmetric flux per pair, kept only where it runs from the denser to the
+        // lighter particle: then every pair's change of the Tait elastic energy,
+        // coef m_i m_j s (p_i/rho_i - p_j/rho_j) / (rho_i rho_j), is <= 0 (p/rho rises with rho)
+        double s = 0.5 * (si - sj);
+        if (s * drhoij <= 0.0) s = 0.0;
+        si = s;
+        sj = -s;
+      } else if (dissipative == GLOBAL) {
+        // the pair's rate of change of the Tait elastic energy sum_k m_k e(rho_k), de/drho = p/rho^2;
+        // pairs that raise it are collected apart and scaled down below if they outweigh the others
+        const double pi = tait_p(rho[i], c0), pj = tait_p(rho[j], c0);
+        const double di = coef * vj * si, dj = coef * vi * sj;
+        const double power = mass[itype] * pi / (rho[i] * rho[i]) * di + mass[jtype] * pj / (rho[j] * rho[j]) * dj;
+        double **acc = (power > 0.0) ? &dpos : &dneg;
+        (power > 0.0 ? power_pos : power_neg) += power;
+        (*acc)[i] += di;
+        if (newton_pair || j < nlocal) (*acc)[j] += dj;
+        continue;
+      }
+
       drho[i] += coef * vj * si;
       if (newton_pair || j < nlocal) drho[j] += coef * vi * sj;
     }
+  }
+
+  if (dissipative == GLOBAL) {
+    // lambda = the largest factor <= 1 on the energy-raising pairs for which the term, summed over all
+    // pairs of all processors, does not raise the elastic energy: sum_neg + lambda sum_pos <= 0
+    if (newton_pair) {
+      commstage = 1;
+      comm->reverse_comm(this, 2);
+      commstage = 0;
+    }
+    double local[2] = {power_pos, power_neg}, all[2];
+    MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
+    lambda = (all[0] > 0.0) ? fmin(1.0, -all[1] / all[0]) : 1.0;
+    if (lambda < 0.0) lambda = 0.0;
+    for (int i = 0; i < nlocal; i++) drho[i] += dneg[i] + lambda * dpos[i];
   }
 }
 
@@ -285,12 +345,22 @@ void PairSPHDelta::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style sph/delta [molteni | antuono | fourtakas gx gy gz rho0 [gamma]]
+   pair_style sph/delta [molteni | antuono | fourtakas gx gy gz rho0 [gamma]] [dissipative [pair | global]]
 ------------------------------------------------------------------------- */
 
 void PairSPHDelta::settings(int narg, char **arg)
 {
   variant = ANTUONO;
+  dissipative = 0;
+  if (narg > 0 && strcmp(arg[narg - 1], "dissipative") == 0) {
+    dissipative = PAIRWISE;
+    narg--;
+  } else if (narg > 1 && strcmp(arg[narg - 2], "dissipative") == 0) {
+    if (strcmp(arg[narg - 1], "pair") == 0) dissipative = PAIRWISE;
+    else if (strcmp(arg[narg - 1], "global") == 0) dissipative = GLOBAL;
+    else error->all(FLERR, "Illegal pair_style sph/delta command: dissipative pair | global");
+    narg -= 2;
+  }
   if (narg == 0) return;
   const std::string v = arg[0];
   if (v == "molteni") {
@@ -313,6 +383,9 @@ void PairSPHDelta::settings(int narg, char **arg)
   } else {
     error->all(FLERR, "Illegal pair_style sph/delta command: unknown variant {}", v);
   }
+  if (dissipative == GLOBAL && variant != FOURTAKAS)
+    error->all(FLERR, "Illegal pair_style sph/delta command: dissipative global needs the fourtakas variant "
+               "(its rho0 gives the pressures)");
 }
 
 /* ----------------------------------------------------------------------
@@ -393,6 +466,13 @@ int PairSPHDelta::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   const int last = first + n;
+  if (commstage == 1) {
+    for (int i = first; i < last; i++) {
+      buf[m++] = dpos[i];
+      buf[m++] = dneg[i];
+    }
+    return m;
+  }
   for (int i = first; i < last; i++)
     for (int k = 0; k < 9; k++) buf[m++] = renorm[i][k];
   return m;
@@ -401,6 +481,13 @@ int PairSPHDelta::pack_reverse_comm(int n, int first, double *buf)
 void PairSPHDelta::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
+  if (commstage == 1) {
+    for (int i = 0; i < n; i++) {
+      dpos[list[i]] += buf[m++];
+      dneg[list[i]] += buf[m++];
+    }
+    return;
+  }
   for (int i = 0; i < n; i++) {
     const int j = list[i];
     for (int k = 0; k < 9; k++) renorm[j][k] += buf[m++];
@@ -411,5 +498,5 @@ void PairSPHDelta::unpack_reverse_comm(int n, int *list, double *buf)
 
 double PairSPHDelta::memory_usage()
 {
-  return Pair::memory_usage() + 12.0 * nmax * sizeof(double);
+  return Pair::memory_usage() + 14.0 * nmax * sizeof(double);
 }

@@ -14,11 +14,14 @@ PairStyle(sph/delta,PairSPHDelta);
 
 #include "pair.h"
 
+#include <cmath>
+
 namespace LAMMPS_NS {
 
 class PairSPHDelta : public Pair {
  public:
   enum { MOLTENI = 0, ANTUONO = 1, FOURTAKAS = 2 };
+  enum { PAIRWISE = 1, GLOBAL = 2 };
 
   PairSPHDelta(class LAMMPS *);
   ~PairSPHDelta() override;
@@ -35,6 +38,16 @@ class PairSPHDelta : public Pair {
 
  protected:
   int variant;        // MOLTENI, ANTUONO or FOURTAKAS
+  int dissipative;    // 0, PAIRWISE (sign-limited antisymmetric flux) or GLOBAL (energy-raising pairs scaled)
+  double *dpos, *dneg;           // GLOBAL: per atom, the contributions of energy-raising / other pairs
+  double power_pos, power_neg;   // GLOBAL: their elastic-energy rates on this processor [W]
+  double lambda;                 // GLOBAL: the factor of the last step
+  int commstage;                 // 0: reverse comm of renorm (ANTUONO), 1: of dpos, dneg
+  double tait_p(double r, double c0) const
+  {
+    const double b = c0 * c0 * rho0ref / gamma;
+    return b * (pow(r / rho0ref, gamma) - 1.0);
+  }
   double grav[3];     // gravity vector (FOURTAKAS) [m/s^2]
   double rho0ref;     // reference density (FOURTAKAS) [kg/m^3]
   double gamma;       // Tait exponent (FOURTAKAS)

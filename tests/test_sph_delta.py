@@ -5,7 +5,7 @@ import pytest
 
 from lmpsed.engine import Engine
 from test_sph_common import (assert_rank_agreement, by_id, few_particles, lucy_dwdr, run_tank_state,
-                             tank_2d)
+                             tait_p, tank_2d)
 
 H = 0.03
 C0 = 10.0
@@ -122,6 +122,116 @@ def test_fourtakas_two_particles_by_hand():
     assert rho0 * ((1 - 7 * g * 0.01 / C0**2) ** (1 / 7) - 1) == pytest.approx(-0.98390, rel=1e-4)
 
 
+def fourtakas_pairs_reference(pos, rho, g, rho0, dissipative):
+    """Fourtakas term written out pair by pair; with ``dissipative`` the pair's flux is the antisymmetric
+    part psi = (rho_j - rho_i) - (rho^H_ji - rho^H_ij)/2, dropped where its sign differs from rho_j - rho_i."""
+    n = len(rho)
+    want = np.zeros(n)
+    kept = []
+    for i in range(n):
+        for j in range(i + 1, n):
+            rji = np.subtract(pos[j], pos[i])
+            hyd = lambda d: rho0 * ((1 + 7 * (-g * d[1]) / C0**2) ** (1 / 7) - 1)   # hydrostatic rho(r+d) - rho(r)
+            geo = 2 * rji @ grad_w(pos[i], pos[j]) / (rji @ rji)   # the same for both: r_ij.grad_j W = r_ji.grad_i W
+            if dissipative:
+                psi = (rho[j] - rho[i]) - 0.5 * (hyd(rji) - hyd(-rji))
+                if psi * (rho[j] - rho[i]) <= 0:
+                    psi = 0.0
+                kept.append(psi != 0.0)
+                psi_i, psi_j = psi, -psi
+            else:
+                psi_i = rho[j] - rho[i] - hyd(rji)
+                psi_j = rho[i] - rho[j] - hyd(-rji)
+            want[i] += COEF * psi_i * geo * M / rho[j]
+            want[j] += COEF * psi_j * geo * M / rho[i]
+    return want, kept
+
+
+def test_fourtakas_dissipative_by_hand():
+    """Keyword dissipative: one antisymmetric flux per pair, kept only where it runs from the denser to the
+    lighter particle. Three particles, one above another: pair 0-1 is less stratified than hydrostatic
+    (rho_1 - rho_0 = -0.5, hydrostatic -0.98), so the corrected flux would run from the lighter particle 1
+    into 0 and is dropped; pairs 0-2 and 1-2 are more stratified than hydrostatic and keep their flux.
+    The Tait elastic energy rate sum_i m p_i/rho_i^2 D_i is then <= 0; for the pair 0-1 alone the plain term
+    makes it > 0."""
+    g, rho0 = 9.81, 1000.0
+    pos = [(0.0, 0.0), (0.003, 0.01), (-0.004, 0.012)]
+    rho = [1001.0, 1000.5, 999.4]
+    variant = f"fourtakas 0 -{g} 0 {rho0}"
+    got = drho_of(variant + " dissipative", pos, rho)
+    want, kept = fourtakas_pairs_reference(pos, rho, g, rho0, dissipative=True)
+    assert kept == [False, True, True]                      # pairs (0,1), (0,2), (1,2)
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    plain = drho_of(variant, pos, rho)
+    np.testing.assert_allclose(plain, fourtakas_pairs_reference(pos, rho, g, rho0, False)[0], rtol=1e-12)
+    rho = np.array(rho)
+    power = lambda d, r: np.sum(M * tait_p(r, C0, rho0) / r**2 * d)
+    assert power(got, rho) < 0
+    # the dropped pair alone: the plain Fourtakas term raises the elastic energy, the limited one is zero
+    pair_plain = drho_of(variant, pos[:2], rho[:2])
+    assert power(pair_plain, rho[:2]) > 0
+    assert np.all(drho_of(variant + " dissipative", pos[:2], rho[:2]) == 0.0)
+    # the volumes V_i D_i of each pair cancel: sum_i V_i D_i = 0 (the plain Fourtakas term does not)
+    assert np.sum(got * M / rho) == pytest.approx(0.0, abs=1e-12 * np.abs(got).max())
+
+
+def test_fourtakas_dissipative_global_by_hand():
+    """Keyword dissipative global: the plain Fourtakas contributions of the pairs that raise the Tait elastic
+    energy are scaled by lambda = min(1, -P_neg / P_pos), P = sum over such pairs / the others of
+    m_i p_i/rho_i^2 D_i + m_j p_j/rho_j^2 D_j, so that the term's total rate is <= 0. Three particles of
+    the test above: pair 0-1 raises the energy, and the other two outweigh it (lambda = 1, plain Fourtakas)
+    once the pressures are those of rho0 = 1000 and c0 = 10; with particle 2 moved away only the raising
+    pair is left (lambda = 0: no diffusion); with 2 closer to 0 the rates partly cancel (0 < lambda < 1)."""
+    g, rho0 = 9.81, 1000.0
+    variant = f"fourtakas 0 -{g} 0 {rho0}"
+    rho = np.array([1001.0, 1000.5, 999.4])
+    p = tait_p(rho, C0, rho0)
+
+    def reference(pos):
+        n = len(pos)
+        dpos, dneg, ppos, pneg = np.zeros(n), np.zeros(n), 0.0, 0.0
+        for i in range(n):
+            for j in range(i + 1, n):
+                rji = np.subtract(pos[j], pos[i])
+                if np.linalg.norm(rji) >= H:
+                    continue
+                hyd = lambda d: rho0 * ((1 + 7 * (-g * d[1]) / C0**2) ** (1 / 7) - 1)
+                geo = 2 * rji @ grad_w(pos[i], pos[j]) / (rji @ rji)
+                di = COEF * (rho[j] - rho[i] - hyd(rji)) * geo * M / rho[j]
+                dj = COEF * (rho[i] - rho[j] - hyd(-rji)) * geo * M / rho[i]
+                power = M * p[i] / rho[i] ** 2 * di + M * p[j] / rho[j] ** 2 * dj
+                acc = dpos if power > 0 else dneg
+                acc[i] += di
+                acc[j] += dj
+                if power > 0:
+                    ppos += power
+                else:
+                    pneg += power
+        lam = min(1.0, -pneg / ppos) if ppos > 0 else 1.0
+        return dneg + lam * dpos, lam, pneg + lam * ppos
+
+    lams = []
+    for pos in ([(0.0, 0.0), (0.003, 0.01), (-0.004, 0.012)],      # the three particles above
+                [(0.0, 0.0), (0.003, 0.01), (0.5, 0.5)],           # 2 out of range: the raising pair alone
+                [(0.0, 0.0), (0.003, 0.01), (-0.02, 0.015)]):       # 2 at the edge of 0's support
+        got = drho_of(variant + " dissipative global", pos, rho)
+        want, lam, total = reference(pos)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+        assert total <= 1e-15
+        lams.append(lam)
+    assert lams[0] == 1.0 and lams[1] == 0.0 and 0.0 < lams[2] < 1.0, lams
+    three = [(0.0, 0.0), (0.003, 0.01), (-0.004, 0.012)]
+    np.testing.assert_allclose(drho_of(variant + " dissipative global", three, rho), drho_of(variant, three, rho),
+                               rtol=1e-12)
+
+
+def test_molteni_dissipative_is_molteni():
+    """The Molteni flux always runs down the density difference, so the keyword changes nothing."""
+    pos = [(0.0, 0.0), (0.01, 0.0), (0.0, 0.012)]
+    rho = [1000.0, 1010.0, 1003.0]
+    np.testing.assert_array_equal(drho_of("molteni dissipative", pos, rho), drho_of("molteni", pos, rho))
+
+
 def test_off_is_plain_lammps_bitwise():
     plain = run_tank_state()
     for variant in ("", "molteni", "fourtakas 0 -9.81 0 1000"):
@@ -133,6 +243,8 @@ def test_off_is_plain_lammps_bitwise():
 
 
 @pytest.mark.mpi
-@pytest.mark.parametrize("variant", ["antuono", "molteni", "fourtakas 0 -9.81 0 1000"])
+@pytest.mark.parametrize("variant", ["antuono", "molteni", "fourtakas 0 -9.81 0 1000",
+                                     "fourtakas 0 -9.81 0 1000 dissipative",
+                                     "fourtakas 0 -9.81 0 1000 dissipative global"])
 def test_one_vs_two_ranks(tmp_path, variant):
     assert_rank_agreement(tmp_path, f"sph/delta {variant}", "pair_coeff * * sph/delta 0.1 0.03 14")

@@ -37,7 +37,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), noslip(0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
+    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), noslip(0), hydro(0), zs(0.0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
     list(nullptr), sums(nullptr), nmax(0)
 {
   gvec[0] = gvec[1] = gvec[2] = 0.0;
@@ -45,12 +45,19 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix sph/moving requires atom attributes esph, rho and vest (atom_style sph)");
   if (narg == 3) {
     extrapolate = 0;
-  } else if ((narg == 11 || narg == 12) && strcmp(arg[3], "extrapolate") == 0) {
+  } else if (narg >= 11 && strcmp(arg[3], "extrapolate") == 0) {
     extrapolate = 1;
-    if (narg == 12) {
-      if (strcmp(arg[11], "noslip") != 0)
-        error->all(FLERR, "Fix sph/moving extrapolate: unknown keyword {} (expected noslip)", arg[11]);
-      noslip = 1;
+    for (int iarg = 11; iarg < narg; iarg++) {
+      if (strcmp(arg[iarg], "noslip") == 0) {
+        noslip = 1;
+      } else if (strcmp(arg[iarg], "hydro") == 0) {
+        if (iarg + 1 >= narg) error->all(FLERR, "Fix sph/moving extrapolate: hydro needs the surface level zs");
+        hydro = 1;
+        zs = utils::numeric(FLERR, arg[++iarg], false, lmp);
+      } else {
+        error->all(FLERR, "Fix sph/moving extrapolate: unknown keyword {} (expected noslip or hydro zs)",
+                   arg[iarg]);
+      }
     }
     const int ig = group->find(arg[4]);
     if (ig < 0) error->all(FLERR, "Fix sph/moving: fluid group {} does not exist", arg[4]);
@@ -62,11 +69,12 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     if (rho0 <= 0.0 || c0 <= 0.0 || cut <= 0.0)
       error->all(FLERR, "Fix sph/moving extrapolate: rho0, c0 and H must be > 0");
     B = c0 * c0 * rho0 / 7.0;
+    if (hydro) column.set(zs, rho0, c0, gvec);
     comm_forward = 4;    // rho and vest
     comm_reverse = NSUM;
   } else {
     error->all(FLERR, "Illegal fix sph/moving command: fix ID group sph/moving "
-                      "[extrapolate fluid-group rho0 c0 H gx gy gz [noslip]]");
+                      "[extrapolate fluid-group rho0 c0 H gx gy gz [noslip] [hydro zs]]");
   }
   time_integrate = 0;    // positions are integrated by another fix
 }
@@ -158,8 +166,13 @@ void FixSPHMoving::extrapolate_density()
       const double r2 = r * r;
       const double pf = B * (r2 * r2 * r2 * r - 1.0);
       sums[b][0] += w;
-      sums[b][1] += pf * w;
-      sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
+      if (hydro) {
+        // the pressure without its hydrostatic part, which has no gradient term (pair sph/split)
+        sums[b][1] += (pf - column.pressure(x[f])) * w;
+      } else {
+        sums[b][1] += pf * w;
+        sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
+      }
       sums[b][3] += vest[f][0] * w;
       sums[b][4] += vest[f][1] * w;
       sums[b][5] += vest[f][2] * w;
@@ -169,6 +182,7 @@ void FixSPHMoving::extrapolate_density()
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double p = (sums[i][0] > 0.0) ? (sums[i][1] + sums[i][2]) / sums[i][0] : 0.0;
+    if (hydro) p += column.pressure(x[i]);
     if (p < 0.0) p = 0.0;
     rho[i] = rho0 * pow(p / B + 1.0, 1.0 / 7.0);
     // noslip: the velocity the fluid sees is the body's mirrored about the surface, 2 v_b - <v_f>

@@ -5,13 +5,16 @@
 Runs, one after another (never in parallel), ``lmpsed run`` for
 
 - tank2d:   cases/hydrostatic/tank_2d.toml, bottom = particles | mlj | kgrad, density diffusion on (the case:
-            Fourtakas, delta = 0.1) and off (plain sph/taitwater), 2 s; the force-law bottoms with the case's
-            bottom_support = "kernel" and, as "_law", with the thesis' law alone (bottom_support = "law");
+            Fourtakas, delta = 0.1, "global" energy limiter), with the limiter "none" (as published) and "pair",
+            and off (plain sph/taitwater), 2 s; the force-law bottoms with the case's bottom_support = "kernel"
+            and, as "_law", with the thesis' law alone (bottom_support = "law");
 - tank3d:   cases/hydrostatic/tank_3d.toml, the same matrix over ``--time3d`` seconds (a 2 s 3D run takes
             about 25 min on one shared core: 16,652 particles, ~20 steps/s);
 - noise:    2D tank with particle bottom at alpha = 0.2, where plain LAMMPS survives: pressure noise with and
-            without density diffusion;
-- dambreak: cases/dambreak/dambreak_2d.toml with and without density diffusion (alpha = 0.01 and 0.2);
+            without density diffusion (and with it unlimited);
+- dambreak: cases/dambreak/dambreak_2d.toml (Fourtakas with the "pair" limiter, alpha_s = 0.05) with and without
+            density diffusion (alpha = 0.01 and 0.2), with the limiters "none" and "global", at alpha_s = 0.125
+            and 0.0625 (the time-stepping part of the energy balance) and with the Antuono variant;
 - tuning:   alternatives tried for the thesis' force-law bottoms (bottom_support = "law": Molteni variant, XSPH,
             Antuono) and alpha_s = 0.25;
 - tank3d_long (not default): the 3D kgrad tank to 0.6 s.
@@ -49,6 +52,9 @@ def plan(groups, time3d):
         for b in BOTTOMS:
             runs.append((f"tank2d_{b}_delta", T2D, [f"tank.bottom={b}"]))
             runs.append((f"tank2d_{b}_plain", T2D, [f"tank.bottom={b}"] + NODIFF))
+            for lim in ("none", "pair"):   # the case's limiter is "global"
+                runs.append((f"tank2d_{b}_limiter_{lim}", T2D, [f"tank.bottom={b}",
+                                                               f"fluid.density_diffusion_limiter={lim}"]))
             if b != "particles":
                 runs.append((f"tank2d_{b}_law_delta", T2D, [f"tank.bottom={b}", "tank.bottom_support=law"]))
     if "tank3d" in groups:
@@ -57,19 +63,27 @@ def plan(groups, time3d):
             runs.append((f"tank3d_{b}_plain", T3D, [f"tank.bottom={b}", f"run.time={time3d}"] + NODIFF))
     if "noise" in groups:
         runs.append(("noise2d_particles_a0.2_delta", T2D, ["tank.bottom=particles", "fluid.alpha=0.2"]))
+        runs.append(("noise2d_particles_a0.2_limiter_none", T2D, ["tank.bottom=particles", "fluid.alpha=0.2",
+                                                                 "fluid.density_diffusion_limiter=none"]))
         runs.append(("noise2d_particles_a0.2_plain", T2D, ["tank.bottom=particles", "fluid.alpha=0.2"] + NODIFF))
-    if "dambreak" in groups:
+    if "dambreak" in groups:   # the case: Fourtakas with the "pair" limiter, alpha_s = 0.05
         for a in ("0.01", "0.2"):
             runs.append((f"dambreak_a{a}_delta", DAM, [f"fluid.alpha={a}"]))
             runs.append((f"dambreak_a{a}_plain", DAM, [f"fluid.alpha={a}"] + NODIFF))
-        runs.append(("dambreak_a0.01_antuono", DAM, ["fluid.density_diffusion_variant=antuono"]))
+        for lim in ("none", "global"):
+            runs.append((f"dambreak_a0.01_limiter_{lim}", DAM, [f"fluid.density_diffusion_limiter={lim}"]))
+        for cfl in ("0.125", "0.0625"):    # the time-stepping part of the energy balance
+            runs.append((f"dambreak_a0.01_cfl{cfl}", DAM, [f"run.cfl={cfl}"]))
+        runs.append(("dambreak_a0.01_antuono", DAM, ["fluid.density_diffusion_variant=antuono",
+                                                     "fluid.density_diffusion_limiter=none"]))
     if "tuning" in groups:
         for b in ("mlj", "kgrad"):
             law = [f"tank.bottom={b}", "tank.bottom_support=law"]
             runs.append((f"tank2d_{b}_molteni", T2D, law + ["fluid.density_diffusion_variant=molteni"]))
             runs.append((f"tank2d_{b}_fourtakas_xsph0.5", T2D, law + ["fluid.xsph_epsilon=0.5"]))
         runs.append(("tank2d_kgrad_antuono", T2D, ["tank.bottom=kgrad", "tank.bottom_support=law",
-                                                   "fluid.density_diffusion_variant=antuono"]))
+                                                   "fluid.density_diffusion_variant=antuono",
+                                                   "fluid.density_diffusion_limiter=none"]))
         runs.append(("tank2d_particles_cfl0.25", T2D, ["tank.bottom=particles", "run.cfl=0.25"]))
     if "tank3d_long" in groups:   # not in the default set: ~12 min on one core
         runs.append(("tank3d_kgrad_delta_t0.6", T3D, ["tank.bottom=kgrad", "tank.bottom_support=law", "run.time=0.6"]))
@@ -133,7 +147,9 @@ def table(results, names):
     cols = [("pressure_error_max_pct", "p err max %"), ("pressure_error_bottom_pct", "p err bottom %"),
             ("free_surface_deviation_m", "surface dev. m"), ("particles_outside_walls", "outside"),
             ("pressure_noise_pa", "noise Pa"), ("energy_max_increase_j", "max dE/sample J"),
-            ("energy_change_j", "dE J")]
+            ("energy_increasing_samples", "rising samples"),
+            ("energy_max_increase_after_start_j", "max dE/sample after 1st J"),
+            ("energy_increasing_samples_after_start", "rising after 1st"), ("energy_change_j", "dE J")]
     head = "| run | status | t (s) | " + " | ".join(c[1] for c in cols) + " | wall s |"
     lines = [head, "|" + " --- |" * (len(cols) + 4)]
     for n in names:

@@ -207,12 +207,24 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {S} {sph_args}")
             # (S S sets the type's rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded)
             coeffs.append(f"pair_coeff {S} {S} {sph_args}")
+    split = None
+    if has_fluid and case.fluid.hydrostatic_split:   # the pairs without the hydrostatic pressure (pair sph/split)
+        gv = der["gravity_vector"]
+        split = (f"{case.tank.depth:.10g} {case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
+                 f"{gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}")
+        substyles.append(f"sph/split {split}")
+        coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/split {der['kernel_support']:.10g}")
+        if S:
+            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {S} sph/split {der['kernel_support']:.10g}")
+            coeffs.append(f"pair_coeff {S} {S} sph/split {der['kernel_support']:.10g}")
     if has_fluid and case.fluid.density_diffusion > 0:
         f = case.fluid
         variant = f.density_diffusion_variant
         if variant == "fourtakas":
             g = der["gravity_vector"]
             variant += f" {g[0]:.10g} {g[1]:.10g} {g[2]:.10g} {f.rest_density:.10g}"
+        if f.density_diffusion_limiter != "none":
+            variant += f" dissipative {f.density_diffusion_limiter}"
         substyles.append(f"sph/delta {variant}")
         coeffs.append(f"pair_coeff {FLUID} {FLUID} sph/delta {f.density_diffusion:.10g} "
                       f"{der['kernel_support']:.10g} {f.sound_speed:.10g}")
@@ -291,8 +303,13 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             fixes.append(f"fix             integrate_surface grain_surface sph/moving extrapolate fluid "
                          f"{case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
                          f"{der['kernel_support']:.10g} {gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}"
-                         + (" noslip" if case.coupling.no_slip else ""))
+                         + (" noslip" if case.coupling.no_slip else "")
+                         + (f" hydro {case.tank.depth:.10g}" if split else ""))
         fixes.append("fix             vestsync all sph/vestsync")
+        if split:   # the hydrostatic pressure the pairs leave out: -grad p_H / rho, and the grains' buoyancy
+            fixes.append(f"fix             hydrostatic_fluid fluid sph/hydrostatic {split}")
+            if grains:
+                fixes.append(f"fix             hydrostatic_grains grains sph/hydrostatic {split} grain")
     if has_fluid and case.fluid.xsph_epsilon > 0:
         fixes.append(f"fix             xsph fluid sph/xsph {case.fluid.xsph_epsilon:.10g} {der['kernel_support']:.10g}")
     if has_fluid and case.fluid.shepard_every > 0:

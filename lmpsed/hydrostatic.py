@@ -99,7 +99,9 @@ def pressure_noise(x, p, volume, support, dim):
 def energy_metrics(series) -> dict:
     """Energy budget of the water from the time series: kinetic + gravitational potential (fluid) + elastic
     Tait energy (fluid and boundary particles) + wall-law energies. ``energy_max_increase_j`` is the largest
-    rise between two samples (<= 0 for an energy that never grows), ``energy_change_j`` end minus start."""
+    rise between two samples (<= 0 for an energy that never grows), ``energy_change_j`` end minus start;
+    ``..._after_start`` leave out the first interval (the start from the initial lattice, where LAMMPS' fix sph
+    time stepping alone lets the energy rise by ~1e-7 of itself at alpha_s = 0.125, 50x less at half the step)."""
     need = ("fluid/kinetic_energy", "fluid/potential_energy", "sph/elastic_energy")
     if not all(k in series and len(series[k]) > 1 for k in need):
         return {}
@@ -110,6 +112,9 @@ def energy_metrics(series) -> dict:
     de = np.diff(e)
     return {"energy_start_j": float(e[0]), "energy_end_j": float(e[-1]), "energy_change_j": float(e[-1] - e[0]),
             "energy_max_increase_j": float(de.max()), "energy_increasing_samples": int(np.count_nonzero(de > 0)),
+            "energy_first_interval_change_j": float(de[0]),
+            "energy_max_increase_after_start_j": float(de[1:].max()) if len(de) > 1 else None,
+            "energy_increasing_samples_after_start": int(np.count_nonzero(de[1:] > 0)),
             "kinetic_energy_end_j": float(series["fluid/kinetic_energy"][-1])}
 
 

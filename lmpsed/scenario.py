@@ -129,6 +129,14 @@ class Fluid(Strict):
     artificial_stress_exponent: Annotated[float, Field(gt=0, le=12)] = 4.0
     density_diffusion: Annotated[float, Field(ge=0, le=1)] = 0.0        # delta-SPH coefficient, usual 0.1
     density_diffusion_variant: Literal["antuono", "molteni", "fourtakas"] = "antuono"
+    # keep the density diffusion from raising the Tait elastic energy (pair sph/delta keyword dissipative):
+    # "pair": each pair's flux only from the denser to the lighter particle; "global" (fourtakas): the pairs
+    # that raise the energy are scaled by one factor <= 1 so that their sum never does; "none": as published
+    density_diffusion_limiter: Literal["none", "pair", "global"] = "none"
+    # true: the SPH pairs act with p - p_H only, p_H the Tait-consistent hydrostatic pressure below the tank's
+    # water level; -grad p_H / rho is added as a body force and the grains get Archimedes' buoyancy of their
+    # submerged volume (pair sph/split, fix sph/hydrostatic). Tanks with a particle bottom only.
+    hydrostatic_split: bool = False
     shepard_every: Annotated[int, Field(ge=0)] = 0                      # steps between Shepard resets, 0 = off
     blocks: list[FluidBlock] = []
 
@@ -337,6 +345,23 @@ class Case(Strict):
                 if g.radius is not None and g.radius < self.fluid.spacing:
                     raise ValueError(f"grains.{i}.radius = {g.radius} must be >= fluid.spacing = "
                                      f"{self.fluid.spacing} for coupling.method = 'boundary_particles'")
+        if (self.fluid is not None and self.fluid.density_diffusion_limiter == "global"
+                and self.fluid.density_diffusion_variant != "fourtakas"):
+            raise ValueError("fluid.density_diffusion_limiter = 'global' needs fluid.density_diffusion_variant = "
+                             f"'fourtakas' (got '{self.fluid.density_diffusion_variant}')")
+        if self.fluid is not None and self.fluid.hydrostatic_split:
+            if self.tank is None:
+                raise ValueError("fluid.hydrostatic_split = true needs a [tank] (its depth is the water level)")
+            if self.tank.bottom != "particles":
+                raise ValueError(f"fluid.hydrostatic_split = true needs tank.bottom = 'particles' (got "
+                                 f"'{self.tank.bottom}': a force-law bottom carries the column weight itself)")
+            if self.gravity.magnitude <= 0 or self.gravity.slope or (
+                    self.gravity.direction is not None and any(self.gravity.direction[:-1])):
+                raise ValueError("fluid.hydrostatic_split = true needs gravity.magnitude > 0 along the vertical "
+                                 "axis (no gravity.slope, no tilted gravity.direction)")
+            if self.grains and self.coupling.method != "boundary_particles":
+                raise ValueError("fluid.hydrostatic_split = true needs coupling.method = 'boundary_particles' "
+                                 "(the MLJ law transfers the hydrostatic pressure itself)")
         return self
 
     # -- derived ------------------------------------------------------------------------------------

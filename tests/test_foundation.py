@@ -94,6 +94,11 @@ def _demo_dict():
     (lambda d: d["run"].update(cfl=0.9), "run.cfl", "less than or equal to 0.5"),
     (lambda d: d["case"].update(dimension=4), "case.dimension", "2 or 3"),
     (lambda d: d["grains"][0].update(center=[0.1, 0.2, 0.3]), "grains.0.center", "2 components"),
+    (lambda d: d["fluid"].update(density_diffusion_limiter="global"), "fluid.density_diffusion_limiter",
+     "'fourtakas'"),
+    (lambda d: d["fluid"].update(hydrostatic_split=True), "tank.bottom", "'particles'"),
+    (lambda d: (d["fluid"].update(hydrostatic_split=True), d["tank"].update(bottom="particles")),
+     "coupling.method", "'boundary_particles'"),
 ])
 def test_malformed_case_is_refused_naming_the_field(edit, field, words):
     data = _demo_dict()

@@ -1,5 +1,5 @@
 """Still 2D tank (cases/hydrostatic/tank_2d.toml, coarsened to ds = 0.01 m; c_s = 14 m/s, alpha = 0.01,
-Fourtakas density diffusion 0.1, alpha_s = 0.125), 2 s: the hydrostatic criteria of issue 5 computed by
+Fourtakas density diffusion 0.1 with the global energy limiter, alpha_s = 0.125), 2 s: the hydrostatic criteria of issue 5 computed by
 lmpsed/hydrostatic.py from ``lmpsed run``'s results.json, for the particle bottom, the force-law bottoms with the
 missing boundary rows (``tank.bottom_support = "kernel"``) and the thesis' kernel-gradient law alone (``"law"``).
 
@@ -55,11 +55,14 @@ def check_common(res, energy=True):
     assert m["mass_conserved_exactly"] and m["fluid_particles_final"] == 200
     assert m["free_surface_deviation_m"] <= DS                      # surface level within ds
     assert abs(m["free_surface_mean_m"] - (0.1 - DS / 2)) <= DS
-    # total energy (kinetic + potential + Tait elastic + wall law) falls, and never rises by more than
-    # 1e-5 of itself between two samples (the density diffusion term is not exactly energy-neutral)
+    # total energy (kinetic + potential + Tait elastic + wall law) falls and never rises between two samples
+    # after the first (the case's density diffusion has the "global" limiter, so it cannot raise the energy);
+    # in the first 0.01 s, the start from the initial lattice, the time stepping alone may raise it by < 1e-6
+    # of itself (measured 9.5e-7 J of 9.8 J with the particle bottom; 1.9e-8 J at half the step)
     if energy:
         assert m["energy_change_j"] < 0
-        assert m["energy_max_increase_j"] <= 1e-5 * abs(m["energy_start_j"])
+        assert m["energy_increasing_samples_after_start"] == 0 and m["energy_max_increase_after_start_j"] < 0
+        assert m["energy_first_interval_change_j"] < 1e-6 * abs(m["energy_start_j"])
     assert m["kinetic_energy_end_j"] < 1e-3 * m["energy_start_j"]   # still water
 
 

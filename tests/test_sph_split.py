@@ -134,3 +134,39 @@ pair_coeff * *
 def test_one_vs_two_ranks(tmp_path):
     assert_rank_agreement(tmp_path, f"sph/split {SPLIT}",
                           f"pair_coeff * * sph/split {H};fix hs fluid sph/hydrostatic {SPLIT}")
+
+
+def _run_case(tmp_path, case, *sets):
+    import json
+    import subprocess
+
+    from conftest import ROOT, lmpsed_cmd
+    args = ["run", ROOT / case, "--out", tmp_path / "run", "--quiet"]
+    for s in sets:
+        args += ["--set", s]
+    proc = subprocess.run(lmpsed_cmd(*args), capture_output=True, text=True, timeout=600)
+    res = json.loads((tmp_path / "run" / "results.json").read_text())
+    assert proc.returncode == 0 and res["status"] == "ok", proc.stdout + proc.stderr
+    return res["metrics"]
+
+
+def test_split_tank_stays_hydrostatic(tmp_path):
+    """The still 2D tank (ds = 0.01 m, particle bottom) with the split: the pressure, now p' in the pairs plus
+    p_H as a body force, stays hydrostatic within 2 % of rho g H, and the water stays still."""
+    m = _run_case(tmp_path, "cases/hydrostatic/tank_2d.toml", "fluid.spacing=0.01", "tank.bottom=particles",
+                  "fluid.hydrostatic_split=true")
+    print({k: v for k, v in m.items() if not k.startswith("pressure_line")})
+    assert m["pressure_error_max_pct"] <= 2.0
+    assert m["particles_outside_walls"] == 0 and m["mass_conserved_exactly"]
+    assert m["kinetic_energy_end_j"] < 1e-6 * m["energy_start_j"]
+
+
+def test_split_buoyancy_of_a_resolved_sphere(tmp_path):
+    """Buoyancy case A (2D, rho_s = 2800, ds = 0.01 m) with boundary particles and the split: the load cell
+    reads the submerged weight (3.43) within 0.5 % (measured -0.14 %). The hydrostatic part is Archimedes on
+    the grain by construction; what is tested is that the rest (the pairs with p' at the surface particles,
+    extrapolated with fix sph/moving hydro) adds no net force in still water."""
+    m = _run_case(tmp_path, "cases/buoyancy/A2d_rho2800_ds0.01.toml", "coupling.method=boundary_particles",
+                  "tank.bottom=particles", "fluid.hydrostatic_split=true")
+    print(m["error_pct"], m["load_cell_force"], m["submerged_weight_exact"])
+    assert abs(m["error_pct"]) <= 0.5

@@ -7,7 +7,7 @@
    grain:           f_i += rho_H(x_i) |g| V_sub up, V_sub = the part of the
                     atom's sphere (2D: circle, per unit length) below the
                     surface level zs (Archimedes with the column of
-                    sph_hydrostatic.h; rho_H at the centre, rho0 above zs)
+                    sph_common.h; rho_H at the centre, rho0 above zs)
    The pairs of pair sph/split miss exactly this force; with it the fluid
    and a grain resolved by boundary particles feel the whole pressure.
    Global vector (3): total force added on all processors [N].

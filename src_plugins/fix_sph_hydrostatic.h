@@ -15,7 +15,7 @@ FixStyle(sph/hydrostatic,FixSPHHydrostatic);
 #define LMP_FIX_SPH_HYDROSTATIC_H
 
 #include "fix.h"
-#include "sph_hydrostatic.h"
+#include "sph_common.h"
 
 namespace LAMMPS_NS {
 
@@ -29,7 +29,7 @@ class FixSPHHydrostatic : public Fix {
   double compute_vector(int) override;
 
  private:
-  sph_hydrostatic::Column column;
+  sph_common::Column column;
   int grain;              // 1: buoyancy of the submerged volume of each atom's sphere (circle in 2D)
   double ftotal[3], ftotal_all[3];
   int force_flag;

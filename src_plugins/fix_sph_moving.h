@@ -15,7 +15,7 @@ FixStyle(sph/moving,FixSPHMoving);
 #define LMP_FIX_SPH_MOVING_H
 
 #include "fix.h"
-#include "sph_hydrostatic.h"
+#include "sph_common.h"
 
 namespace LAMMPS_NS {
 
@@ -48,7 +48,7 @@ class FixSPHMoving : public Fix {
   double gvec[3];            // gravity acceleration (hydrostatic term of the extrapolation)
   int hydro;                 // 1: extrapolate p - p_H, add p_H at the surface particle (pair sph/split)
   double zs;                 // surface level of the hydrostatic column
-  sph_hydrostatic::Column column;
+  sph_common::Column column;
   class NeighList *list;
   double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W, sum vest_f W (3)
   int nmax;

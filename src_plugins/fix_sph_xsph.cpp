@@ -33,22 +33,15 @@
 #include "pair.h"
 #include "update.h"
 
+#include "sph_common.h"
+
 #include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-namespace {
-inline double lucy_w(double rsq, double h, int dim)
-{
-  const double r = sqrt(rsq);
-  const double q = r / h;
-  const double u = 1.0 - q;
-  const double norm = (dim == 3) ? 2.0889086280811262819e0 / (h * h * h) : 1.5915494309189533576e0 / (h * h);
-  return norm * (1.0 + 3.0 * q) * u * u * u;
-}
-}    // namespace
+using sph_common::lucy_w;
 
 /* ---------------------------------------------------------------------- */
 

@@ -28,6 +28,7 @@
 ------------------------------------------------------------------------- */
 
 #include "pair_sph_delta.h"
+#include "sph_common.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -42,17 +43,9 @@
 #include <cstring>
 
 using namespace LAMMPS_NS;
+using sph_common::lucy_wfd;
 
 namespace {
-// Lucy kernel: dW/dr / r (the factor r is carried by the distance vector), support h
-inline double lucy_wfd(double r, double h, int dim)
-{
-  const double ih = 1.0 / h;
-  const double ihsq = ih * ih;
-  const double u = h - r;
-  if (dim == 3) return -25.066903536973515383e0 * u * u * ihsq * ihsq * ihsq * ih;
-  return -19.098593171027440292e0 * u * u * ihsq * ihsq * ihsq;
-}
 // minimum determinant of the (dimensionless, ~identity in the bulk) renormalisation
 // matrix below which the renormalised gradient is not used (isolated particles)
 constexpr double DETMIN2 = 1.0e-2;

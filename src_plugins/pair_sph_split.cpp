@@ -8,7 +8,7 @@
 
    so that, together with sph/taitwater, the pairs act with p' = p - p_H
    only; fix sph/hydrostatic adds the missing -m_i grad p_H / rho_i as a
-   body force. p_H from sph_hydrostatic.h (Tait-consistent column).
+   body force. p_H from sph_common.h (Tait-consistent column).
    Nothing is added to drho, energies or the virial.
 ------------------------------------------------------------------------- */
 
@@ -75,7 +75,7 @@ void PairSPHSplit::compute(int eflag, int vflag)
       const double delz = x[i][2] - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq[itype][jtype]) continue;
-      const double wfd = sph_hydrostatic::lucy_wfd(sqrt(rsq), cut[itype][jtype], dim);
+      const double wfd = sph_common::lucy_wfd(sqrt(rsq), cut[itype][jtype], dim);
       const double hj = column.pressure(x[j]) / (rho[j] * rho[j]);
       // the opposite of sph/taitwater's pressure part -m_i m_j (p_i/rho_i^2 + p_j/rho_j^2) wfd
       const double fpair = mass[itype] * mass[jtype] * (hi + hj) * wfd;

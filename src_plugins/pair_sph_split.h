@@ -14,7 +14,7 @@ PairStyle(sph/split,PairSPHSplit);
 #define LMP_PAIR_SPH_SPLIT_H
 
 #include "pair.h"
-#include "sph_hydrostatic.h"
+#include "sph_common.h"
 
 namespace LAMMPS_NS {
 
@@ -29,7 +29,7 @@ class PairSPHSplit : public Pair {
   double init_one(int, int) override;
 
  protected:
-  sph_hydrostatic::Column column;
+  sph_common::Column column;
   double **cut;    // kernel support h [m] (as in sph/taitwater)
   void allocate();
 };

@@ -1,7 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   lmpsed plugin: the hydrostatic state of Tait water below a level
-   surface, shared by pair sph/split, fix sph/hydrostatic and
-   fix sph/moving (keyword hydro). Not a style.
+   lmpsed plugin: what several SPH styles share (not a style): the Lucy
+   kernel of LAMMPS' SPH package, and the hydrostatic state of Tait water
+   below a level surface (pair sph/split, fix sph/hydrostatic,
+   fix sph/moving keyword hydro).
 
    With p = B [(rho/rho0)^7 - 1], B = c0^2 rho0 / 7, and dp/dd = rho g at
    depth d below the surface (d = zs - x.up, up = -g/|g|):
@@ -10,13 +11,13 @@
    and p_H = rho_H = 0 / rho0 above the surface (d <= 0).
 ------------------------------------------------------------------------- */
 
-#ifndef LMP_SPH_HYDROSTATIC_H
-#define LMP_SPH_HYDROSTATIC_H
+#ifndef LMP_SPH_COMMON_H
+#define LMP_SPH_COMMON_H
 
 #include <cmath>
 
 namespace LAMMPS_NS {
-namespace sph_hydrostatic {
+namespace sph_common {
 
 struct Column {
   double zs = 0.0;               // surface level along up [m]
@@ -46,6 +47,16 @@ struct Column {
   }
 };
 
+// Lucy kernel W(r) for r^2 = rsq < h^2, support h: C/h^dim (1 + 3q)(1 - q)^3, q = r/h
+inline double lucy_w(double rsq, double h, int dim)
+{
+  const double r = std::sqrt(rsq);
+  const double q = r / h;
+  const double u = 1.0 - q;
+  const double norm = (dim == 3) ? 2.0889086280811262819e0 / (h * h * h) : 1.5915494309189533576e0 / (h * h);
+  return norm * (1.0 + 3.0 * q) * u * u * u;
+}
+
 // Lucy kernel derivative dW/dr divided by r, support h (as LAMMPS' SPH pair styles)
 inline double lucy_wfd(double r, double h, int dim)
 {
@@ -56,7 +67,7 @@ inline double lucy_wfd(double r, double h, int dim)
   return -19.098593171027440292e0 * u * u * ihsq * ihsq * ihsq;
 }
 
-}    // namespace sph_hydrostatic
+}    // namespace sph_common
 }    // namespace LAMMPS_NS
 
 #endif

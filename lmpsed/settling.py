@@ -372,7 +372,8 @@ def markdown_table(rows, thesis=None) -> str:
 
 
 def plot(rows, path, thesis=None) -> None:
-    """Terminal velocity against ds for the standard cases, 2D and 3D, with the targets and Tab. 5-8."""
+    """Terminal velocity against ds for the standard cases (MLJ) and the variants _bp and _split, 2D and 3D,
+    with the targets and Tab. 5-8."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -382,12 +383,15 @@ def plot(rows, path, thesis=None) -> None:
     thesis = thesis if thesis is not None else thesis_table()
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
     for ax, dim, target in ((axes[0], 2, 0.76), (axes[1], 3, 1.16)):
-        std = sorted((r for r in rows if "error" not in r and r["dim"] == dim and not r["variant"]),
-                     key=lambda r: r["ds"])
-        if std:
+        for variant, name, fmt in (("", "lmpsed, MLJ (thesis' law)", "o-"), ("bp", "boundary particles", "^-"),
+                                   ("split", "boundary particles + hydrostatic split", "D-")):
+            std = sorted((r for r in rows if "error" not in r and r["dim"] == dim and r["variant"] == variant),
+                         key=lambda r: r["ds"])
+            if not std:
+                continue
             ax.errorbar([r["ds"] for r in std], [r["terminal_velocity"] for r in std],
                         yerr=[r["terminal_velocity_uncertainty"] if math.isfinite(r["terminal_velocity_uncertainty"])
-                              else 0.0 for r in std], fmt="o-", label="lmpsed", capsize=3)
+                              else 0.0 for r in std], fmt=fmt, label=name, capsize=3)
             for r in std:
                 if not r["steady"]:
                     ax.annotate("not steady", (r["ds"], r["terminal_velocity"]), fontsize=7)

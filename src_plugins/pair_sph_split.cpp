@@ -33,6 +33,8 @@ PairSPHSplit::PairSPHSplit(LAMMPS *lmp) : Pair(lmp)
   single_enable = 0;
   writedata = 0;
   cut = nullptr;
+  hrho = nullptr;
+  nmax = 0;
 }
 
 PairSPHSplit::~PairSPHSplit()
@@ -42,6 +44,7 @@ PairSPHSplit::~PairSPHSplit()
     memory->destroy(cutsq);
     memory->destroy(cut);
   }
+  memory->destroy(hrho);
 }
 
 void PairSPHSplit::compute(int eflag, int vflag)
@@ -61,10 +64,19 @@ void PairSPHSplit::compute(int eflag, int vflag)
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
 
+  // p_H / rho^2 of every owned and ghost atom, once per step (one pow per atom instead of per pair)
+  const int nall = nlocal + atom->nghost;
+  if (nall > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(hrho);
+    memory->create(hrho, nmax, "pair:sph/split:hrho");
+  }
+  for (int k = 0; k < nall; k++) hrho[k] = column.pressure(x[k]) / (rho[k] * rho[k]);
+
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    const double hi = column.pressure(x[i]) / (rho[i] * rho[i]);
+    const double hi = hrho[i];
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
@@ -76,7 +88,7 @@ void PairSPHSplit::compute(int eflag, int vflag)
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq[itype][jtype]) continue;
       const double wfd = sph_common::lucy_wfd(sqrt(rsq), cut[itype][jtype], dim);
-      const double hj = column.pressure(x[j]) / (rho[j] * rho[j]);
+      const double hj = hrho[j];
       // the opposite of sph/taitwater's pressure part -m_i m_j (p_i/rho_i^2 + p_j/rho_j^2) wfd
       const double fpair = mass[itype] * mass[jtype] * (hi + hj) * wfd;
       f[i][0] += delx * fpair;

@@ -31,6 +31,8 @@ class PairSPHSplit : public Pair {
  protected:
   sph_common::Column column;
   double **cut;    // kernel support h [m] (as in sph/taitwater)
+  double *hrho;    // per atom p_H / rho^2 of this step
+  int nmax;
   void allocate();
 };
 

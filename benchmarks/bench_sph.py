@@ -19,6 +19,13 @@ OPTIONS = {
     "sph/delta (antuono)": ("sph/delta", f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
     "sph/delta molteni": ("sph/delta molteni", f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
     "sph/delta fourtakas": (f"sph/delta fourtakas 0 0 -{G} {RHO0}", f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
+    "sph/delta fourtakas dissipative pair": (f"sph/delta fourtakas 0 0 -{G} {RHO0} dissipative pair",
+                                             f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
+    "sph/delta fourtakas dissipative global": (f"sph/delta fourtakas 0 0 -{G} {RHO0} dissipative global",
+                                               f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
+    "sph/split + fix sph/hydrostatic": (f"sph/split {L} {RHO0} {C0} 0 0 -{G}",
+                                        f"pair_coeff * * sph/split {H}\n"
+                                        f"fix hs fluid sph/hydrostatic {L} {RHO0} {C0} 0 0 -{G}"),
     "sph/artstress": ("sph/artstress", f"pair_coeff * * sph/artstress {RHO0} {C0} 0.2 4 {H} {DS}"),
     "fix sph/xsph": ("", f"fix xs fluid sph/xsph 0.5 {H}"),
     "fix sph/shepard N=20": ("", f"fix sh fluid sph/shepard 20 {H}"),
@@ -84,9 +91,9 @@ def main() -> None:
             times[name] = min(times[name], t)
     base = times["plain sph/taitwater"]
     root_print(f"3D tank: {natoms} particles, {args.steps} steps per option")
-    root_print(f"{'option':28s} {'s/step':>10s} {'ratio':>7s}")
+    root_print(f"{'option':40s} {'s/step':>10s} {'ratio':>7s}")
     for name, t in times.items():
-        root_print(f"{name:28s} {t:10.4f} {t / base:7.2f}")
+        root_print(f"{name:40s} {t:10.4f} {t / base:7.2f}")
 
 
 if __name__ == "__main__":

@@ -46,7 +46,12 @@ class PairSPHDelta : public Pair {
   double tait_p(double r, double c0) const
   {
     const double b = c0 * c0 * rho0ref / gamma;
-    return b * (pow(r / rho0ref, gamma) - 1.0);
+    const double x = r / rho0ref;
+    if (gamma == 7.0) {
+      const double x3 = x * x * x;
+      return b * (x3 * x3 * x - 1.0);
+    }
+    return b * (pow(x, gamma) - 1.0);
   }
   double grav[3];     // gravity vector (FOURTAKAS) [m/s^2]
   double rho0ref;     // reference density (FOURTAKAS) [kg/m^3]

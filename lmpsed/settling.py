@@ -384,7 +384,8 @@ def plot(rows, path, thesis=None) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=False)
     for ax, dim, target in ((axes[0], 2, 0.76), (axes[1], 3, 1.16)):
         for variant, name, fmt in (("", "lmpsed, MLJ (thesis' law)", "o-"), ("bp", "boundary particles", "^-"),
-                                   ("split", "boundary particles + hydrostatic split", "D-")):
+                                   ("split", "boundary particles + hydrostatic split", "D-"),
+                                   ("split_noslip", "the same, no-slip surface", "v-")):
             std = sorted((r for r in rows if "error" not in r and r["dim"] == dim and r["variant"] == variant),
                          key=lambda r: r["ds"])
             if not std:

@@ -21,7 +21,7 @@ SPLIT = f"{ZS} {RHO0} {C0} 0 -{G} 0"
 
 
 def p_hyd(y):
-    """Tait-consistent column: dp/dd = rho(p) g, p = 0 at the surface (sph_hydrostatic.h)."""
+    """Tait-consistent column: dp/dd = rho(p) g, p = 0 at the surface (sph_common.h)."""
     d = np.maximum(ZS - np.asarray(y, float), 0.0)
     return B * ((1 + 6 / 7 * RHO0 * G * d / B) ** (7 / 6) - 1)
 

@@ -202,21 +202,18 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             substyles.append("sph/taitwater/morris")
             sph_args = (f"sph/taitwater/morris {f.rest_density:.10g} {f.sound_speed:.10g} "
                         f"{f.dynamic_viscosity:.10g} {support:.10g}")
-        coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} {sph_args}")
-        if S:   # grain surface particles: SPH pressure and viscous forces with fluid and wall particles
-            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {S} {sph_args}")
-            # (S S sets the type's rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded)
-            coeffs.append(f"pair_coeff {S} {S} {sph_args}")
+        # the SPH type pairs: fluid and wall particles, and the grain surface particles with both (S S sets the
+        # type's rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded)
+        sph_pairs = [f"{FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY}"] + (
+            [f"{FLUID}*{BOUNDARY} {S}", f"{S} {S}"] if S else [])
+        coeffs += [f"pair_coeff {tp} {sph_args}" for tp in sph_pairs]
     split = None
     if has_fluid and case.fluid.hydrostatic_split:   # the pairs without the hydrostatic pressure (pair sph/split)
         gv = der["gravity_vector"]
         split = (f"{case.tank.depth:.10g} {case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
                  f"{gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}")
         substyles.append(f"sph/split {split}")
-        coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY} sph/split {der['kernel_support']:.10g}")
-        if S:
-            coeffs.append(f"pair_coeff {FLUID}*{BOUNDARY} {S} sph/split {der['kernel_support']:.10g}")
-            coeffs.append(f"pair_coeff {S} {S} sph/split {der['kernel_support']:.10g}")
+        coeffs += [f"pair_coeff {tp} sph/split {der['kernel_support']:.10g}" for tp in sph_pairs]   # the same pairs
     if has_fluid and case.fluid.density_diffusion > 0:
         f = case.fluid
         variant = f.density_diffusion_variant

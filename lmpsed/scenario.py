@@ -166,8 +166,8 @@ class Wall(Strict):
     water_column: Pos | None = None        # m of water above the wall (default: the tank depth)
     # mlj/kgrad: "law" = the force law alone carries the water (thesis); "kernel" = the wall also supplies the SPH
     # pressure force of the boundary-particle rows missing behind it (law kpress: rows at ds/2, 3ds/2, ... behind
-    # the plane at the hydrostatic pressure of their depth, against the particle's own Tait pressure); kgrad is then
-    # that force alone, mlj adds the repulsive MLJ law as a barrier with its zero-force distance at the first layer
+    # the plane at the hydrostatic pressure of their depth, against the particle's own Tait pressure), plus the
+    # kind's own law (mlj or kgrad) as a barrier below the first layer, zero from the first layer (ds/2) up
     support: Literal["law", "kernel"] = "law"
 
 

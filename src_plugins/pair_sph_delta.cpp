@@ -292,10 +292,15 @@ void PairSPHDelta::compute(int eflag, int vflag)
         const double pi = tait_p(rho[i], c0), pj = tait_p(rho[j], c0);
         const double di = coef * vj * si, dj = coef * vi * sj;
         const double power = mass[itype] * pi / (rho[i] * rho[i]) * di + mass[jtype] * pj / (rho[j] * rho[j]) * dj;
-        double **acc = (power > 0.0) ? &dpos : &dneg;
-        (power > 0.0 ? power_pos : power_neg) += power;
-        (*acc)[i] += di;
-        if (newton_pair || j < nlocal) (*acc)[j] += dj;
+        double *acc = dneg;
+        if (power > 0.0) {
+          acc = dpos;
+          power_pos += power;
+        } else {
+          power_neg += power;
+        }
+        acc[i] += di;
+        if (newton_pair || j < nlocal) acc[j] += dj;
         continue;
       }
 

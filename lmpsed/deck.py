@@ -207,13 +207,26 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         sph_pairs = [f"{FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY}"] + (
             [f"{FLUID}*{BOUNDARY} {S}", f"{S} {S}"] if S else [])
         coeffs += [f"pair_coeff {tp} {sph_args}" for tp in sph_pairs]
-    split = None
+    split, background = None, ""
     if has_fluid and case.fluid.hydrostatic_split:   # the pairs without the hydrostatic pressure (pair sph/split)
         gv = der["gravity_vector"]
+        pb = case.fluid.hydrostatic_split_background
+        background = f" background {pb:.10g}" if pb > 0 else ""   # kept in the pairs (sph_common.h ramp)
         split = (f"{case.tank.depth:.10g} {case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
-                 f"{gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}")
+                 f"{gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}{background}")
         substyles.append(f"sph/split {split}")
         coeffs += [f"pair_coeff {tp} sph/split {der['kernel_support']:.10g}" for tp in sph_pairs]   # the same pairs
+    if has_fluid and S and case.coupling.no_slip and case.coupling.no_slip_mode == "viscous":
+        # no-slip grain surface in the viscous term only: the mirrored velocity of fix sph/moving (pair sph/noslip)
+        f = case.fluid
+        if f.viscosity == "artificial":
+            substyles.append("sph/noslip integrate_surface artificial")
+            coeffs.append(f"pair_coeff {FLUID} {S} sph/noslip {der['lammps_alpha']:.10g} {f.sound_speed:.10g} "
+                          f"{der['kernel_support']:.10g}")
+        else:
+            substyles.append("sph/noslip integrate_surface morris")
+            coeffs.append(f"pair_coeff {FLUID} {S} sph/noslip {f.dynamic_viscosity:.10g} "
+                          f"{der['kernel_support']:.10g}")
     if has_fluid and case.fluid.density_diffusion > 0:
         f = case.fluid
         variant = f.density_diffusion_variant
@@ -300,8 +313,9 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
             fixes.append(f"fix             integrate_surface grain_surface sph/moving extrapolate fluid "
                          f"{case.fluid.rest_density:.10g} {case.fluid.sound_speed:.10g} "
                          f"{der['kernel_support']:.10g} {gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}"
-                         + (" noslip" if case.coupling.no_slip else "")
-                         + (f" hydro {case.tank.depth:.10g}" if split else ""))
+                         + ((" noslip" + (" viscous" if case.coupling.no_slip_mode == "viscous" else ""))
+                            if case.coupling.no_slip else "")
+                         + (f" hydro {case.tank.depth:.10g}{background}" if split else ""))
         fixes.append("fix             vestsync all sph/vestsync")
         if split:   # the hydrostatic pressure the pairs leave out: -grad p_H / rho, and the grains' buoyancy
             fixes.append(f"fix             hydrostatic_fluid fluid sph/hydrostatic {split}")

@@ -137,6 +137,11 @@ class Fluid(Strict):
     # water level; -grad p_H / rho is added as a body force and the grains get Archimedes' buoyancy of their
     # submerged volume (pair sph/split, fix sph/hydrostatic). Tanks with a particle bottom only.
     hydrostatic_split: bool = False
+    # Pa, with the split: the pressure the pairs keep where p_H exceeds 3/2 of it (near the surface they keep the
+    # whole pressure, in between a smooth ramp; sph_common.h). Without it the water around a moving body sits at
+    # p' ~ 0 and nothing pushes it back onto the body: a void opens behind it (measured, docs/settling.md).
+    # 0 = the whole column split off.
+    hydrostatic_split_background: Annotated[float, Field(ge=0)] = 0.0
     shepard_every: Annotated[int, Field(ge=0)] = 0                      # steps between Shepard resets, 0 = off
     blocks: list[FluidBlock] = []
 
@@ -246,6 +251,9 @@ class Coupling(Strict):
     SPH pressure and viscous force on them, with no force-law parameter (the MLJ fields are ignored)."""
     method: Literal["mlj", "boundary_particles"] = "mlj"
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
+    # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
+    # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)
+    no_slip_mode: Literal["viscous", "full"] = "viscous"
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h
@@ -362,9 +370,24 @@ class Case(Strict):
             if self.grains and self.coupling.method != "boundary_particles":
                 raise ValueError("fluid.hydrostatic_split = true needs coupling.method = 'boundary_particles' "
                                  "(the MLJ law transfers the hydrostatic pressure itself)")
+            p_bottom = self.split_bottom_pressure()
+            if 1.5 * self.fluid.hydrostatic_split_background >= p_bottom:
+                raise ValueError(f"fluid.hydrostatic_split_background = {self.fluid.hydrostatic_split_background} Pa: "
+                                 f"its ramp (to 3/2 of it) would reach deeper than tank.depth = {self.tank.depth}; "
+                                 f"allowed 0 <= value < {p_bottom / 1.5:.6g} Pa (2/3 of the column's bottom pressure)")
+        elif self.fluid is not None and self.fluid.hydrostatic_split_background > 0:
+            raise ValueError("fluid.hydrostatic_split_background > 0 needs fluid.hydrostatic_split = true")
         return self
 
     # -- derived ------------------------------------------------------------------------------------
+    def split_bottom_pressure(self) -> float:
+        """Hydrostatic pressure p_H [Pa] of the Tait column at the tank bottom (src_plugins/sph_common.h):
+        p_H(d) = B [(1 + a d)^(7/6) - 1], a = (6/7) rho0 g / B, B = c0^2 rho0 / 7, d = tank.depth."""
+        f = self.fluid
+        B = f.sound_speed ** 2 * f.rest_density / 7.0
+        a = 6.0 / 7.0 * f.rest_density * self.gravity.magnitude / B
+        return B * ((1.0 + a * self.tank.depth) ** (7.0 / 6.0) - 1.0)
+
     @property
     def dimension(self) -> int:
         return self.case.dimension

@@ -31,8 +31,9 @@ static constexpr double PI = 3.14159265358979323846;
 FixSPHHydrostatic::FixSPHHydrostatic(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), grain(0), force_flag(0)
 {
-  if (narg != 9 && narg != 10)
-    error->all(FLERR, "Illegal fix sph/hydrostatic command: fix ID group sph/hydrostatic zs rho0 c0 gx gy gz [grain]");
+  if (narg < 9)
+    error->all(FLERR, "Illegal fix sph/hydrostatic command: fix ID group sph/hydrostatic zs rho0 c0 gx gy gz "
+                      "[grain] [background pb]");
   const double zs = utils::numeric(FLERR, arg[3], false, lmp);
   const double rho0 = utils::numeric(FLERR, arg[4], false, lmp);
   const double c0 = utils::numeric(FLERR, arg[5], false, lmp);
@@ -41,15 +42,22 @@ FixSPHHydrostatic::FixSPHHydrostatic(LAMMPS *lmp, int narg, char **arg) :
   if (rho0 <= 0.0 || c0 <= 0.0) error->all(FLERR, "Fix sph/hydrostatic: rho0 and c0 must be > 0");
   if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0)
     error->all(FLERR, "Fix sph/hydrostatic: gravity vector must not be zero");
-  if (narg == 10) {
-    if (strcmp(arg[9], "grain") != 0)
-      error->all(FLERR, "Fix sph/hydrostatic: unknown keyword {} (expected grain)", arg[9]);
-    grain = 1;
-    if (!atom->radius_flag) error->all(FLERR, "Fix sph/hydrostatic grain requires atom attribute radius");
-  } else if (atom->rho_flag != 1) {
-    error->all(FLERR, "Fix sph/hydrostatic requires atom attribute density (atom_style sph)");
+  double pb = 0.0;
+  for (int iarg = 9; iarg < narg; iarg++) {
+    if (strcmp(arg[iarg], "grain") == 0) {
+      grain = 1;
+    } else if (strcmp(arg[iarg], "background") == 0 && iarg + 1 < narg) {
+      pb = utils::numeric(FLERR, arg[++iarg], false, lmp);
+      if (pb < 0.0) error->all(FLERR, "Fix sph/hydrostatic: background pressure must be >= 0");
+    } else {
+      error->all(FLERR, "Fix sph/hydrostatic: unknown keyword {} (expected grain or background pb)", arg[iarg]);
+    }
   }
+  if (grain && !atom->radius_flag) error->all(FLERR, "Fix sph/hydrostatic grain requires atom attribute radius");
+  if (!grain && atom->rho_flag != 1)
+    error->all(FLERR, "Fix sph/hydrostatic requires atom attribute density (atom_style sph)");
   column.set(zs, rho0, c0, g);
+  column.set_background(pb);
   vector_flag = 1;
   size_vector = 3;
   global_freq = 1;
@@ -88,7 +96,9 @@ void FixSPHHydrostatic::post_force(int)
       if (d <= 0.0) continue;
       if (d > 2.0 * r) d = 2.0 * r;
       double vsub;
-      if (dim == 3) {
+      if (column.pb > 0.0) {
+        vsub = column.weighted_volume(column.depth(x[i]), r, dim);    // int S' dV (quadrature)
+      } else if (dim == 3) {
         vsub = PI * d * d * (3.0 * r - d) / 3.0;
       } else {
         const double c = r - d;
@@ -96,9 +106,10 @@ void FixSPHHydrostatic::post_force(int)
       }
       fmag = column.density(x[i]) * column.gmag * vsub;
     } else {
-      if (column.depth(x[i]) <= 0.0) continue;
+      const double s = column.slope(x[i]);
+      if (s <= 0.0) continue;
       const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
-      fmag = m * column.density(x[i]) * column.gmag / atom->rho[i];
+      fmag = s * m * column.density(x[i]) * column.gmag / atom->rho[i];
     }
     for (int k = 0; k < 3; k++) {
       f[i][k] += fmag * column.up[k];

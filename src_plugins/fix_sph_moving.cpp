@@ -37,8 +37,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), noslip(0), hydro(0), zs(0.0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
-    list(nullptr), sums(nullptr), nmax(0)
+    Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), noslip(0), hydro(0), zs(0.0), pback(0.0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
+    list(nullptr), sums(nullptr), vwall(nullptr), nmax(0)
 {
   gvec[0] = gvec[1] = gvec[2] = 0.0;
   if ((atom->esph_flag != 1) || (atom->rho_flag != 1) || (atom->vest_flag != 1))
@@ -50,12 +50,20 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     for (int iarg = 11; iarg < narg; iarg++) {
       if (strcmp(arg[iarg], "noslip") == 0) {
         noslip = 1;
+        if (iarg + 1 < narg && strcmp(arg[iarg + 1], "viscous") == 0) {
+          noslip = 2;    // mirrored velocity for pair sph/noslip only; vest stays the body's
+          iarg++;
+        }
       } else if (strcmp(arg[iarg], "hydro") == 0) {
         if (iarg + 1 >= narg) error->all(FLERR, "Fix sph/moving extrapolate: hydro needs the surface level zs");
         hydro = 1;
         zs = utils::numeric(FLERR, arg[++iarg], false, lmp);
+      } else if (strcmp(arg[iarg], "background") == 0) {
+        if (iarg + 1 >= narg) error->all(FLERR, "Fix sph/moving extrapolate: background needs the pressure pb");
+        pback = utils::numeric(FLERR, arg[++iarg], false, lmp);
+        if (pback < 0.0) error->all(FLERR, "Fix sph/moving extrapolate: background pressure must be >= 0");
       } else {
-        error->all(FLERR, "Fix sph/moving extrapolate: unknown keyword {} (expected noslip or hydro zs)",
+        error->all(FLERR, "Fix sph/moving extrapolate: unknown keyword {} (expected noslip [viscous], hydro zs or background pb)",
                    arg[iarg]);
       }
     }
@@ -69,12 +77,16 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     if (rho0 <= 0.0 || c0 <= 0.0 || cut <= 0.0)
       error->all(FLERR, "Fix sph/moving extrapolate: rho0, c0 and H must be > 0");
     B = c0 * c0 * rho0 / 7.0;
-    if (hydro) column.set(zs, rho0, c0, gvec);
-    comm_forward = 4;    // rho and vest
+    if (pback > 0.0 && !hydro) error->all(FLERR, "Fix sph/moving extrapolate: background needs hydro zs");
+    if (hydro) {
+      column.set(zs, rho0, c0, gvec);
+      column.set_background(pback);
+    }
+    comm_forward = (noslip == 2) ? 7 : 4;    // rho and vest (and vwall)
     comm_reverse = NSUM;
   } else {
     error->all(FLERR, "Illegal fix sph/moving command: fix ID group sph/moving "
-                      "[extrapolate fluid-group rho0 c0 H gx gy gz [noslip] [hydro zs]]");
+                      "[extrapolate fluid-group rho0 c0 H gx gy gz [noslip [viscous]] [hydro zs [background pb]]]");
   }
   time_integrate = 0;    // positions are integrated by another fix
 }
@@ -82,6 +94,7 @@ FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
 FixSPHMoving::~FixSPHMoving()
 {
   memory->destroy(sums);
+  memory->destroy(vwall);
 }
 
 int FixSPHMoving::setmask()
@@ -120,6 +133,10 @@ void FixSPHMoving::extrapolate_density()
     nmax = atom->nmax;
     memory->destroy(sums);
     memory->create(sums, nmax, NSUM, "sph/moving:sums");
+    if (noslip == 2) {
+      memory->destroy(vwall);
+      memory->create(vwall, nmax, 3, "sph/moving:vwall");
+    }
   }
   double **x = atom->x;
   double *rho = atom->rho;
@@ -168,7 +185,7 @@ void FixSPHMoving::extrapolate_density()
       sums[b][0] += w;
       if (hydro) {
         // the pressure without its hydrostatic part, which has no gradient term (pair sph/split)
-        sums[b][1] += (pf - column.pressure(x[f])) * w;
+        sums[b][1] += (pf - column.removed(x[f])) * w;
       } else {
         sums[b][1] += pf * w;
         sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
@@ -182,13 +199,17 @@ void FixSPHMoving::extrapolate_density()
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double p = (sums[i][0] > 0.0) ? (sums[i][1] + sums[i][2]) / sums[i][0] : 0.0;
-    if (hydro) p += column.pressure(x[i]);
+    if (hydro) p += column.removed(x[i]);
     if (p < 0.0) p = 0.0;
     rho[i] = rho0 * pow(p / B + 1.0, 1.0 / 7.0);
     // noslip: the velocity the fluid sees is the body's mirrored about the surface, 2 v_b - <v_f>
     // (Adami et al. 2012, eq. 23), so that the viscous term drives the fluid at the surface to the body's velocity
+    // (noslip viscous: kept apart for pair sph/noslip, and vest stays the body's velocity for the continuity term)
+    double *vt = (noslip == 2) ? vwall[i] : vest[i];
     if (noslip && sums[i][0] > 0.0)
-      for (int k = 0; k < 3; k++) vest[i][k] = 2.0 * atom->v[i][k] - sums[i][3 + k] / sums[i][0];
+      for (int k = 0; k < 3; k++) vt[k] = 2.0 * atom->v[i][k] - sums[i][3 + k] / sums[i][0];
+    else if (noslip == 2)
+      for (int k = 0; k < 3; k++) vt[k] = vest[i][k];    // no fluid in reach: the body's own
   }
   comm->forward_comm(this);
 }
@@ -213,7 +234,17 @@ void FixSPHMoving::unpack_reverse_comm(int n, int *list_, double *buf)
 
 double FixSPHMoving::memory_usage()
 {
-  return (double) NSUM * nmax * sizeof(double);
+  return (double) (NSUM + (noslip == 2 ? 3 : 0)) * nmax * sizeof(double);
+}
+
+// pair sph/noslip reads the mirrored wall velocities (owned and ghost atoms, valid after pre_force)
+void *FixSPHMoving::extract(const char *name, int &dim)
+{
+  if (strcmp(name, "vwall") == 0 && noslip == 2) {
+    dim = 2;
+    return (void *) vwall;
+  }
+  return nullptr;
 }
 
 int FixSPHMoving::pack_forward_comm(int n, int *list_, double *buf, int, int *)
@@ -227,6 +258,11 @@ int FixSPHMoving::pack_forward_comm(int n, int *list_, double *buf, int, int *)
     buf[m++] = vest[j][0];
     buf[m++] = vest[j][1];
     buf[m++] = vest[j][2];
+    if (noslip == 2) {
+      buf[m++] = vwall[j][0];
+      buf[m++] = vwall[j][1];
+      buf[m++] = vwall[j][2];
+    }
   }
   return m;
 }
@@ -241,6 +277,11 @@ void FixSPHMoving::unpack_forward_comm(int n, int first, double *buf)
     vest[i][0] = buf[m++];
     vest[i][1] = buf[m++];
     vest[i][2] = buf[m++];
+    if (noslip == 2) {
+      vwall[i][0] = buf[m++];
+      vwall[i][1] = buf[m++];
+      vwall[i][2] = buf[m++];
+    }
   }
 }
 

@@ -37,19 +37,23 @@ class FixSPHMoving : public Fix {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
  private:
   double dtf;
   static constexpr int NSUM = 6;
   int extrapolate;           // 0: continuity (like sph/stationary); 1: pressure from the fluid
-  int noslip;                // with extrapolate: vest = 2 v - <v_fluid> (no-slip surface)
+  int noslip;                // with extrapolate: 1: vest = 2 v - <v_fluid> (no-slip surface in viscosity and
+                             // continuity); 2 (noslip viscous): that velocity in vwall, for pair sph/noslip
   int fluidbit;              // group of the fluid particles the pressure is taken from
   double rho0, B, cut;       // Tait EOS of the fluid, kernel support
   double gvec[3];            // gravity acceleration (hydrostatic term of the extrapolation)
   int hydro;                 // 1: extrapolate p - p_H, add p_H at the surface particle (pair sph/split)
   double zs;                 // surface level of the hydrostatic column
+  double pback;              // background pressure the split keeps in the pairs (keyword background)
   sph_common::Column column;
   class NeighList *list;
+  double **vwall;            // noslip viscous: mirrored velocity 2 v - <v_fluid> per owned and ghost atom
   double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W, sum vest_f W (3)
   int nmax;
   void copy_velocity();

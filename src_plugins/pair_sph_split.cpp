@@ -6,6 +6,7 @@
 
      f_i += m_i m_j (p_H(x_i)/rho_i^2 + p_H(x_j)/rho_j^2) grad_i W_ij
 
+   (p_H replaced by the ramp p_R of sph_common.h with "background pb")
    so that, together with sph/taitwater, the pairs act with p' = p - p_H
    only; fix sph/hydrostatic adds the missing -m_i grad p_H / rho_i as a
    body force. p_H from sph_common.h (Tait-consistent column).
@@ -23,6 +24,7 @@
 #include "neighbor.h"
 
 #include <cmath>
+#include <cstring>
 
 using namespace LAMMPS_NS;
 
@@ -71,7 +73,7 @@ void PairSPHSplit::compute(int eflag, int vflag)
     memory->destroy(hrho);
     memory->create(hrho, nmax, "pair:sph/split:hrho");
   }
-  for (int k = 0; k < nall; k++) hrho[k] = column.pressure(x[k]) / (rho[k] * rho[k]);
+  for (int k = 0; k < nall; k++) hrho[k] = column.removed(x[k]) / (rho[k] * rho[k]);
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -122,7 +124,8 @@ void PairSPHSplit::allocate()
 
 void PairSPHSplit::settings(int narg, char **arg)
 {
-  if (narg != 6) error->all(FLERR, "Illegal pair_style sph/split command: sph/split zs rho0 c0 gx gy gz");
+  if (narg != 6 && !(narg == 8 && strcmp(arg[6], "background") == 0))
+    error->all(FLERR, "Illegal pair_style sph/split command: sph/split zs rho0 c0 gx gy gz [background pb]");
   const double zs = utils::numeric(FLERR, arg[0], false, lmp);
   const double rho0 = utils::numeric(FLERR, arg[1], false, lmp);
   const double c0 = utils::numeric(FLERR, arg[2], false, lmp);
@@ -133,6 +136,11 @@ void PairSPHSplit::settings(int narg, char **arg)
   if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0)
     error->all(FLERR, "Illegal pair_style sph/split command: gravity vector must not be zero");
   column.set(zs, rho0, c0, g);
+  if (narg == 8) {
+    const double pb = utils::numeric(FLERR, arg[7], false, lmp);
+    if (pb < 0.0) error->all(FLERR, "Illegal pair_style sph/split command: background pressure must be >= 0");
+    column.set_background(pb);
+  }
 }
 
 /* ----------------------------------------------------------------------

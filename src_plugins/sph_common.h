@@ -9,12 +9,22 @@
      p_H(d)   = B [(1 + a d)^(7/6) - 1],   a = (6/7) rho0 |g| / B
      rho_H(d) = rho0 (1 + a d)^(1/6)
    and p_H = rho_H = 0 / rho0 above the surface (d <= 0).
+
+   With a background pressure pb > 0 (keyword "background pb" of the split
+   styles) the pressure taken out of the pairs is not p_H but
+     p_R = S(p_H - pb),  S(x) = 0 (x <= -D), (x + D)^2 / (4 D) (|x| < D),
+                                x (x >= D),    D = pb / 2,
+   a C1 ramp: the pairs keep the whole pressure near the surface and p_H
+   deeper down (where p_H > 3 pb / 2) they keep pb, so that the water around
+   a moving body is pushed onto it. The body force is then -grad p_R / rho =
+   S'(p_H - pb) rho_H |g| up / rho.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_SPH_COMMON_H
 #define LMP_SPH_COMMON_H
 
 #include <cmath>
+#include <utility>
 
 namespace LAMMPS_NS {
 namespace sph_common {
@@ -34,11 +44,63 @@ struct Column {
     for (int k = 0; k < 3; k++) up[k] = (gmag > 0.0) ? -g[k] / gmag : 0.0;
     a = (B > 0.0) ? 6.0 / 7.0 * rho0 * gmag / B : 0.0;
   }
+  double pb = 0.0;               // background pressure kept in the pairs [Pa] (0: the whole column removed)
+
+  void set_background(double pb_) { pb = pb_; }
   double depth(const double *x) const { return zs - (x[0] * up[0] + x[1] * up[1] + x[2] * up[2]); }
-  double pressure(const double *x) const
+  double pressure_at_depth(double d) const { return (d > 0.0) ? B * (std::pow(1.0 + a * d, 7.0 / 6.0) - 1.0) : 0.0; }
+  double pressure(const double *x) const { return pressure_at_depth(depth(x)); }
+  // depth at which p_H reaches p >= 0 (the inverse of pressure_at_depth)
+  double depth_of_pressure(double p) const { return (std::pow(p / B + 1.0, 6.0 / 7.0) - 1.0) / a; }
+  // the pressure the split styles remove from the pairs, p_R = S(p_H - pb), and its slope S' = dp_R/dp_H
+  double removed_at_depth(double d) const
   {
-    const double d = depth(x);
-    return (d > 0.0) ? B * (std::pow(1.0 + a * d, 7.0 / 6.0) - 1.0) : 0.0;
+    const double ph = pressure_at_depth(d);
+    if (pb <= 0.0) return ph;
+    const double D = 0.5 * pb, x = ph - pb;
+    if (x <= -D) return 0.0;
+    if (x >= D) return x;
+    return (x + D) * (x + D) / (4.0 * D);
+  }
+  double removed(const double *x) const { return removed_at_depth(depth(x)); }
+  double slope_at_depth(double d) const
+  {
+    if (d <= 0.0) return 0.0;
+    if (pb <= 0.0) return 1.0;
+    const double D = 0.5 * pb, x = pressure_at_depth(d) - pb;
+    if (x <= -D) return 0.0;
+    if (x >= D) return 1.0;
+    return (x + D) / (2.0 * D);
+  }
+  double slope(const double *x) const { return slope_at_depth(depth(x)); }
+  // integral of S' over the part of a sphere (3D) / disc (2D) of radius r whose centre lies at depth dc,
+  // i.e. the volume that feels the body force: V_sub without a background pressure
+  double weighted_volume(double dc, double r, int dim) const
+  {
+    // vertical offset s (up) from the centre: depth dc - s; breakpoints where S' changes its form
+    double brk[5] = {-r, r, dc, dc - depth_of_pressure(0.5 * pb), dc - depth_of_pressure(1.5 * pb)};
+    int nb = (pb > 0.0) ? 5 : 3;
+    for (int i = 0; i < nb; i++)
+      for (int j = i + 1; j < nb; j++)
+        if (brk[j] < brk[i]) std::swap(brk[i], brk[j]);
+    static const double gx[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+    static const double gw[4] = {0.3626837833783620, 0.3137066278510819, 0.2223810344533745, 0.1012285362903763};
+    double v = 0.0;
+    for (int i = 0; i + 1 < nb; i++) {
+      const double lo = std::fmax(brk[i], -r), hi = std::fmin(brk[i + 1], r);
+      if (hi <= lo) continue;
+      // s = r sin(phi): smooth integrand in phi (the chord / disc area vanishes like a square root at the poles)
+      const double plo = std::asin(std::fmax(-1.0, lo / r)), phi_hi = std::asin(std::fmin(1.0, hi / r));
+      const double mid = 0.5 * (plo + phi_hi), half = 0.5 * (phi_hi - plo);
+      for (int k = 0; k < 8; k++) {
+        const double phi = mid + half * ((k < 4) ? -gx[k] : gx[k - 4]);
+        const double w = gw[k % 4] * half;
+        const double c = std::cos(phi);
+        const double area = (dim == 3) ? M_PI * r * r * c * c : 2.0 * r * c;
+        v += w * area * r * c * slope_at_depth(dc - r * std::sin(phi));
+      }
+    }
+    return v;
   }
   double density(const double *x) const
   {

@@ -99,6 +99,14 @@ def _demo_dict():
     (lambda d: d["fluid"].update(hydrostatic_split=True), "tank.bottom", "'particles'"),
     (lambda d: (d["fluid"].update(hydrostatic_split=True), d["tank"].update(bottom="particles")),
      "coupling.method", "'boundary_particles'"),
+    (lambda d: d["fluid"].update(hydrostatic_split_background=500.0), "fluid.hydrostatic_split_background",
+     "needs fluid.hydrostatic_split = true"),
+    (lambda d: (d["fluid"].update(hydrostatic_split=True, hydrostatic_split_background=1e5),
+                d["tank"].update(bottom="particles"), d["coupling"].update(method="boundary_particles")),
+     "fluid.hydrostatic_split_background", "deeper than tank.depth"),
+    (lambda d: d["fluid"].update(hydrostatic_split_background=-1.0), "fluid.hydrostatic_split_background",
+     "greater than or equal to 0"),
+    (lambda d: d["coupling"].update(no_slip_mode="half"), "coupling.no_slip_mode", "'viscous' or 'full'"),
 ])
 def test_malformed_case_is_refused_naming_the_field(edit, field, words):
     data = _demo_dict()

@@ -92,3 +92,22 @@ def test_hydrostatic_ratio_example():
     assert math.isclose(f_gh / f_gstar, ratio)
     assert math.isclose(f_gstar, ph.submerged_weight(d / 2, RHO_S, RHO_F))
     assert math.isclose(f_gh - f_gstar, ph.hydrostatic_force_difference(d, h, RHO_F))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_no_void_background_pressure_is_the_largest_potential_flow_suction(dim):
+    """|C_p,min| from the potential of uniform flow U past a cylinder, phi = U (r + R^2/r) cos(theta), or a
+    sphere, phi = U (r + R^3/(2 r^2)) cos(theta): surface speed by finite differences of phi along theta,
+    C_p = 1 - (u/U)^2 (Bernoulli), minimum over the surface."""
+    import numpy as np
+    U, R = 1.3, 0.015
+    theta = np.linspace(0.0, math.pi, 2001)
+    k = 1.0 if dim == 2 else 0.5
+    phi = U * (R + k * R ** (dim) / R ** (dim - 1)) * np.cos(theta)
+    u = np.gradient(phi, theta) / R
+    cp_min = (1.0 - (u / U) ** 2).min()
+    q = 0.5 * RHO_F * U ** 2
+    assert ph.no_void_background_pressure(U, RHO_F, dim) == pytest.approx(-cp_min * q, rel=1e-5)
+    assert ph.no_void_background_pressure(U, RHO_F, 2) > ph.no_void_background_pressure(U, RHO_F, 3)
+    with pytest.raises(ValueError, match="velocity"):
+        ph.no_void_background_pressure(0.0, RHO_F, dim)

@@ -159,16 +159,17 @@ def test_boundary_particle_grain_feels_its_submerged_weight(tmp_path):
 
 
 @pytest.mark.mpi
-@pytest.mark.parametrize("no_slip", [False, True])
+@pytest.mark.parametrize("no_slip", [None, "viscous", "full"])
 def test_boundary_particle_grain_one_vs_two_ranks(tmp_path, no_slip):
     """Case A settling, released at 0.3 s, 0.15 s of fall: same trajectory on 1 and 2 ranks (rigid body,
     half-list pressure extrapolation with reverse communication; with noslip the mirrored velocity is sent
-    to the ghosts)."""
+    to the ghosts, in vest ("full") or in the fix's own array for pair sph/noslip ("viscous"))."""
     runs = {}
+    slip = ["--set", "coupling.no_slip=false"] if no_slip is None else [
+        "--set", "coupling.no_slip=true", "--set", f"coupling.no_slip_mode={no_slip}"]
     for n in (1, 2):
         d = tmp_path / f"np{n}"
-        _lmpsed("run", SETTLE, "--out", d, "--set", "coupling.method=boundary_particles",
-                "--set", f"coupling.no_slip={str(no_slip).lower()}",
+        _lmpsed("run", SETTLE, "--out", d, "--set", "coupling.method=boundary_particles", *slip,
                 "--set", "grains.0.hold_until=0.3", "--set", "run.time=0.45", np_=n)
         runs[n] = d
     with h5py.File(runs[1] / "timeseries.h5") as a, h5py.File(runs[2] / "timeseries.h5") as b:

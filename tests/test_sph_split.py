@@ -150,23 +150,112 @@ def _run_case(tmp_path, case, *sets):
     return res["metrics"]
 
 
-def test_split_tank_stays_hydrostatic(tmp_path):
+PB = 300.0     # background pressure for the tests below: the ramp runs from p_H = 150 to 450 Pa (1.5 .. 4.6 cm)
+
+
+def ramp(ph, pb=PB):
+    """p_R = S(p_H - pb): 0 below -D, (x + D)^2 / (4 D) within |x| < D, x above, D = pb / 2 (sph_common.h)."""
+    x, d = np.asarray(ph, float) - pb, pb / 2
+    return np.where(x <= -d, 0.0, np.where(x >= d, x, (x + d) ** 2 / (4 * d)))
+
+
+def ramp_slope(ph, pb=PB):
+    x, d = np.asarray(ph, float) - pb, pb / 2
+    return np.where(x <= -d, 0.0, np.where(x >= d, 1.0, (x + d) / (2 * d)))
+
+
+def test_background_ramp_is_c1_and_keeps_pb_at_depth():
+    ph = np.linspace(0.0, 1000.0, 100001)
+    pr = ramp(ph)
+    assert np.all(ph - pr >= -1e-12)                         # the pairs never keep less than nothing
+    assert np.all(pr[ph <= PB / 2] == 0.0)                   # near the surface: the whole pressure stays
+    np.testing.assert_allclose((ph - pr)[ph >= 1.5 * PB], PB)  # deep: the background pb stays
+    np.testing.assert_allclose(np.gradient(pr, ph), ramp_slope(ph), atol=2e-4)   # C1: the slope is continuous
+
+
+def test_split_pair_with_background_by_hand():
+    """sph/split ... background pb removes p_R instead of p_H (the particles lie 0.5 .. 5 cm deep: on both
+    sides of the ramp's ends)."""
+    got = forces(f"sph/split {SPLIT} background {PB}", f"pair_coeff 1 1 {H}")
+    ph = p_hyd(np.array(POS)[:, 1])
+    assert ramp(ph).min() == 0.0 and (ph - ramp(ph)).max() == pytest.approx(PB)
+    want = -pair_sum(ramp(ph))
+    assert np.abs(want).max() > 1e-3
+    np.testing.assert_allclose(got, want, rtol=1e-11, atol=1e-14)
+
+
+def test_fix_hydrostatic_fluid_with_background_by_hand():
+    """-m grad p_R / rho = S'(p_H - pb) m rho_H g / rho."""
+    got = forces("zero 0.01", "pair_coeff * *", f"fix hs all sph/hydrostatic {SPLIT} background {PB}")
+    y = np.array(POS)[:, 1]
+    want = np.where(y < ZS, ramp_slope(p_hyd(y)) * M * rho_hyd(y) * G / np.array(RHO), 0.0)
+    assert 0 < want.min() < want.max() or 0 < np.sort(want)[-1]
+    np.testing.assert_allclose(got[:, 1], want, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fix_hydrostatic_grain_with_background_by_hand(dim):
+    """Grain: rho_H(centre) g times the volume weighted by S' (Gauss quadrature in the plugin; here a fine
+    trapezoid rule): a sphere straddling the ramp, one below it (the whole volume), one near the surface (0)."""
+    r = 0.015
+    ys = [ZS - 0.03, ZS - 0.08, ZS + 0.002]
+    with Engine() as e:
+        e.commands(f"""
+dimension {dim}
+units si
+atom_style sphere
+atom_modify map array
+boundary f f {'p' if dim == 2 else 'f'}
+region box block -1 1 -1 1 {-0.01 if dim == 2 else -1} {0.01 if dim == 2 else 1}
+create_box 1 box
+pair_style zero 0.01
+pair_coeff * *
+""")
+        for k, y in enumerate(ys):
+            e.command(f"create_atoms 1 single {0.1 * k} {y} 0.0")
+        e.command(f"set type 1 diameter {2 * r}")
+        e.command(f"fix hs all sph/hydrostatic {ZS} {RHO0} {C0} 0 -{G} 0 grain background {PB}")
+        e.command("run 0")
+        fy = by_id(e, "f")[:, 1].copy()
+    want = []
+    for yc in ys:
+        s = np.linspace(-r, r, 200001)
+        area = 2 * np.sqrt(r * r - s * s) if dim == 2 else math.pi * (r * r - s * s)
+        y = yc + s
+        w = np.where(y < ZS, ramp_slope(p_hyd(y)), 0.0)
+        want.append(rho_hyd(yc) * G * np.trapezoid(area * w, s))
+    vol = math.pi * r**2 if dim == 2 else 4 / 3 * math.pi * r**3
+    assert want[1] == pytest.approx(rho_hyd(ys[1]) * G * vol, rel=1e-6) and want[2] == 0.0
+    assert 0.1 * want[1] < want[0] < 0.9 * want[1]
+    np.testing.assert_allclose(fy, want, rtol=2e-5, atol=1e-9)
+
+
+@pytest.mark.parametrize("background", [0.0, 300.0])
+def test_split_tank_stays_hydrostatic(tmp_path, background):
     """The still 2D tank (ds = 0.01 m, particle bottom) with the split: the pressure, now p' in the pairs plus
-    p_H as a body force, stays hydrostatic within 2 % of rho g H, and the water stays still."""
+    p_H as a body force, stays hydrostatic within 2 % of rho g H, and the water stays still; also with a
+    background pressure of 300 Pa kept in the pairs (split level 3 cm below the surface of the 0.1 m tank)."""
     m = _run_case(tmp_path, "cases/hydrostatic/tank_2d.toml", "fluid.spacing=0.01", "tank.bottom=particles",
-                  "fluid.hydrostatic_split=true")
+                  "fluid.hydrostatic_split=true", f"fluid.hydrostatic_split_background={background}")
     print({k: v for k, v in m.items() if not k.startswith("pressure_line")})
     assert m["pressure_error_max_pct"] <= 2.0
     assert m["particles_outside_walls"] == 0 and m["mass_conserved_exactly"]
-    assert m["kinetic_energy_end_j"] < 1e-6 * m["energy_start_j"]
+    # measured kinetic energy at 2 s: 2.6e-8 J without background, 6.9e-5 J with 300 Pa kept in the pairs,
+    # 1.8e-4 J without the split (the pairs' pressure noise grows with the pressure they carry)
+    assert m["kinetic_energy_end_j"] < (1e-6 if background == 0 else 1e-5) * m["energy_start_j"]
 
 
-def test_split_buoyancy_of_a_resolved_sphere(tmp_path):
+@pytest.mark.parametrize("background", [0.0, 300.0])
+def test_split_buoyancy_of_a_resolved_sphere(tmp_path, background):
     """Buoyancy case A (2D, rho_s = 2800, ds = 0.01 m) with boundary particles and the split: the load cell
     reads the submerged weight (3.43) within 0.5 % (measured -0.14 %). The hydrostatic part is Archimedes on
     the grain by construction; what is tested is that the rest (the pairs with p' at the surface particles,
-    extrapolated with fix sph/moving hydro) adds no net force in still water."""
+    extrapolated with fix sph/moving hydro) adds no net force in still water. Also with a background pressure."""
     m = _run_case(tmp_path, "cases/buoyancy/A2d_rho2800_ds0.01.toml", "coupling.method=boundary_particles",
-                  "tank.bottom=particles", "fluid.hydrostatic_split=true")
+                  "tank.bottom=particles", "fluid.hydrostatic_split=true",
+                  f"fluid.hydrostatic_split_background={background}")
     print(m["error_pct"], m["load_cell_force"], m["submerged_weight_exact"])
-    assert abs(m["error_pct"]) <= 0.5
+    # with 300 Pa kept in the pairs (the sphere, 3.5-6.5 cm deep, lies mostly below the ramp): measured
+    # +1.82 %, between the split alone and the boundary-particle coupling without the split (-3.16 %,
+    # docs/buoyancy.md): the pairs' discretisation error now acts with the background pressure
+    assert abs(m["error_pct"]) <= (0.5 if background == 0 else 2.5)

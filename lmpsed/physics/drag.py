@@ -8,7 +8,7 @@ from ._check import check, check_dim, result
 __all__ = [
     "archimedes_number", "karamanev_drag_coefficient", "reynolds_number", "stokes_drag_coefficient",
     "stokes_drag_force", "newton_drag_coefficient", "cylinder_drag_coefficient", "drag_force",
-    "terminal_velocity", "wall_correction",
+    "terminal_velocity", "wall_correction", "no_void_background_pressure",
 ]
 
 
@@ -98,3 +98,20 @@ def wall_correction(diameter_to_width):
     (cylinder) and 1.16 m/s (sphere).
     """
     return result(1.0 - np.asarray(check("diameter_to_width", diameter_to_width, ge=0.0, lt=1.0)) ** 1.5)
+
+
+def no_void_background_pressure(velocity, rho_f=1000.0, dim=3):
+    """Background pressure p_b = |C_p,min| rho_f w^2 / 2 [Pa] that keeps the pressure around a body moving at w
+    positive in potential flow, for the settling runs of section 5.3 with the hydrostatic split.
+
+    C_p = 1 - 4 sin^2(theta) around a cylinder (dim=2, min -3), 1 - (9/4) sin^2(theta) around a sphere (dim=3,
+    min -5/4). Not a thesis relation: with the hydrostatic pressure split off the SPH pairs
+    (``fluid.hydrostatic_split``), the water around a moving body has p' ~ 0, nothing pushes it back onto the
+    body and a void opens behind it (measured, docs/settling.md); a background pressure above the largest
+    suction keeps it closed. velocity w > 0 [m/s] (e.g. the unhindered terminal velocity, 5.3/5.5);
+    rho_f > 0 [kg/m^3]. Section 5.3 (unhindered w_s): 0.834 m/s (2D) -> 1041 Pa, 1.269 m/s (3D) -> 1004 Pa (rho_f = 998.21).
+    """
+    dim = check_dim(dim)
+    w = check("velocity", velocity, gt=0.0)
+    cp_min = 3.0 if dim == 2 else 1.25
+    return result(cp_min * 0.5 * check("rho_f", rho_f, gt=0.0) * np.asarray(w) ** 2)

@@ -1,0 +1,89 @@
+"""The water next to a falling cylinder: is it on the body, or has a void opened behind it?
+
+    .venv/bin/python benchmarks/settling_wake.py [--time 0.9] [--out DIR]
+
+Runs 2D case A three ways with particle dumps: boundary particles (`cases/settling/A_bp.toml`, the whole
+pressure in the SPH pairs), the hydrostatic split without background pressure (`A_split.toml` with
+`fluid.hydrostatic_split_background = 0`) and with it (`A_split.toml` as committed, 1000 Pa), and counts the fluid
+particles in rings around the cylinder at the given time, ahead of (below) and behind (above) its centre.
+Writes DIR/wake.json and prints a table (DIR default runs/benchmarks/settling_wake). About 1 minute.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+RINGS = [(1.0, 1.667), (1.667, 2.333), (2.333, 3.333)]   # in radii: [r_s, r_s + ds), ... at ds = 0.01 m
+
+
+def read_frame(path: Path, step: int):
+    """The LAMMPS text dump frame at `step`: column names and the array."""
+    with open(path) as f:
+        while True:
+            line = f.readline()
+            if not line:
+                raise ValueError(f"{path}: no frame at step {step}")
+            if line.startswith("ITEM: TIMESTEP"):
+                s = int(f.readline())
+                f.readline()
+                n = int(f.readline())
+                for _ in range(4):
+                    f.readline()
+                cols = f.readline().split()[2:]
+                rows = [f.readline() for _ in range(n)]
+                if s == step:
+                    return cols, np.loadtxt(rows)
+
+
+def rings(cols, a, radius, grain_type=3, fluid_type=1):
+    c = {k: i for i, k in enumerate(cols)}
+    g = a[a[:, c["type"]] == grain_type][0]
+    fl = a[a[:, c["type"]] == fluid_type]
+    dx, dy = fl[:, c["x"]] - g[c["x"]], fl[:, c["y"]] - g[c["y"]]
+    r = np.hypot(dx, dy) / radius
+    out = []
+    for lo, hi in RINGS:
+        m = (r >= lo) & (r < hi)
+        out.append({"ring_radii": [lo, hi], "ahead": int((m & (dy < 0)).sum()), "behind": int((m & (dy > 0)).sum())})
+    return {"centre_y": float(g[c["y"]]), "velocity_y": float(g[c["vy"]]), "rings": out}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--time", type=float, default=0.9)
+    ap.add_argument("--out", type=Path, default=ROOT / "runs/benchmarks/settling_wake")
+    args = ap.parse_args(argv)
+    lmpsed = Path(sys.executable).parent / "lmpsed"
+    runs = {"whole pressure in the pairs (A_bp)": ("A_bp", []),
+            "split, no background (A_split, 0 Pa)": ("A_split", ["fluid.hydrostatic_split_background=0"]),
+            "split, background 1000 Pa (A_split)": ("A_split", [])}
+    result = {}
+    for label, (case, sets) in runs.items():
+        d = args.out / (case + ("_pb0" if sets else ""))
+        cmd = [str(lmpsed), "run", str(ROOT / f"cases/settling/{case}.toml"), "--out", str(d), "--quiet",
+               "--set", "output.dump_every=256"]
+        for s in sets:
+            cmd += ["--set", s]
+        subprocess.run(cmd, check=True, capture_output=True)
+        res = json.loads((d / "results.json").read_text())
+        dt = res["derived"]["timestep"]["dt"]
+        step = int(round(args.time / dt / 256)) * 256
+        cols, a = read_frame(d / "dump.lammpstrj", step)
+        result[label] = rings(cols, a, radius=0.015) | {"time": step * dt,
+                                                        "terminal_velocity": res["metrics"]["terminal_velocity"]}
+    (args.out / "wake.json").write_text(json.dumps(result, indent=1))
+    print(f"fluid particles around the cylinder at t = {args.time} s (ahead / behind), rings in radii")
+    for label, r in result.items():
+        cells = "  ".join(f"[{x['ring_radii'][0]:.2f},{x['ring_radii'][1]:.2f}): {x['ahead']:2d} / {x['behind']:2d}"
+                          for x in r["rings"])
+        print(f"{label:40s} w = {r['velocity_y']:+.3f} m/s  {cells}")
+
+
+if __name__ == "__main__":
+    main()

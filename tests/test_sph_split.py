@@ -94,13 +94,9 @@ def test_fix_hydrostatic_fluid_by_hand():
     assert got[0, 1] == pytest.approx(M * G * 1004.846 / 1004.0, rel=1e-6)   # 5 cm deep, rho_H = 1004.846
 
 
-@pytest.mark.parametrize("dim", [2, 3])
-def test_fix_hydrostatic_grain_buoyancy(dim):
-    """Archimedes on the submerged part of a sphere (3D) or circle (2D, per unit length), r = 0.015 m:
-    centre at the surface -> half the volume at rho0; centre 0.05 m deep -> the whole volume at rho_H;
-    above the surface -> 0; lowest point 0.5 r below the surface -> a cap of height r/2."""
-    r = 0.015
-    ys = [ZS, ZS - 0.05, ZS + 0.02, ZS + r / 2]
+def grain_forces(dim, r, ys, keywords):
+    """Vertical force of fix sph/hydrostatic ... grain [keywords] on spheres of radius r at heights ys, and the
+    fix's total."""
     with Engine() as e:
         e.commands(f"""
 dimension {dim}
@@ -116,11 +112,19 @@ pair_coeff * *
         for k, y in enumerate(ys):
             e.command(f"create_atoms 1 single {0.1 * k} {y} 0.0")
         e.command(f"set type 1 diameter {2 * r}")
-        g = f"0 -{G} 0" if dim == 2 else f"0 -{G} 0"
-        e.command(f"fix hs all sph/hydrostatic {ZS} {RHO0} {C0} {g} grain")
+        e.command(f"fix hs all sph/hydrostatic {ZS} {RHO0} {C0} 0 -{G} 0 grain{keywords}")
         e.command("run 0")
-        fy = by_id(e, "f")[:, 1].copy()
-        total = e.lmp.extract_fix("hs", 0, 1, 1)
+        return by_id(e, "f")[:, 1].copy(), e.lmp.extract_fix("hs", 0, 1, 1)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fix_hydrostatic_grain_buoyancy(dim):
+    """Archimedes on the submerged part of a sphere (3D) or circle (2D, per unit length), r = 0.015 m:
+    centre at the surface -> half the volume at rho0; centre 0.05 m deep -> the whole volume at rho_H;
+    above the surface -> 0; lowest point 0.5 r below the surface -> a cap of height r/2."""
+    r = 0.015
+    ys = [ZS, ZS - 0.05, ZS + 0.02, ZS + r / 2]
+    fy, total = grain_forces(dim, r, ys, "")
     if dim == 3:
         vol, cap = 4 / 3 * math.pi * r**3, math.pi * (r / 2) ** 2 * (3 * r - r / 2) / 3
     else:
@@ -199,24 +203,7 @@ def test_fix_hydrostatic_grain_with_background_by_hand(dim):
     trapezoid rule): a sphere straddling the ramp, one below it (the whole volume), one near the surface (0)."""
     r = 0.015
     ys = [ZS - 0.03, ZS - 0.08, ZS + 0.002]
-    with Engine() as e:
-        e.commands(f"""
-dimension {dim}
-units si
-atom_style sphere
-atom_modify map array
-boundary f f {'p' if dim == 2 else 'f'}
-region box block -1 1 -1 1 {-0.01 if dim == 2 else -1} {0.01 if dim == 2 else 1}
-create_box 1 box
-pair_style zero 0.01
-pair_coeff * *
-""")
-        for k, y in enumerate(ys):
-            e.command(f"create_atoms 1 single {0.1 * k} {y} 0.0")
-        e.command(f"set type 1 diameter {2 * r}")
-        e.command(f"fix hs all sph/hydrostatic {ZS} {RHO0} {C0} 0 -{G} 0 grain background {PB}")
-        e.command("run 0")
-        fy = by_id(e, "f")[:, 1].copy()
+    fy = grain_forces(dim, r, ys, f" background {PB}")[0]
     want = []
     for yc in ys:
         s = np.linspace(-r, r, 200001)

@@ -194,11 +194,14 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     if has_fluid:
         f = case.fluid
         support = der["kernel_support"]
+        # the viscous term's model and coefficients (also those of the no-slip overlay sph/noslip below)
         if f.viscosity == "artificial":
+            visc_model, visc_coef = "artificial", f"{der['lammps_alpha']:.10g} {f.sound_speed:.10g}"
             substyles.append("sph/taitwater")
             sph_args = (f"sph/taitwater {f.rest_density:.10g} {f.sound_speed:.10g} {der['lammps_alpha']:.10g} "
                         f"{support:.10g}")
         else:
+            visc_model, visc_coef = "morris", f"{f.dynamic_viscosity:.10g}"
             substyles.append("sph/taitwater/morris")
             sph_args = (f"sph/taitwater/morris {f.rest_density:.10g} {f.sound_speed:.10g} "
                         f"{f.dynamic_viscosity:.10g} {support:.10g}")
@@ -218,15 +221,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         coeffs += [f"pair_coeff {tp} sph/split {der['kernel_support']:.10g}" for tp in sph_pairs]   # the same pairs
     if has_fluid and S and case.coupling.no_slip and case.coupling.no_slip_mode == "viscous":
         # no-slip grain surface in the viscous term only: the mirrored velocity of fix sph/moving (pair sph/noslip)
-        f = case.fluid
-        if f.viscosity == "artificial":
-            substyles.append("sph/noslip integrate_surface artificial")
-            coeffs.append(f"pair_coeff {FLUID} {S} sph/noslip {der['lammps_alpha']:.10g} {f.sound_speed:.10g} "
-                          f"{der['kernel_support']:.10g}")
-        else:
-            substyles.append("sph/noslip integrate_surface morris")
-            coeffs.append(f"pair_coeff {FLUID} {S} sph/noslip {f.dynamic_viscosity:.10g} "
-                          f"{der['kernel_support']:.10g}")
+        substyles.append(f"sph/noslip integrate_surface {visc_model}")
+        coeffs.append(f"pair_coeff {FLUID} {S} sph/noslip {visc_coef} {der['kernel_support']:.10g}")
     if has_fluid and case.fluid.density_diffusion > 0:
         f = case.fluid
         variant = f.density_diffusion_variant

@@ -383,8 +383,9 @@ class Case(Strict):
     def split_bottom_pressure(self) -> float:
         """Hydrostatic pressure p_H [Pa] of the Tait column at the tank bottom (src_plugins/sph_common.h):
         p_H(d) = B [(1 + a d)^(7/6) - 1], a = (6/7) rho0 g / B, B = c0^2 rho0 / 7, d = tank.depth."""
+        from .physics import tait_coefficient
         f = self.fluid
-        B = f.sound_speed ** 2 * f.rest_density / 7.0
+        B = tait_coefficient(f.sound_speed, f.rest_density)
         a = 6.0 / 7.0 * f.rest_density * self.gravity.magnitude / B
         return B * ((1.0 + a * self.tank.depth) ** (7.0 / 6.0) - 1.0)
 

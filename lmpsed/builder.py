@@ -190,7 +190,10 @@ def build_system(case: Case) -> System:
     system = System(d, list(case.domain.lo), list(case.domain.hi),
                     list(case.domain.periodic or [False] * d), x, typ, diameter, mass, rho, derived=derived)
     _add_grains(case, system)
-    if case.coupling.method == "boundary_particles" and system.grains and fluid is not None:
+    body_fitted = case.coupling.body_fitted_fluid
+    if body_fitted is None:
+        body_fitted = case.coupling.method == "boundary_particles"
+    if body_fitted and system.grains and fluid is not None:
         _body_fitted_fluid(case, system, blocks)
     _remove_fluid_inside_grains(system)
     if case.coupling.method == "boundary_particles" and system.grains:
@@ -242,13 +245,17 @@ def _add_grains(case: Case, system: System) -> None:
             f0 = gr.load_cell.initial_force
             if f0 == "submerged_weight":
                 f0 = abs(physics.submerged_weight(gr.radius, gr.density, rho_f, dim=d, g=g))
-            k_lc = f0 / gr.load_cell.overlap
+            if gr.load_cell.stiffness is not None:
+                k_lc = gr.load_cell.stiffness
+                overlap = f0 / k_lc
+            else:
+                overlap = gr.load_cell.overlap if gr.load_cell.overlap is not None else 0.001
+                k_lc = f0 / overlap
             # the spring pulls towards its anchor: above the grain for a heavy one, below for a light one
             sign = 1.0 if gr.density > rho_f else -1.0
             up = -g_vec / g if g > 0 else np.eye(3)[d - 1]
-            anchor = centers[0] + sign * gr.load_cell.overlap * up
-            load_cell = {"stiffness": k_lc, "anchor": anchor.tolist(), "initial_force": f0,
-                         "overlap": gr.load_cell.overlap}
+            anchor = centers[0] + sign * overlap * up
+            load_cell = {"stiffness": k_lc, "anchor": anchor.tolist(), "initial_force": f0, "overlap": overlap}
         mlj = _grain_mlj(case, gr, centers)
         spec = GrainSpec(i, FIRST_GRAIN + i - 1, centers, gr.radius, gr.density, m, gr.hold_until, gr.fixed,
                          (list(gr.velocity or [0.0] * d) + [0.0])[:3], load_cell, mlj)
@@ -336,9 +343,22 @@ def surface_points(radius: float, ds: float, dim: int, depth: float) -> np.ndarr
     return np.concatenate(pts) if pts else np.zeros((0, 3))
 
 
+def body_fitted_gap(case: Case) -> float:
+    """Distance [m] of the first body-fitted fluid shell from a grain's surface: ds/2 for boundary particles (the
+    water's half spacing meets the surface particles' half spacing), the MLJ law's equilibrium gap
+    d_weq = psi_eq d_w0 (section 4.4.1) for ``coupling.method = "mlj"``, so that the water starts in the law's
+    equilibrium (the two agree for psi_eq = 1/3, d_w0 = h = 1.5 ds, the thesis' limit of section 5.2.3)."""
+    ds = case.fluid.spacing
+    if case.coupling.method == "boundary_particles":
+        return 0.5 * ds
+    h = case.fluid.smoothing_ratio * ds
+    return case.coupling.psi_eq * case.coupling.d_w0_over_h * h
+
+
 def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
-    """coupling.method = "boundary_particles": replace the lattice fluid within r_s + n ds of each grain centre
-    (n ds >= the kernel support) by n shells of fluid particles at r_s + (k + 1/2) ds, laid out as the grain's
+    """coupling.body_fitted_fluid (default for coupling.method = "boundary_particles"): replace the lattice fluid within r_s + n ds of each grain centre
+    (n ds >= the kernel support) by n shells of fluid particles at r_s + gap + k ds (gap: :func:`body_fitted_gap`,
+    ds/2 for boundary particles; the lattice is removed within r_s + gap + (n - 1/2) ds), laid out as the grain's
     surface shells (:func:`surface_points`), where they fall inside a fluid block. On the lattice, the number
     of fluid particles removed from a grain's place is whatever lattice points lie inside r_s (4 or 32 where
     pi r^2 / ds^2 = 7.07 or 28.3, by the lattice's offset), and the water at rest keeps that hole: the
@@ -351,12 +371,13 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     der = system.derived
     support = der["kernel_support"]
     n = int(math.ceil(support / ds - 1e-9))
+    gap = body_fitted_gap(case)
     g = float(np.linalg.norm(case.gravity_vector()))
     up = d - 1
     remove = np.zeros(len(system.x), bool)
     new = []
     for gs, c in [(gs, c) for gs in system.grains for c in gs.centers]:
-        outer = gs.radius + n * ds
+        outer = gs.radius + gap + (n - 0.5) * ds
         block = next((b for b in blocks if np.all(c[:d] - outer >= np.asarray(b["lo"], float))
                       and np.all(c[:d] + outer <= np.asarray(b["hi"], float))), None)
         if block is None:
@@ -364,7 +385,7 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
         r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
         remove |= (system.type == FLUID) & (r2 < outer ** 2)
         # the shells lie inside the ball of radius `outer`, hence inside `block`
-        pts = np.concatenate([_shell(gs.radius + (k + 0.5) * ds, ds, d, k) + c for k in range(n)])
+        pts = np.concatenate([_shell(gs.radius + gap + k * ds, ds, d, k) + c for k in range(n)])
         surf = block.get("surface") if block.get("surface") is not None else block["hi"][up]
         rho = (_hydrostatic(pts[:, up], surf, case.fluid.rest_density, der["tait_B"], g)
                if block.get("hydrostatic", True) else np.full(len(pts), case.fluid.rest_density))

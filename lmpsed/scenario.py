@@ -177,9 +177,19 @@ class Wall(Strict):
 
 
 class LoadCell(Strict):
-    """Linear spring between a fixed point and the sphere, acting on the sphere only (section 5.2.1)."""
+    """Linear spring between a fixed point and the sphere, acting on the sphere only (section 5.2.1), stiffness
+    c_lc = F_lc0 / delta_lc0. Give either ``overlap`` delta_lc0 (m; default 0.001, then c_lc follows the
+    initial force) or ``stiffness`` c_lc (N/m in 3D, N/m per m of cylinder in 2D; then delta_lc0 = F_lc0 / c_lc),
+    e.g. one stiffness for all sphere densities, so that the fluid sees the same sphere motion in each."""
     initial_force: Pos | Literal["submerged_weight"] = "submerged_weight"
-    overlap: Pos = 0.001   # delta_lc0 (m): spring extension at the start
+    overlap: Pos | None = None      # delta_lc0 (m): spring extension at the start
+    stiffness: Pos | None = None    # c_lc
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.overlap is not None and self.stiffness is not None:
+            raise ValueError("load_cell: give overlap or stiffness, not both")
+        return self
 
 
 class Grain(Strict):
@@ -254,6 +264,9 @@ class Coupling(Strict):
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)
     no_slip_mode: Literal["viscous", "full"] = "viscous"
+    # water around a submerged grain laid out in shells at r_s + (k + 1/2) ds (k < kernel support / ds) instead of
+    # the plain lattice, so that the hole it leaves is the grain's volume; None = on for boundary_particles, off for mlj
+    body_fitted_fluid: bool | None = None
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h

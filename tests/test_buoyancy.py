@@ -3,6 +3,7 @@ default-suite run of case A, 2D, rho_s = 2800, ds = 0.01 m with its calibrated p
 import json
 import math
 import subprocess
+import tomllib
 
 import h5py
 import numpy as np
@@ -13,7 +14,7 @@ from lmpsed import buoyancy as B
 from lmpsed import physics
 from lmpsed.builder import FLUID, build_system
 from lmpsed.deck import make_deck
-from lmpsed.scenario import load_case
+from lmpsed.scenario import CaseError, case_from_dict, load_case
 
 CASES = ROOT / "cases" / "buoyancy"
 
@@ -60,6 +61,46 @@ def test_builder_removes_fluid_inside_the_sphere_and_counts_match_tab_5_2():
         assert np.min(np.linalg.norm(fl - c, axis=1)) >= 0.015
         assert s.derived["fluid_removed_inside_grains"] > 0
         assert abs(s.counts["total"] - thesis) / thesis < 0.02
+
+
+def _case_data(name):
+    return tomllib.loads((CASES / name).read_text())
+
+
+def test_load_cell_stiffness_gives_the_overlap_and_excludes_it():
+    """c_lc = F_g* / delta_lc0 (section 5.2.1): with ``stiffness`` given, delta_lc0 = F_g* / c_lc, and the anchor
+    sits delta_lc0 above a heavy sphere's centre (below a light one's); giving both is refused, naming them."""
+    for rho, sign in ((2800.0, 1.0), (900.0, -1.0)):
+        data = _case_data(f"A2d_rho{rho:g}_ds0.01.toml")
+        data["grains"][0]["load_cell"] = {"initial_force": "submerged_weight", "stiffness": 12494.0}
+        s = build_system(case_from_dict(data))
+        lc = s.grains[0].load_cell
+        fg = abs(physics.submerged_weight(0.015, rho, 998.21, dim=2))
+        assert lc["stiffness"] == 12494.0 and lc["initial_force"] == pytest.approx(fg, rel=1e-12)
+        assert lc["overlap"] == pytest.approx(fg / 12494.0, rel=1e-12)
+        assert lc["anchor"][1] - 0.05 == pytest.approx(sign * fg / 12494.0, rel=1e-9)
+    data = _case_data("A2d_rho900_ds0.01.toml")
+    data["grains"][0]["load_cell"]["stiffness"] = 1.0e4
+    with pytest.raises(CaseError, match="load_cell.*overlap or stiffness"):
+        case_from_dict(data)
+
+
+@pytest.mark.parametrize("psi_eq", [1.0 / 3.0, 0.45])
+def test_mlj_body_fitted_water_starts_at_the_equilibrium_gap(psi_eq):
+    """coupling.body_fitted_fluid with MLJ: three fluid rings at r_s + psi_eq d_w0 + k ds, round(2 pi r / ds)
+    particles each, the lattice cleared up to r_s + psi_eq d_w0 + 2.5 ds; off by default for MLJ."""
+    data = _case_data("A2d_rho2800_ds0.01.toml")
+    assert "fluid_body_fitted" not in build_system(case_from_dict(data)).derived
+    data["coupling"].update(body_fitted_fluid=True, psi_eq=psi_eq)
+    s = build_system(case_from_dict(data))
+    gap = psi_eq * 0.015
+    r = np.linalg.norm(s.x[s.type == FLUID][:, :2] - [0.1, 0.05], axis=1)
+    rings = [0.015 + gap + k * 0.01 for k in range(3)]
+    for rk in rings:
+        assert np.sum(np.abs(r - rk) < 1e-9) == round(2 * math.pi * rk / 0.01)
+    others = r[np.all(np.abs(r[:, None] - np.array(rings)[None, :]) > 1e-9, axis=1)]
+    assert others.min() >= 0.015 + gap + 2.5 * 0.01 - 1e-12
+    assert s.derived["fluid_body_fitted"]["added"] == sum(round(2 * math.pi * rk / 0.01) for rk in rings)
 
 
 def test_case_b_load_cell_only_on_the_sphere_and_no_contact_with_supports():

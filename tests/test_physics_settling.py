@@ -30,6 +30,25 @@ def test_karamanev_estimate_and_regime():
     assert ph.newton_drag_coefficient(re) == 0.44  # Newton regime, as the thesis concludes
 
 
+def test_re_dependent_drag_and_viscous_terminal_velocity():
+    # White's cylinder fit and Schiller-Naumann at Re = 100 by hand; Newton's 0.44 above Re = 1000
+    assert ph.cylinder_drag_coefficient_white(100.0) == pytest.approx(1.0 + 10.0 / 100.0 ** (2 / 3), rel=1e-12)
+    assert ph.cylinder_drag_coefficient_white(100.0) == pytest.approx(1.464, abs=1e-3)
+    assert ph.sphere_drag_coefficient_schiller_naumann(100.0) == pytest.approx(0.24 * (1 + 0.15 * 100 ** 0.687), rel=1e-12)
+    assert ph.sphere_drag_coefficient_schiller_naumann(5000.0) == 0.44
+    # water, sphere: Re ~ 3.8e4 -> C_D = 0.44 -> (5.3) times the wall factor (5.6): the thesis' 1.16 m/s
+    w3 = ph.viscous_terminal_velocity(R_S, RHO_S, RHO_F, 1e-6, dim=3, diameter_to_width=0.2)
+    assert w3 == pytest.approx(ph.terminal_velocity(R_S, RHO_S, RHO_F, 0.44) * ph.wall_correction(0.2), rel=1e-9)
+    assert w3 == pytest.approx(1.16, abs=0.01)
+    # a viscous cylinder: the fixed point w = w(C_D(w d / nu)) holds, and a larger viscosity is slower
+    for nu in (1e-5, 1e-4, 1e-3):
+        w = ph.viscous_terminal_velocity(R_S, RHO_S, RHO_F, nu, dim=2)
+        cd = ph.cylinder_drag_coefficient_white(w * 2 * R_S / nu)
+        assert w == pytest.approx(ph.terminal_velocity(R_S, RHO_S, RHO_F, cd, dim=2), rel=1e-9)
+    ws = [ph.viscous_terminal_velocity(R_S, RHO_S, RHO_F, nu, dim=2) for nu in (1e-5, 1e-4, 1e-3)]
+    assert ws[0] > ws[1] > ws[2]
+
+
 def test_terminal_velocities_sphere_and_cylinder():
     w_sphere = ph.terminal_velocity(R_S, RHO_S, RHO_F, 0.44, dim=3)
     w_cyl = ph.terminal_velocity(R_S, RHO_S, RHO_F, 1.2, dim=2)

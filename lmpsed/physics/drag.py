@@ -9,6 +9,7 @@ __all__ = [
     "archimedes_number", "karamanev_drag_coefficient", "reynolds_number", "stokes_drag_coefficient",
     "stokes_drag_force", "newton_drag_coefficient", "cylinder_drag_coefficient", "drag_force",
     "terminal_velocity", "wall_correction", "no_void_background_pressure",
+    "cylinder_drag_coefficient_white", "sphere_drag_coefficient_schiller_naumann", "viscous_terminal_velocity",
 ]
 
 
@@ -115,3 +116,40 @@ def no_void_background_pressure(velocity, rho_f=1000.0, dim=3):
     w = check("velocity", velocity, gt=0.0)
     cp_min = 3.0 if dim == 2 else 1.25
     return result(cp_min * 0.5 * check("rho_f", rho_f, gt=0.0) * np.asarray(w) ** 2)
+
+
+def cylinder_drag_coefficient_white(reynolds):
+    """Cylinder drag coefficient C_D = 1 + 10 Re^(-2/3) [-] for 1 <= Re <= 2e5, the curve fit of White (2006),
+    Viscous Fluid Flow, to the measured C_D(Re) of a circular cylinder in cross flow (within about 10-15 %). Not a
+    thesis relation (section 5.3 uses Roshko's constant 1.2 for 2e4 < Re < 1e5): it gives the drag a viscous (resolved) flow should have at the Reynolds number it runs
+    at, e.g. Re = 100 -> 1.46, 1e4 -> 1.02. reynolds Re = w d / nu."""
+    re = np.asarray(check("reynolds", reynolds, ge=1.0, le=2.0e5))
+    return result(1.0 + 10.0 * re ** (-2.0 / 3.0))
+
+
+def sphere_drag_coefficient_schiller_naumann(reynolds):
+    """Sphere drag coefficient C_D = 24/Re (1 + 0.15 Re^0.687) [-] for 0 < Re <= 1000, Schiller and Naumann
+    (1933); above 1000 the Newton value 0.44 (section 3.4.2.1). Not a thesis relation (the thesis uses
+    Karamanev's (3.47)); it gives the drag of a resolved sphere flow at a given Re, e.g. Re = 100 -> 1.09."""
+    re = np.asarray(check("reynolds", reynolds, gt=0.0, le=2.0e5))
+    return result(np.where(re <= 1000.0, 24.0 / re * (1.0 + 0.15 * re ** 0.687), 0.44))
+
+
+def viscous_terminal_velocity(radius, rho_s, rho_f, nu, dim=3, diameter_to_width=0.0, g=9.81):
+    """Terminal velocity w_s [m/s] of a sphere (dim=3) or cylinder (dim=2) in a fluid of kinematic viscosity
+    nu, with the Re-dependent drag (:func:`sphere_drag_coefficient_schiller_naumann`,
+    :func:`cylinder_drag_coefficient_white`) in (5.3)/(5.5), solved for w_s = w(C_D(w d / nu)) by fixed-point
+    iteration, times the wall factor (5.6) of diameter_to_width. With water (nu = 1e-6) and lambda_w = 0.2 this
+    is about the thesis' target; with a larger (numerical) viscosity it is what a resolved flow at that
+    viscosity should give. radius > 0 [m]; rho_s, rho_f [kg/m^3]; nu > 0 [m^2/s]."""
+    dim = check_dim(dim)
+    r, nu = check("radius", radius, gt=0.0), check("nu", nu, gt=0.0)
+    cd_of = cylinder_drag_coefficient_white if dim == 2 else sphere_drag_coefficient_schiller_naumann
+    w = terminal_velocity(r, rho_s, rho_f, 1.0, dim=dim, g=g)
+    for _ in range(200):
+        re = max(w * 2.0 * r / nu, 1.0)
+        w_new = terminal_velocity(r, rho_s, rho_f, float(cd_of(min(re, 2.0e5))), dim=dim, g=g)
+        if abs(w_new - w) < 1e-12 * w_new:
+            break
+        w = 0.5 * (w + w_new)
+    return float(w_new * wall_correction(diameter_to_width))

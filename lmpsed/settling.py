@@ -197,6 +197,14 @@ def settling_metrics(case, system, series) -> tuple[dict, dict]:
         nu_art = case.fluid.alpha * h * case.fluid.sound_speed / (2.0 * (d + 2))
         m["artificial_kinematic_viscosity"] = nu_art
         m["reynolds_number_artificial"] = float(abs(w) * 2.0 * g.radius / nu_art) if math.isfinite(w) else None
+    # what a resolved viscous flow at the run's own viscosity (artificial: its equivalent nu; morris: mu / rho)
+    # should settle at: Re-dependent drag (White / Schiller-Naumann) and the same wall factor as the target
+    nu_run = m.get("artificial_kinematic_viscosity", nu if case.fluid.viscosity == "morris" else None)
+    if nu_run:
+        width = case.tank.length if case.tank else case.domain.hi[0] - case.domain.lo[0]
+        m["run_kinematic_viscosity"] = float(nu_run)
+        m["terminal_velocity_at_run_viscosity"] = physics.viscous_terminal_velocity(
+            g.radius, g.density, rho_f, nu_run, dim=d, diameter_to_width=2.0 * g.radius / width)
     mp = system.derived["particle_mass"]
     m["grain_to_fluid_particle_mass"] = g.mass / mp
     if g.mlj:
@@ -349,12 +357,12 @@ def collect(run_dirs) -> list[dict]:
 def markdown_table(rows, thesis=None) -> str:
     thesis = thesis if thesis is not None else thesis_table()
     out = ["| case | variant | dim | ds [m] | h_f [m] | particles | w_s [m/s] | ± | steady | target | error | "
-           "thesis w_s (Tab. 5-8) | wall time [min] (ranks) | thesis time [min] |",
-           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+           "resolved flow at the run's viscosity [m/s] | thesis w_s (Tab. 5-8) | wall time [min] (ranks) | thesis time [min] |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     order = {"A": 0, "AA": 1, "AAA": 2, "AAAA": 3, "A3D": 4, "AA3D": 5}
     for r in sorted(rows, key=lambda r: (order.get(r.get("label"), 9), r.get("variant", ""), r.get("dir"))):
         if "error" in r:
-            out.append(f"| {r['case']} | analysis failed: {r['error']} |" + " |" * 12)
+            out.append(f"| {r['case']} | analysis failed: {r['error']} |" + " |" * 13)
             continue
         th = _thesis_match(thesis, r["label"], r["variant"])
         w, u = r["terminal_velocity"], r["terminal_velocity_uncertainty"]
@@ -365,7 +373,7 @@ def markdown_table(rows, thesis=None) -> str:
         out.append(
             f"| {r['label']} | {r['variant'] or 'standard'}{status} | {r['dim']} | {r['ds']:g} | {r['depth']} | {r['particles']} | "
             f"{f(w, '.3f')} | {f(u, '.3f')} | {'yes' if r['steady'] else 'no'} | {r['terminal_velocity_target']:.2f} | "
-            f"{f(100 * r['relative_error'], '+.1f')}% | {th['w_s_m_per_s'] + (th['note'] or '') if th else '–'} | "
+            f"{f(100 * r['relative_error'], '+.1f')}% | {f(r.get('terminal_velocity_at_run_viscosity'), '.3f')} | {th['w_s_m_per_s'] + (th['note'] or '') if th else '–'} | "
             f"{f(r['wall_time_s'] / 60.0, '.1f')} ({r['nprocs']}) | "
             f"{(th['comp_time_min'] or '–') if th else '–'} |")
     return "\n".join(out) + "\n"

@@ -191,10 +191,11 @@ def settling_metrics(case, system, series) -> tuple[dict, dict]:
     rho_f = case.fluid.rest_density
     nu = case.fluid.dynamic_viscosity / rho_f
     m["reynolds_number"] = float(abs(w) * 2.0 * g.radius / nu) if math.isfinite(w) else float("nan")
-    # the artificial viscosity's kinematic viscosity nu = alpha h c_s / (2 (dim + 2)) (Monaghan 2005, 2D /8, 3D /10)
+    # the artificial viscosity's shear viscosity, alpha h c_s / (4 (dim + 2)): half Monaghan's all-pairs value,
+    # (4.25) acting on approaching pairs only (measured in Poiseuille flow, tests/test_sph_viscosity.py)
     h = system.derived["smoothing_length"]
     if case.fluid.viscosity == "artificial" and case.fluid.alpha > 0:
-        nu_art = case.fluid.alpha * h * case.fluid.sound_speed / (2.0 * (d + 2))
+        nu_art = physics.artificial_kinematic_viscosity(case.fluid.alpha, h, case.fluid.sound_speed, dim=d)
         m["artificial_kinematic_viscosity"] = nu_art
         m["reynolds_number_artificial"] = float(abs(w) * 2.0 * g.radius / nu_art) if math.isfinite(w) else None
     # what a resolved viscous flow at the run's own viscosity (artificial: its equivalent nu; morris: mu / rho)

@@ -116,6 +116,7 @@ CASES = {
                           [("radius", -0.015), ("rho_s", -1.0), ("rho_f", 0.0), ("drag_coefficient", 0.0), ("dim", 1)]),
     "wall_correction": (dict(diameter_to_width=0.2), [("diameter_to_width", 1.0), ("diameter_to_width", -0.1)]),
     "no_void_background_pressure": (dict(velocity=1.27, rho_f=998.21, dim=3), [("velocity", 0.0), ("rho_f", -1.0)]),
+    "artificial_kinematic_viscosity": (dict(alpha=0.01, h=0.015, c_s=24.0), [("alpha", -0.01), ("h", 0.0), ("c_s", 0.0), ("dim", 4)]),
     "cylinder_drag_coefficient_white": (dict(reynolds=100.0), [("reynolds", 0.5), ("reynolds", 3e5)]),
     "sphere_drag_coefficient_schiller_naumann": (dict(reynolds=100.0), [("reynolds", 0.0), ("reynolds", 3e5)]),
     "viscous_terminal_velocity": (dict(radius=0.015, rho_s=2800.0, rho_f=998.21, nu=1e-4),

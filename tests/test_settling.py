@@ -43,9 +43,9 @@ def test_case_a_reaches_steady_velocity_in_band(run_a):
     assert m["terminal_velocity_target"] == pytest.approx(0.76, abs=0.005)
     assert m["relative_error"] == pytest.approx(m["terminal_velocity"] / m["terminal_velocity_target"] - 1)
     assert m["fluid_force_over_weight"] == pytest.approx(1.0, abs=0.15)
-    # the resolved-flow expectation at the artificial viscosity's nu = alpha h c / 8 (Re ~ 30 here)
+    # the resolved-flow expectation at the artificial viscosity's nu = alpha h c / 16 (2D; Re ~ 90 here)
     import lmpsed.physics as ph
-    nu = 0.01 * 0.015 * 24.0 / 8.0
+    nu = 0.01 * 0.015 * 24.0 / 16.0
     assert m["run_kinematic_viscosity"] == pytest.approx(nu, rel=1e-12)
     assert m["terminal_velocity_at_run_viscosity"] == pytest.approx(
         ph.viscous_terminal_velocity(0.015, 2800.0, 998.21, nu, dim=2, diameter_to_width=0.2), rel=1e-12)

@@ -8,7 +8,7 @@ from ._check import check, check_dim, result
 __all__ = [
     "gaussian_kernel", "gaussian_kernel_derivative", "neighbour_count", "tait_coefficient", "tait_pressure",
     "sound_speed", "dam_break_reference_velocity", "shallow_water_reference_velocity", "particle_mass",
-    "hydrostatic_density", "sph_time_step",
+    "hydrostatic_density", "sph_time_step", "artificial_kinematic_viscosity",
 ]
 
 
@@ -123,3 +123,19 @@ def sph_time_step(h, c_s, u_max=0.0, nu=None, a_max=None, alpha_s=0.25):
     if a_max is not None:
         limits.append(math.sqrt(h / check("a_max", a_max, gt=0.0)))
     return check("alpha_s", alpha_s, gt=0.0, le=1.0) * min(limits)
+
+
+def artificial_kinematic_viscosity(alpha, h, c_s, dim=2, approaching_only=True):
+    """Shear viscosity nu [m^2/s] of the artificial viscosity (4.25) with beta = 0: alpha h c_s / (2 (dim + 2))
+    when it acts on every pair (Monaghan 2005, the continuum limit of the pair sum), half of it,
+    alpha h c_s / (4 (dim + 2)), with (4.25)'s switch (only approaching pairs, (u_a - u_b).(r_a - r_b) < 0, as in
+    the thesis and LAMMPS' sph/taitwater): in a shear flow half of the neighbour pairs approach.
+
+    alpha >= 0 [-]; h > 0 [m] the smoothing length of mu_ab in (4.25) (lmpsed passes LAMMPS alpha/2 with its
+    support 2h, the same product); c_s > 0 [m/s]. Measured in plane Poiseuille flow (tests/test_sph_viscosity.py,
+    2D): 0.963 of the half (1/2.08 of the all-pairs value). Section 5.3 (alpha = 0.01, h = 1.5 ds, c_s = 24 m/s, 2D): 2.25e-4 m^2/s
+    at ds = 0.01, 2.8e-5 (28 times water's) at ds = 0.00125.
+    """
+    dim = check_dim(dim)
+    nu = check("alpha", alpha, ge=0.0) * check("h", h, gt=0.0) * check("c_s", c_s, gt=0.0) / (2.0 * (dim + 2))
+    return 0.5 * nu if approaching_only else nu

@@ -356,8 +356,8 @@ def body_fitted_gap(case: Case) -> float:
 
 
 def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
-    """coupling.body_fitted_fluid (default for coupling.method = "boundary_particles"): replace the lattice fluid within r_s + n ds of each grain centre
-    (n ds >= the kernel support) by n shells of fluid particles at r_s + gap + k ds (gap: :func:`body_fitted_gap`,
+    """coupling.body_fitted_fluid (default for coupling.method = "boundary_particles"): replace the lattice fluid
+    near each grain centre (n ds >= the kernel support) by n shells of fluid particles at r_s + gap + k ds (gap: :func:`body_fitted_gap`,
     ds/2 for boundary particles; the lattice is removed within r_s + gap + (n - 1/2) ds), laid out as the grain's
     surface shells (:func:`surface_points`), where they fall inside a fluid block. On the lattice, the number
     of fluid particles removed from a grain's place is whatever lattice points lie inside r_s (4 or 32 where

@@ -264,8 +264,9 @@ class Coupling(Strict):
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)
     no_slip_mode: Literal["viscous", "full"] = "viscous"
-    # water around a submerged grain laid out in shells at r_s + (k + 1/2) ds (k < kernel support / ds) instead of
-    # the plain lattice, so that the hole it leaves is the grain's volume; None = on for boundary_particles, off for mlj
+    # water around a submerged grain laid out in shells at r_s + gap + k ds (k < kernel support / ds; gap ds/2 for
+    # boundary particles, psi_eq d_w0 for mlj) instead of the plain lattice, so that the hole it leaves is the
+    # grain's volume; None = on for boundary_particles, off for mlj
     body_fitted_fluid: bool | None = None
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)

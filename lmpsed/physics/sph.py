@@ -132,8 +132,8 @@ def artificial_kinematic_viscosity(alpha, h, c_s, dim=2, approaching_only=True):
     the thesis and LAMMPS' sph/taitwater): in a shear flow half of the neighbour pairs approach.
 
     alpha >= 0 [-]; h > 0 [m] the smoothing length of mu_ab in (4.25) (lmpsed passes LAMMPS alpha/2 with its
-    support 2h, the same product); c_s > 0 [m/s]. Measured in plane Poiseuille flow (tests/test_sph_viscosity.py,
-    2D): 0.963 of the half (1/2.08 of the all-pairs value). Section 5.3 (alpha = 0.01, h = 1.5 ds, c_s = 24 m/s, 2D): 2.25e-4 m^2/s
+    support 2h, the same product); c_s > 0 [m/s]. Measured in plane Poiseuille flow (tests/test_sph_viscosity.py):
+    0.963 (2D) and 0.956 (3D) of the half. Section 5.3 (alpha = 0.01, h = 1.5 ds, c_s = 24 m/s, 2D): 2.25e-4 m^2/s
     at ds = 0.01, 2.8e-5 (28 times water's) at ds = 0.00125.
     """
     dim = check_dim(dim)

@@ -249,7 +249,7 @@ def _add_grains(case: Case, system: System) -> None:
                 k_lc = gr.load_cell.stiffness
                 overlap = f0 / k_lc
             else:
-                overlap = gr.load_cell.overlap if gr.load_cell.overlap is not None else 0.001
+                overlap = gr.load_cell.overlap
                 k_lc = f0 / overlap
             # the spring pulls towards its anchor: above the grain for a heavy one, below for a light one
             sign = 1.0 if gr.density > rho_f else -1.0
@@ -357,8 +357,9 @@ def body_fitted_gap(case: Case) -> float:
 
 def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     """coupling.body_fitted_fluid (default for coupling.method = "boundary_particles"): replace the lattice fluid
-    near each grain centre (n ds >= the kernel support) by n shells of fluid particles at r_s + gap + k ds (gap: :func:`body_fitted_gap`,
-    ds/2 for boundary particles; the lattice is removed within r_s + gap + (n - 1/2) ds), laid out as the grain's
+    near each grain centre (n ds >= the kernel support) by n shells of fluid particles at r_s + gap + k ds
+    (gap: :func:`body_fitted_gap`, ds/2 for boundary particles; the lattice is removed within
+    r_s + gap + (n - 1/2) ds), laid out as the grain's
     surface shells (:func:`surface_points`), where they fall inside a fluid block. On the lattice, the number
     of fluid particles removed from a grain's place is whatever lattice points lie inside r_s (4 or 32 where
     pi r^2 / ds^2 = 7.07 or 28.3, by the lattice's offset), and the water at rest keeps that hole: the

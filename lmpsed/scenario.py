@@ -182,13 +182,15 @@ class LoadCell(Strict):
     initial force) or ``stiffness`` c_lc (N/m in 3D, N/m per m of cylinder in 2D; then delta_lc0 = F_lc0 / c_lc),
     e.g. one stiffness for all sphere densities, so that the fluid sees the same sphere motion in each."""
     initial_force: Pos | Literal["submerged_weight"] = "submerged_weight"
-    overlap: Pos | None = None      # delta_lc0 (m): spring extension at the start
+    overlap: Pos | None = None      # delta_lc0 (m): spring extension at the start (0.001 unless stiffness is given)
     stiffness: Pos | None = None    # c_lc
 
     @model_validator(mode="after")
     def _check(self):
         if self.overlap is not None and self.stiffness is not None:
             raise ValueError("load_cell: give overlap or stiffness, not both")
+        if self.overlap is None and self.stiffness is None:
+            self.overlap = 0.001
         return self
 
 

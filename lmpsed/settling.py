@@ -115,6 +115,11 @@ def _bottom(system) -> float:
     return 0.0
 
 
+def tank_width(case) -> float:
+    """Width l_f [m] of the settling tank (5.6): the tank's length, else the domain's extent along x."""
+    return case.tank.length if case.tank else case.domain.hi[0] - case.domain.lo[0]
+
+
 def target_velocity(case, system) -> tuple[float, dict]:
     """Wall-corrected target (5.3.1): unhindered w_s from (5.3) (sphere, C_D = 0.44) or (5.5) (cylinder,
     C_D = 1.2), times gamma_w = 1 - lambda^1.5 (5.6), lambda = 2 r / l_f."""
@@ -124,8 +129,7 @@ def target_velocity(case, system) -> tuple[float, dict]:
     gmag = float(np.linalg.norm(case.gravity_vector()))
     cd = 0.44 if d == 3 else 1.2
     w_free = float(physics.terminal_velocity(g.radius, g.density, rho_f, cd, dim=d, g=gmag))
-    width = case.tank.length if case.tank else case.domain.hi[0] - case.domain.lo[0]
-    gamma = float(physics.wall_correction(2.0 * g.radius / width))
+    gamma = float(physics.wall_correction(2.0 * g.radius / tank_width(case)))
     ref = {"terminal_velocity_unhindered": w_free, "drag_coefficient": cd, "wall_correction_factor": gamma,
            "terminal_velocity_target": w_free * gamma}
     ref.update(case.analysis.reference)
@@ -202,10 +206,9 @@ def settling_metrics(case, system, series) -> tuple[dict, dict]:
     # should settle at: Re-dependent drag (White / Schiller-Naumann) and the same wall factor as the target
     nu_run = m.get("artificial_kinematic_viscosity", nu if case.fluid.viscosity == "morris" else None)
     if nu_run:
-        width = case.tank.length if case.tank else case.domain.hi[0] - case.domain.lo[0]
         m["run_kinematic_viscosity"] = float(nu_run)
         m["terminal_velocity_at_run_viscosity"] = physics.viscous_terminal_velocity(
-            g.radius, g.density, rho_f, nu_run, dim=d, diameter_to_width=2.0 * g.radius / width)
+            g.radius, g.density, rho_f, nu_run, dim=d, diameter_to_width=2.0 * g.radius / tank_width(case))
     mp = system.derived["particle_mass"]
     m["grain_to_fluid_particle_mass"] = g.mass / mp
     if g.mlj:
@@ -358,7 +361,8 @@ def collect(run_dirs) -> list[dict]:
 def markdown_table(rows, thesis=None) -> str:
     thesis = thesis if thesis is not None else thesis_table()
     out = ["| case | variant | dim | ds [m] | h_f [m] | particles | w_s [m/s] | ± | steady | target | error | "
-           "resolved flow at the run's viscosity [m/s] | thesis w_s (Tab. 5-8) | wall time [min] (ranks) | thesis time [min] |",
+           "resolved flow at the run's viscosity [m/s] | thesis w_s (Tab. 5-8) | wall time [min] (ranks) | "
+           "thesis time [min] |",
            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     order = {"A": 0, "AA": 1, "AAA": 2, "AAAA": 3, "A3D": 4, "AA3D": 5}
     for r in sorted(rows, key=lambda r: (order.get(r.get("label"), 9), r.get("variant", ""), r.get("dir"))):
@@ -374,7 +378,8 @@ def markdown_table(rows, thesis=None) -> str:
         out.append(
             f"| {r['label']} | {r['variant'] or 'standard'}{status} | {r['dim']} | {r['ds']:g} | {r['depth']} | {r['particles']} | "
             f"{f(w, '.3f')} | {f(u, '.3f')} | {'yes' if r['steady'] else 'no'} | {r['terminal_velocity_target']:.2f} | "
-            f"{f(100 * r['relative_error'], '+.1f')}% | {f(r.get('terminal_velocity_at_run_viscosity'), '.3f')} | {th['w_s_m_per_s'] + (th['note'] or '') if th else '–'} | "
+            f"{f(100 * r['relative_error'], '+.1f')}% | {f(r.get('terminal_velocity_at_run_viscosity'), '.3f')} | "
+            f"{th['w_s_m_per_s'] + (th['note'] or '') if th else '–'} | "
             f"{f(r['wall_time_s'] / 60.0, '.1f')} ({r['nprocs']}) | "
             f"{(th['comp_time_min'] or '–') if th else '–'} |")
     return "\n".join(out) + "\n"

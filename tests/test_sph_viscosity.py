@@ -1,13 +1,13 @@
-"""The shear viscosity of the SPH fluid, measured in plane Poiseuille flow (2D, and 3D for (4.25)): a channel of width H between
-three rows of fixed wall particles, periodic along the flow, driven by a uniform body force g_x, started from
+"""The shear viscosity of the SPH fluid, measured in plane Poiseuille flow (2D, and 3D for (4.25)): a channel
+of width H between three rows of fixed wall particles, periodic along the flow, driven by a uniform body force g_x, started from
 rest and run to steady state (the slowest mode has decayed to < 0.5 %). The steady profile is the parabola
 u(y) = g_x / (2 nu) y (H - y); its curvature gives nu independently of the wall's slip, which shifts it by a
 constant (the fit's intercept).
 
 * Morris' laminar viscosity (LAMMPS sph/taitwater/morris, mu): nu = mu / rho within 2 %.
 * The artificial viscosity (4.25) (LAMMPS sph/taitwater, alpha), 2D and 3D: nu = alpha h c_s / (4 (dim + 2))
-  within 8 %, half of Monaghan's all-pairs value (lmpsed.physics.artificial_kinematic_viscosity), since (4.25) acts on
-  approaching pairs only. Measured 0.963 (2D) and 0.956 (3D, a 6 x 6 mm periodic cross-section) of the half.
+  within 8 %, half of Monaghan's all-pairs value (lmpsed.physics.artificial_kinematic_viscosity), since (4.25)
+  acts on approaching pairs only. Measured 0.963 (2D) and 0.956 (3D, a 6 x 6 mm periodic cross-section) of the half.
 About 40 s on one core for the three (3D: 30 s). (At 1/5 of this viscosity the still channel at zero pressure loses
 particles: the tensile instability of weakly compressible SPH without a background pressure.)
 """

@@ -121,8 +121,8 @@ def no_void_background_pressure(velocity, rho_f=1000.0, dim=3):
 def cylinder_drag_coefficient_white(reynolds):
     """Cylinder drag coefficient C_D = 1 + 10 Re^(-2/3) [-] for 1 <= Re <= 2e5, the curve fit of White (2006),
     Viscous Fluid Flow, to the measured C_D(Re) of a circular cylinder in cross flow (within about 10-15 %). Not a
-    thesis relation (section 5.3 uses Roshko's constant 1.2 for 2e4 < Re < 1e5): it gives the drag a viscous (resolved) flow should have at the Reynolds number it runs
-    at, e.g. Re = 100 -> 1.46, 1e4 -> 1.02. reynolds Re = w d / nu."""
+    thesis relation (section 5.3 uses Roshko's constant 1.2 for 2e4 < Re < 1e5): it gives the drag a resolved
+    viscous flow should have at its Reynolds number, e.g. Re = 100 -> 1.46, 1e4 -> 1.02. reynolds Re = w d / nu."""
     re = np.asarray(check("reynolds", reynolds, ge=1.0, le=2.0e5))
     return result(1.0 + 10.0 * re ** (-2.0 / 3.0))
 
@@ -141,7 +141,8 @@ def viscous_terminal_velocity(radius, rho_s, rho_f, nu, dim=3, diameter_to_width
     :func:`cylinder_drag_coefficient_white`) in (5.3)/(5.5), solved for w_s = w(C_D(w d / nu)) by fixed-point
     iteration, times the wall factor (5.6) of diameter_to_width. With water (nu = 1e-6) and lambda_w = 0.2 this
     is about the thesis' target; with a larger (numerical) viscosity it is what a resolved flow at that
-    viscosity should give. radius > 0 [m]; rho_s, rho_f [kg/m^3]; nu > 0 [m^2/s]."""
+    viscosity should give. Re is held inside the fits' range [1, 2e5]. radius > 0 [m]; rho_s, rho_f [kg/m^3];
+    nu > 0 [m^2/s]."""
     dim = check_dim(dim)
     r, nu = check("radius", radius, gt=0.0), check("nu", nu, gt=0.0)
     cd_of = cylinder_drag_coefficient_white if dim == 2 else sphere_drag_coefficient_schiller_naumann

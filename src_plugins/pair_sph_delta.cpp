@@ -70,7 +70,7 @@ PairSPHDelta::PairSPHDelta(LAMMPS *lmp) : Pair(lmp)
   cut = delta = csound = nullptr;
   nmax = 0;
   renorm = grad = nullptr;
-  dpos = dneg = nullptr;
+  dpos = dneg = vol = nullptr;
   commstage = 0;
   lambda = 1.0;
   power_pos = power_neg = 0.0;
@@ -88,11 +88,15 @@ PairSPHDelta::~PairSPHDelta()
     memory->destroy(cut);
     memory->destroy(delta);
     memory->destroy(csound);
+    memory->destroy(kfac);
+    memory->destroy(dcoef);
+    memory->destroy(agam);
   }
   memory->destroy(renorm);
   memory->destroy(grad);
   memory->destroy(dpos);
   memory->destroy(dneg);
+  memory->destroy(vol);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -105,6 +109,8 @@ void PairSPHDelta::grow_work()
     memory->destroy(grad);
     memory->destroy(dpos);
     memory->destroy(dneg);
+    memory->destroy(vol);
+    memory->create(vol, nmax, "pair:sph/delta:vol");
     memory->create(renorm, nmax, 9, "pair:sph/delta:renorm");
     memory->create(grad, nmax, 3, "pair:sph/delta:grad");
     memory->create(dpos, nmax, "pair:sph/delta:dpos");
@@ -113,24 +119,48 @@ void PairSPHDelta::grow_work()
 }
 
 /* ----------------------------------------------------------------------
-   first pass (antuono): renormalised density gradient of every owned atom,
-   then forward communication to the ghosts
+   per type pair: the Lucy dW/dr prefactor, delta h c0 / 2 and gamma / c0^2
 ------------------------------------------------------------------------- */
 
-void PairSPHDelta::gradient_pass()
+void PairSPHDelta::tables()
 {
-  double **x = atom->x;
+  const int ntypes = atom->ntypes;
+  const double kl = (domain->dimension == 3) ? 25.066903536973515383 : 19.098593171027440292;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = 1; j <= ntypes; j++) {
+      const double h = cut[i][j], c0 = csound[i][j];
+      kfac[i][j] = (h > 0.0) ? -kl / pow(h, domain->dimension + 4) : 0.0;    // lucy_wfd = kfac (h - r)^2
+      dcoef[i][j] = delta[i][j] * 0.5 * h * c0;
+      agam[i][j] = (c0 > 0.0) ? gamma / (c0 * c0) : 0.0;
+    }
+}
+
+/* ----------------------------------------------------------------------
+   per-atom volume m/rho of owned and ghost atoms (the ghosts' rho is current:
+   fix sph/vestsync / comm_modify vel yes), one division per atom, not per pair
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::volumes()
+{
   double *rho = atom->rho;
   double *mass = atom->mass;
   int *type = atom->type;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) vol[i] = mass[type[i]] / rho[i];
+}
+
+/* ----------------------------------------------------------------------
+   the renormalisation sums A_i, b_i (antuono) over the half list; the owned
+   atom's sums are kept in registers, the partner's added in memory
+------------------------------------------------------------------------- */
+
+template <int DIM> void PairSPHDelta::gradient_loop()
+{
+  double **x = atom->x;
+  double *rho = atom->rho;
+  int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  const int dim = domain->dimension;
-
-  grow_work();
-  if (nall > 0) memset(&renorm[0][0], 0, sizeof(double) * 9 * nall);
-
   const int inum = list->inum;
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
@@ -141,30 +171,35 @@ void PairSPHDelta::gradient_pass()
     const int itype = type[i];
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    const double vi = mass[itype] / rho[i];
+    const double vi = vol[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], rhoi = rho[i];
+    const double *cutsqi = cutsq[itype];
+    const double *cuti = cut[itype];
+    const double *kfaci = kfac[itype];
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0, a5 = 0.0, b0 = 0.0, b1 = 0.0, b2 = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsq[itype][jtype] || rsq == 0.0) continue;
+      if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
 
-      const double wfd = lucy_wfd(sqrt(rsq), cut[itype][jtype], dim);
-      const double vj = mass[jtype] / rho[j];
-      const double drho = rho[j] - rho[i];
+      const double u = cuti[jtype] - sqrt(rsq);
+      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, DIM)
+      const double vj = vol[j];
+      const double drho = rho[j] - rhoi;
       // A_i += V_j grad_i W (x) r_ji = -V_j wfd del (x) del (same form for j)
       const double axx = -wfd * delx * delx, ayy = -wfd * dely * dely, azz = -wfd * delz * delz;
       const double axy = -wfd * delx * dely, axz = -wfd * delx * delz, ayz = -wfd * dely * delz;
       // b_i += (rho_j - rho_i) V_j grad_i W ; b_j += (rho_i - rho_j) V_i grad_j W = drho V_i wfd del
       const double bx = drho * wfd * delx, by = drho * wfd * dely, bz = drho * wfd * delz;
 
-      double *ri = renorm[i];
-      ri[0] += vj * axx; ri[1] += vj * ayy; ri[2] += vj * azz;
-      ri[3] += vj * axy; ri[4] += vj * axz; ri[5] += vj * ayz;
-      ri[6] += vj * bx;  ri[7] += vj * by;  ri[8] += vj * bz;
+      a0 += vj * axx; a1 += vj * ayy; a2 += vj * azz;
+      a3 += vj * axy; a4 += vj * axz; a5 += vj * ayz;
+      b0 += vj * bx;  b1 += vj * by;  b2 += vj * bz;
       if (newton_pair || j < nlocal) {
         double *rj = renorm[j];
         rj[0] += vi * axx; rj[1] += vi * ayy; rj[2] += vi * azz;
@@ -172,7 +207,113 @@ void PairSPHDelta::gradient_pass()
         rj[6] += vi * bx;  rj[7] += vi * by;  rj[8] += vi * bz;
       }
     }
+    double *ri = renorm[i];
+    ri[0] += a0; ri[1] += a1; ri[2] += a2;
+    ri[3] += a3; ri[4] += a4; ri[5] += a5;
+    ri[6] += b0; ri[7] += b1; ri[8] += b2;
   }
+}
+
+/* ----------------------------------------------------------------------
+   the diffusion term without the dissipative limiter (the common case),
+   the owned atom's sum kept in a register
+------------------------------------------------------------------------- */
+
+template <int DIM, int VARIANT> void PairSPHDelta::diffusion_loop()
+{
+  double **x = atom->x;
+  double *rho = atom->rho;
+  double *drho = atom->drho;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const double vi = vol[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], rhoi = rho[i];
+    const double gxi = (VARIANT == ANTUONO) ? grad[i][0] : 0.0;
+    const double gyi = (VARIANT == ANTUONO) ? grad[i][1] : 0.0;
+    const double gzi = (VARIANT == ANTUONO) ? grad[i][2] : 0.0;
+    const double *cutsqi = cutsq[itype];
+    const double *cuti = cut[itype];
+    const double *deltai = delta[itype];
+    const double *kfaci = kfac[itype];
+    const double *coefi = dcoef[itype];
+    const double *agami = agam[itype];
+    double drhoi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      if (deltai[jtype] == 0.0) continue;
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
+
+      const double u = cuti[jtype] - sqrt(rsq);
+      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, DIM)
+      const double coef = coefi[jtype];
+      const double drhoij = rho[j] - rhoi;
+      double si, sj;
+      if (VARIANT == ANTUONO) {
+        const double gsum = (gxi + grad[j][0]) * delx + (gyi + grad[j][1]) * dely + (gzi + grad[j][2]) * delz;
+        si = wfd * (-2.0 * drhoij - gsum);
+        sj = -si;
+      } else if (VARIANT == MOLTENI) {
+        si = -2.0 * wfd * drhoij;
+        sj = -si;
+      } else {
+        // rho^H_ji / rho0 = (1 + a)^(1/gamma) - 1, a = gamma g.r_ji / c0^2, and rho^H_ij with -a:
+        // the Taylor series to a^6 where |a| < 0.01 (remainder < 1e-16), pow() beyond
+        const double a = -agami[jtype] * (grav[0] * delx + grav[1] * dely + grav[2] * delz);
+        double fji, fij;
+        if (fabs(a) < 0.01) {
+          const double a2 = a * a;
+          const double odd = a * (ser[0] + a2 * (ser[2] + a2 * ser[4]));
+          const double even = a2 * (ser[1] + a2 * (ser[3] + a2 * ser[5]));
+          fji = odd + even;
+          fij = even - odd;
+        } else {
+          fji = pow(1.0 + a, 1.0 / gamma) - 1.0;
+          fij = pow(1.0 - a, 1.0 / gamma) - 1.0;
+        }
+        si = -2.0 * wfd * (drhoij - rho0ref * fji);
+        sj = -2.0 * wfd * (-drhoij - rho0ref * fij);
+      }
+      drhoi += coef * vol[j] * si;
+      if (newton_pair || j < nlocal) drho[j] += coef * vi * sj;
+    }
+    drho[i] += drhoi;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   first pass (antuono): renormalised density gradient of every owned atom,
+   then forward communication to the ghosts
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::gradient_pass()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int dim = domain->dimension;
+
+  grow_work();
+  if (nall > 0) memset(&renorm[0][0], 0, sizeof(double) * 9 * nall);
+  volumes();
+  if (dim == 3) gradient_loop<3>();
+  else gradient_loop<2>();
 
   if (newton_pair) comm->reverse_comm(this);
 
@@ -211,7 +352,29 @@ void PairSPHDelta::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
 
+  tables();
   if (variant == ANTUONO) gradient_pass();
+  if (dissipative == 0) {
+    if (variant != ANTUONO) {
+      grow_work();
+      volumes();
+    }
+    const double e = 1.0 / gamma;
+    ser[0] = e;
+    for (int k = 1; k < 6; k++) ser[k] = ser[k - 1] * (e - k) / (k + 1);
+    const int dim3 = (domain->dimension == 3);
+    if (variant == ANTUONO) {
+      if (dim3) diffusion_loop<3, ANTUONO>();
+      else diffusion_loop<2, ANTUONO>();
+    } else if (variant == MOLTENI) {
+      if (dim3) diffusion_loop<3, MOLTENI>();
+      else diffusion_loop<2, MOLTENI>();
+    } else {
+      if (dim3) diffusion_loop<3, FOURTAKAS>();
+      else diffusion_loop<2, FOURTAKAS>();
+    }
+    return;
+  }
 
   double **x = atom->x;
   double *rho = atom->rho;
@@ -338,6 +501,9 @@ void PairSPHDelta::allocate()
   memory->create(cut, n + 1, n + 1, "pair:cut");
   memory->create(delta, n + 1, n + 1, "pair:delta");
   memory->create(csound, n + 1, n + 1, "pair:csound");
+  memory->create(kfac, n + 1, n + 1, "pair:kfac");
+  memory->create(dcoef, n + 1, n + 1, "pair:dcoef");
+  memory->create(agam, n + 1, n + 1, "pair:agam");
   for (int i = 0; i <= n; i++)
     for (int j = 0; j <= n; j++) cut[i][j] = delta[i][j] = csound[i][j] = 0.0;
 }
@@ -496,5 +662,5 @@ void PairSPHDelta::unpack_reverse_comm(int n, int *list, double *buf)
 
 double PairSPHDelta::memory_usage()
 {
-  return Pair::memory_usage() + 14.0 * nmax * sizeof(double);
+  return Pair::memory_usage() + 15.0 * nmax * sizeof(double);
 }

@@ -56,10 +56,12 @@ class PairSPHDelta : public Pair {
   double grav[3];     // gravity vector (FOURTAKAS) [m/s^2]
   double rho0ref;     // reference density (FOURTAKAS) [kg/m^3]
   double gamma;       // Tait exponent (FOURTAKAS)
+  double ser[6];      // Taylor coefficients of (1 + a)^(1/gamma) - 1 (FOURTAKAS)
 
   double **cut;       // kernel support radius h [m]
   double **delta;     // delta coefficient [-]
   double **csound;    // c0 [m/s]
+  double **kfac, **dcoef, **agam;   // per type pair, set each step: Lucy dW/dr / (h - r)^2, delta h c0 / 2, gamma / c0^2
 
   int nmax;           // size of the per-atom work arrays
   double **renorm;    // per atom: 6 symmetric entries of A, 3 of b (ANTUONO)
@@ -67,7 +69,12 @@ class PairSPHDelta : public Pair {
 
   void allocate();
   void grow_work();
+  double *vol;        // per atom: volume m/rho (owned and ghosts)
   void gradient_pass();
+  void volumes();
+  void tables();
+  template <int DIM> void gradient_loop();
+  template <int DIM, int VARIANT> void diffusion_loop();
 };
 
 }    // namespace LAMMPS_NS

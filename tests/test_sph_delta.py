@@ -106,9 +106,10 @@ def test_antuono_zero_for_linear_density(dim):
     assert np.abs(got).max() < 1e-9 * np.abs(mc).max()
 
 
-def test_fourtakas_two_particles_by_hand():
+@pytest.mark.parametrize("dy", [0.01, -0.004, 0.025])   # a = 7 g dy / c0^2 = 0.0069, -0.0027 (series), 0.017 (pow)
+def test_fourtakas_two_particles_by_hand(dy):
     g, rho0 = 9.81, 1000.0
-    pos = [(0.0, 0.0), (0.003, 0.01)]
+    pos = [(0.0, 0.0), (0.003, dy)]
     rho = [1001.0, 1000.2]
     got = drho_of(f"fourtakas 0 -{g} 0 {rho0}", pos, rho)
     want = np.zeros(2)
@@ -117,6 +118,8 @@ def test_fourtakas_two_particles_by_hand():
         rho_h = rho0 * ((1 + 7 * (-g * rji[1]) / C0**2) ** (1 / 7) - 1)   # hydrostatic rho_j - rho_i
         want[i] = COEF * 2 * (rho[j] - rho[i] - rho_h) * rji @ grad_w(pos[i], pos[j]) / (rji @ rji) * M / rho[j]
     np.testing.assert_allclose(got, want, rtol=1e-12)
+    if dy != 0.01:
+        return
     # particle 1 is 1 cm above 0: hydrostatic difference rho_1 - rho_0 = 1000 ((1 - 0.0068670)^(1/7) - 1)
     # = -0.98390 kg/m3 (linearised: -rho0 g dz / c0^2 = -0.981)
     assert rho0 * ((1 - 7 * g * 0.01 / C0**2) ** (1 / 7) - 1) == pytest.approx(-0.98390, rel=1e-4)
@@ -226,10 +229,12 @@ def test_fourtakas_dissipative_global_by_hand():
 
 
 def test_molteni_dissipative_is_molteni():
-    """The Molteni flux always runs down the density difference, so the keyword changes nothing."""
+    """The Molteni flux always runs down the density difference, so the keyword changes nothing (up to the
+    rounding of the two code paths: the plain one sums each owned atom's term in a register)."""
     pos = [(0.0, 0.0), (0.01, 0.0), (0.0, 0.012)]
     rho = [1000.0, 1010.0, 1003.0]
-    np.testing.assert_array_equal(drho_of("molteni dissipative", pos, rho), drho_of("molteni", pos, rho))
+    np.testing.assert_allclose(drho_of("molteni dissipative", pos, rho), drho_of("molteni", pos, rho),
+                               rtol=1e-14)
 
 
 def test_off_is_plain_lammps_bitwise():

@@ -273,11 +273,13 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     if len(substyles) == 1:
         coeffs = [c.replace(f" {substyles[0].split()[0]} ", " ", 1) for c in coeffs]
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
-    # binned lists sized by the longest cut-off; when the fluid-grain cut-off (D_w + r_s) is much longer than
-    # the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid search small
+    # binned lists sized by the longest cut-off; when a grain's cut-off (fluid-grain D_w + r_s, or the granular
+    # contact 2 r_s) is much longer than the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid
+    # search small (AA3D, r_s = 3 ds: a list build 4.5x cheaper, measured in benchmarks/settling_speed.py)
     sph_cut = der.get("kernel_support", 0.0)
     mlj_cut = max((g.mlj.get("D_w", 0.0) + g.radius for g in grains if g.mlj), default=0.0)
-    style = "multi" if sph_cut and mlj_cut > 1.5 * sph_cut else "bin"
+    contact_cut = 2.0 * max((g.radius for g in grains), default=0.0)
+    style = "multi" if sph_cut and max(mlj_cut, contact_cut) > 1.5 * sph_cut else "bin"
     neighbor = [f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"]
     if has_fluid:
         neighbor.append(f"neigh_modify    exclude type {BOUNDARY} {BOUNDARY}")

@@ -155,6 +155,24 @@ def granular_model(case: Case, system: System, wall: bool = False) -> str:
     return wall_model_args(mat, g.radius) if wall else pair_model_args(mat, g.radius)
 
 
+def diffusion_variant(case: Case, der: dict) -> str:
+    """The density-diffusion variant's pair_style arguments (sph/delta, sph/taitwater/delta)."""
+    f = case.fluid
+    variant = f.density_diffusion_variant
+    if variant == "fourtakas":
+        g = der["gravity_vector"]
+        variant += f" {g[0]:.10g} {g[1]:.10g} {g[2]:.10g} {f.rest_density:.10g}"
+    return variant
+
+
+def single_pass_diffusion(case: Case) -> bool:
+    """True where pair sph/taitwater/delta replaces sph/taitwater + sph/delta: artificial viscosity, and a
+    density diffusion without limiter in a variant of one pass (molteni, fourtakas)."""
+    f = case.fluid
+    return (f.viscosity == "artificial" and f.density_diffusion > 0 and f.density_diffusion_limiter == "none"
+            and f.density_diffusion_variant in ("molteni", "fourtakas"))
+
+
 def make_deck(case: Case, system: System, plugin_path: str | None, source: str = "<case>",
               version: str = "") -> Deck:
     d = system.dimension
@@ -191,11 +209,18 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
 
     # pair styles
     substyles, coeffs = [], []
+    fused_diffusion = has_fluid and single_pass_diffusion(case)
     if has_fluid:
         f = case.fluid
         support = der["kernel_support"]
         # the viscous term's model and coefficients (also those of the no-slip overlay sph/noslip below)
-        if f.viscosity == "artificial":
+        if f.viscosity == "artificial" and fused_diffusion:
+            # sph/taitwater and the single-pass density diffusion in one neighbour loop (1.4x faster in AA3D)
+            visc_model, visc_coef = "artificial", f"{der['lammps_alpha']:.10g} {f.sound_speed:.10g}"
+            substyles.append(f"sph/taitwater/delta {diffusion_variant(case, der)}")
+            tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {der['lammps_alpha']:.10g} {support:.10g}"
+            sph_args = f"sph/taitwater/delta {tait} 0"
+        elif f.viscosity == "artificial":
             visc_model, visc_coef = "artificial", f"{der['lammps_alpha']:.10g} {f.sound_speed:.10g}"
             substyles.append("sph/taitwater")
             sph_args = (f"sph/taitwater {f.rest_density:.10g} {f.sound_speed:.10g} {der['lammps_alpha']:.10g} "
@@ -210,6 +235,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         sph_pairs = [f"{FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY}"] + (
             [f"{FLUID}*{BOUNDARY} {S}", f"{S} {S}"] if S else [])
         coeffs += [f"pair_coeff {tp} {sph_args}" for tp in sph_pairs]
+        if fused_diffusion:   # the diffusion between fluid particles only, as sph/delta below
+            coeffs.append(f"pair_coeff {FLUID} {FLUID} sph/taitwater/delta {tait} {f.density_diffusion:.10g}")
     split, background = None, ""
     if has_fluid and case.fluid.hydrostatic_split:   # the pairs without the hydrostatic pressure (pair sph/split)
         gv = der["gravity_vector"]
@@ -223,12 +250,9 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
         # no-slip grain surface in the viscous term only: the mirrored velocity of fix sph/moving (pair sph/noslip)
         substyles.append(f"sph/noslip integrate_surface {visc_model}")
         coeffs.append(f"pair_coeff {FLUID} {S} sph/noslip {visc_coef} {der['kernel_support']:.10g}")
-    if has_fluid and case.fluid.density_diffusion > 0:
+    if has_fluid and case.fluid.density_diffusion > 0 and not fused_diffusion:
         f = case.fluid
-        variant = f.density_diffusion_variant
-        if variant == "fourtakas":
-            g = der["gravity_vector"]
-            variant += f" {g[0]:.10g} {g[1]:.10g} {g[2]:.10g} {f.rest_density:.10g}"
+        variant = diffusion_variant(case, der)
         if f.density_diffusion_limiter != "none":
             variant += f" dissipative {f.density_diffusion_limiter}"
         substyles.append(f"sph/delta {variant}")

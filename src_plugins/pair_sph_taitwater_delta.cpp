@@ -1,0 +1,290 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: pair style sph/taitwater/delta
+
+   The pressure force, artificial viscosity, continuity equation and
+   thermal-energy rate of pair sph/taitwater (Tait equation of state,
+   gamma = 7; Monaghan's viscosity on approaching pairs; Lucy kernel)
+   together with the density-diffusion term of pair sph/delta in its
+   single-pass variants (molteni, fourtakas; no limiter), computed in one
+   traversal of the neighbour list instead of two. Results equal those of
+   "hybrid/overlay sph/taitwater sph/delta ..." up to the summation order.
+------------------------------------------------------------------------- */
+
+#include "pair_sph_taitwater_delta.h"
+
+#include "atom.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHTaitwaterDelta::PairSPHTaitwaterDelta(LAMMPS *lmp) : PairSPHDelta(lmp)
+{
+  if (atom->esph_flag != 1)
+    error->all(FLERR, "Pair sph/taitwater/delta requires atom attribute energy, e.g. in atom_style sph");
+  rho0t = c0t = bt = prho = nullptr;
+  visc = nullptr;
+  nmaxp = 0;
+}
+
+PairSPHTaitwaterDelta::~PairSPHTaitwaterDelta()
+{
+  memory->destroy(rho0t);
+  memory->destroy(c0t);
+  memory->destroy(bt);
+  memory->destroy(visc);
+  memory->destroy(prho);
+}
+
+/* ----------------------------------------------------------------------
+   pair_style sph/taitwater/delta molteni | fourtakas gx gy gz rho0 [gamma]
+------------------------------------------------------------------------- */
+
+void PairSPHTaitwaterDelta::settings(int narg, char **arg)
+{
+  if (narg == 0)
+    error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: name the variant (molteni | fourtakas ...)");
+  PairSPHDelta::settings(narg, arg);
+  if (variant == ANTUONO || dissipative != 0)
+    error->all(FLERR, "Pair sph/taitwater/delta has the single-pass variants molteni and fourtakas without "
+               "'dissipative'; use hybrid/overlay sph/taitwater sph/delta for the others");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHTaitwaterDelta::allocate_tait()
+{
+  allocate();
+  const int n = atom->ntypes;
+  memory->create(rho0t, n + 1, "pair:rho0t");
+  memory->create(c0t, n + 1, "pair:c0t");
+  memory->create(bt, n + 1, "pair:bt");
+  memory->create(visc, n + 1, n + 1, "pair:visc");
+  for (int i = 0; i <= n; i++) {
+    rho0t[i] = c0t[i] = bt[i] = 0.0;
+    for (int j = 0; j <= n; j++) visc[i][j] = 0.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J rho0 c0 alpha h delta
+------------------------------------------------------------------------- */
+
+void PairSPHTaitwaterDelta::coeff(int narg, char **arg)
+{
+  if (narg != 7)
+    error->all(FLERR, "Incorrect args for pair_style sph/taitwater/delta coefficients: I J rho0 c0 alpha h delta");
+  if (!allocated) allocate_tait();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double rho0_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double c0_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double alpha_one = utils::numeric(FLERR, arg[4], false, lmp);
+  const double cut_one = utils::numeric(FLERR, arg[5], false, lmp);
+  const double delta_one = utils::numeric(FLERR, arg[6], false, lmp);
+  if (rho0_one <= 0.0 || c0_one <= 0.0 || alpha_one < 0.0 || cut_one <= 0.0 || delta_one < 0.0)
+    error->all(FLERR, "Incorrect args for pair_style sph/taitwater/delta coefficients: need rho0 > 0, c0 > 0, "
+               "alpha >= 0, h > 0, delta >= 0");
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    rho0t[i] = rho0_one;
+    c0t[i] = c0_one;
+    bt[i] = c0_one * c0_one * rho0_one / 7.0;
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      visc[i][j] = alpha_one;
+      cut[i][j] = cut_one;
+      delta[i][j] = delta_one;
+      csound[i][j] = c0_one;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHTaitwaterDelta::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) error->all(FLERR, "All pair sph/taitwater/delta coeffs are not set");
+  cut[j][i] = cut[i][j];
+  delta[j][i] = delta[i][j];
+  csound[j][i] = csound[i][j];
+  visc[j][i] = visc[i][j];
+  return cut[i][j];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  tables();
+  grow_work();
+  volumes();
+
+  // p / rho^2 of every owned and ghost atom once per step (Tait, gamma = 7)
+  double *rho = atom->rho;
+  int *type = atom->type;
+  const int nall = atom->nlocal + atom->nghost;
+  if (atom->nmax > nmaxp) {
+    nmaxp = atom->nmax;
+    memory->destroy(prho);
+    memory->create(prho, nmaxp, "pair:sph/taitwater/delta:prho");
+  }
+  for (int k = 0; k < nall; k++) {
+    const int t = type[k];
+    if (rho0t[t] > 0.0 && rho[k] > 0.0) {
+      const double s = rho[k] / rho0t[t];
+      const double s3 = s * s * s;
+      prho[k] = bt[t] * (s3 * s3 * s - 1.0) / (rho[k] * rho[k]);
+    } else {
+      prho[k] = 0.0;
+    }
+  }
+
+  const double e = 1.0 / gamma;
+  ser[0] = e;
+  for (int k = 1; k < 6; k++) ser[k] = ser[k - 1] * (e - k) / (k + 1);
+
+  const int dim3 = (domain->dimension == 3);
+  if (variant == MOLTENI) {
+    if (dim3) loop<3, MOLTENI>();
+    else loop<2, MOLTENI>();
+  } else {
+    if (dim3) loop<3, FOURTAKAS>();
+    else loop<2, FOURTAKAS>();
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <int DIM, int VARIANT> void PairSPHTaitwaterDelta::loop()
+{
+  double **x = atom->x;
+  double **f = atom->f;
+  double **v = atom->vest;
+  double *rho = atom->rho;
+  double *drho = atom->drho;
+  double *desph = atom->desph;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
+    const double rhoi = rho[i], pi = prho[i], mi = mass[itype], ci = c0t[itype], voli = vol[i];
+    const double *cutsqi = cutsq[itype];
+    const double *cuti = cut[itype];
+    const double *kfaci = kfac[itype];
+    const double *coefi = dcoef[itype];
+    const double *agami = agam[itype];
+    const double *deltai = delta[itype];
+    const double *visci = visc[itype];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsqi[jtype]) continue;
+
+      const double h = cuti[jtype];
+      const double u = h - sqrt(rsq);
+      const double wfd = kfaci[jtype] * u * u;    // dW/dr / r of the Lucy kernel (lucy_wfd)
+      const double mj = mass[jtype];
+      const double rhoj = rho[j];
+
+      // pressure and Monaghan's viscosity (approaching pairs), as sph/taitwater
+      const double dvdr = delx * (vxi - v[j][0]) + dely * (vyi - v[j][1]) + delz * (vzi - v[j][2]);
+      double fvisc = 0.0;
+      if (dvdr < 0.0) {
+        const double mu = h * dvdr / (rsq + 0.01 * h * h);
+        fvisc = -visci[jtype] * (ci + c0t[jtype]) * mu / (rhoi + rhoj);
+      }
+      const double fpair = -mi * mj * (pi + prho[j] + fvisc) * wfd;
+      const double de = -0.5 * fpair * dvdr;
+      fxi += delx * fpair;
+      fyi += dely * fpair;
+      fzi += delz * fpair;
+      drhoi += mj * dvdr * wfd;
+      desphi += de;
+
+      // density diffusion, as sph/delta
+      double di = 0.0, dj = 0.0;
+      if (deltai[jtype] != 0.0 && rsq > 0.0) {
+        const double drhoij = rhoj - rhoi;
+        double si, sj;
+        if (VARIANT == MOLTENI) {
+          si = -2.0 * wfd * drhoij;
+          sj = -si;
+        } else {
+          const double a = -agami[jtype] * (grav[0] * delx + grav[1] * dely + grav[2] * delz);
+          double fji, fij;
+          if (fabs(a) < 0.01) {
+            const double a2 = a * a;
+            const double odd = a * (ser[0] + a2 * (ser[2] + a2 * ser[4]));
+            const double even = a2 * (ser[1] + a2 * (ser[3] + a2 * ser[5]));
+            fji = odd + even;
+            fij = even - odd;
+          } else {
+            fji = pow(1.0 + a, 1.0 / gamma) - 1.0;
+            fij = pow(1.0 - a, 1.0 / gamma) - 1.0;
+          }
+          si = -2.0 * wfd * (drhoij - rho0ref * fji);
+          sj = -2.0 * wfd * (-drhoij - rho0ref * fij);
+        }
+        const double coef = coefi[jtype];
+        di = coef * vol[j] * si;
+        dj = coef * voli * sj;
+      }
+      drhoi += di;
+
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= delx * fpair;
+        f[j][1] -= dely * fpair;
+        f[j][2] -= delz * fpair;
+        desph[j] += de;
+        drho[j] += mi * dvdr * wfd + dj;
+      }
+      if (evflag) ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, delx, dely, delz);
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    drho[i] += drhoi;
+    desph[i] += desphi;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHTaitwaterDelta::memory_usage()
+{
+  return PairSPHDelta::memory_usage() + (double) nmaxp * sizeof(double);
+}

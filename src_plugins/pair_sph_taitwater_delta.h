@@ -1,0 +1,45 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   lmpsed plugin: sph/taitwater and the single-pass density diffusion of
+   sph/delta (molteni, fourtakas) in one neighbour loop.
+   Documentation: pair_sph_taitwater_delta.md
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(sph/taitwater/delta,PairSPHTaitwaterDelta);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SPH_TAITWATER_DELTA_H
+#define LMP_PAIR_SPH_TAITWATER_DELTA_H
+
+#include "pair_sph_delta.h"
+
+namespace LAMMPS_NS {
+
+class PairSPHTaitwaterDelta : public PairSPHDelta {
+ public:
+  PairSPHTaitwaterDelta(class LAMMPS *);
+  ~PairSPHTaitwaterDelta() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  double init_one(int, int) override;
+  double memory_usage() override;
+
+ protected:
+  double *rho0t;      // per type: Tait reference density [kg/m^3]
+  double *c0t;        // per type: speed of sound [m/s]
+  double *bt;         // per type: Tait B = c0^2 rho0 / 7 [Pa]
+  double **visc;      // per type pair: Monaghan's alpha as in sph/taitwater [-]
+  double *prho;       // per atom: p / rho^2 (owned and ghosts)
+  int nmaxp;
+
+  void allocate_tait();
+  template <int DIM, int VARIANT> void loop();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

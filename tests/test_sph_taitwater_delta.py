@@ -1,0 +1,75 @@
+"""pair sph/taitwater/delta (sph/taitwater and the single-pass density diffusion of sph/delta in one neighbour loop)
+gives the two overlaid styles' motion up to the summation order: 2D tank started off hydrostatic (so that it
+moves), 200 steps, with the term on all pairs and on fluid-fluid pairs only; a 3D cluster with random velocities
+(viscosity on); and the same on 1 and 2 ranks."""
+import numpy as np
+import pytest
+
+from lmpsed.engine import Engine
+from test_sph_common import RHO0, assert_rank_agreement, by_id, few_particles, run_tank_state
+
+VARIANTS = ["molteni", "fourtakas 0 -9.81 0 1000"]
+H, C0, ALPHA = 0.03, 14.0, 0.1   # tank_2d's support, speed of sound and alpha
+
+
+def fused(variant, fluid_only=False):
+    lines = [f"pair_style sph/taitwater/delta {variant}"]
+    if fluid_only:
+        lines += [f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0.0", f"pair_coeff 1 1 {RHO0} {C0} {ALPHA} {H} 0.1"]
+    else:
+        lines += [f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0.1"]
+    return "\n".join(lines)
+
+
+def assert_same_state(a, b):
+    for name, p, q in zip(("x", "v", "rho"), a, b):
+        scale = np.abs(p).max()
+        np.testing.assert_allclose(q, p, rtol=0, atol=1e-9 * scale, err_msg=name)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("fluid_only", [False, True])
+def test_tank_equals_overlay(variant, fluid_only):
+    pairs = "1 1" if fluid_only else "* *"
+    over = run_tank_state(f"sph/delta {variant}", f"pair_coeff {pairs} sph/delta 0.1 {H} {C0}")
+    one = run_tank_state("", fused(variant, fluid_only))
+    assert_same_state(over, one)
+    # and the term matters at this tolerance: without it the state differs
+    plain = run_tank_state()
+    assert np.abs(plain[2] - over[2]).max() > 1e-6 * np.abs(over[2]).max()
+
+
+def cluster_3d(style_lines):
+    rng = np.random.default_rng(7)
+    pos = rng.uniform(-0.02, 0.02, size=(40, 3))
+    rho = RHO0 * (1.0 + rng.uniform(-0.01, 0.01, size=40))
+    vel = rng.uniform(-0.3, 0.3, size=(40, 3))
+    with Engine() as e:
+        few_particles(e, pos, rho, vel=vel, dim=3, mass=0.03**3 * RHO0)
+        e.commands(style_lines + "\nfix int all sph\ntimestep 1e-5\nrun 20")
+        return by_id(e, "x").copy(), by_id(e, "v").copy(), by_id(e, "rho").copy(), by_id(e, "esph").copy()
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_3d_cluster_equals_overlay(variant):
+    over = cluster_3d(f"pair_style hybrid/overlay sph/taitwater sph/delta {variant}\n"
+                      f"pair_coeff * * sph/taitwater {RHO0} {C0} {ALPHA} {H}\n"
+                      f"pair_coeff * * sph/delta 0.1 {H} {C0}")
+    one = cluster_3d(fused(variant))
+    assert_same_state(over[:3], one[:3])
+    assert np.abs(over[3]).max() > 0   # the viscosity's heating is on
+    np.testing.assert_allclose(one[3], over[3], rtol=0, atol=1e-9 * np.abs(over[3]).max())
+
+
+def test_refuses_two_pass_variants():
+    from lmpsed.engine import LammpsError
+    for variant in ("", "antuono", "molteni dissipative"):
+        with Engine() as e:
+            few_particles(e, [(0.0, 0.0)], [RHO0])
+            with pytest.raises(LammpsError, match="sph/taitwater/delta"):
+                e.command(f"pair_style sph/taitwater/delta {variant}")
+
+
+@pytest.mark.mpi
+def test_one_vs_two_ranks(tmp_path):
+    assert_rank_agreement(tmp_path, "", fused(VARIANTS[1]).replace("\n", ";"))

@@ -269,26 +269,8 @@ template <int DIM, int VARIANT> void PairSPHDelta::diffusion_loop()
         const double gsum = (gxi + grad[j][0]) * delx + (gyi + grad[j][1]) * dely + (gzi + grad[j][2]) * delz;
         si = wfd * (-2.0 * drhoij - gsum);
         sj = -si;
-      } else if (VARIANT == MOLTENI) {
-        si = -2.0 * wfd * drhoij;
-        sj = -si;
       } else {
-        // rho^H_ji / rho0 = (1 + a)^(1/gamma) - 1, a = gamma g.r_ji / c0^2, and rho^H_ij with -a:
-        // the Taylor series to a^6 where |a| < 0.01 (remainder < 1e-16), pow() beyond
-        const double a = -agami[jtype] * (grav[0] * delx + grav[1] * dely + grav[2] * delz);
-        double fji, fij;
-        if (fabs(a) < 0.01) {
-          const double a2 = a * a;
-          const double odd = a * (ser[0] + a2 * (ser[2] + a2 * ser[4]));
-          const double even = a2 * (ser[1] + a2 * (ser[3] + a2 * ser[5]));
-          fji = odd + even;
-          fij = even - odd;
-        } else {
-          fji = pow(1.0 + a, 1.0 / gamma) - 1.0;
-          fij = pow(1.0 - a, 1.0 / gamma) - 1.0;
-        }
-        si = -2.0 * wfd * (drhoij - rho0ref * fji);
-        sj = -2.0 * wfd * (-drhoij - rho0ref * fij);
+        single_pass_flux<VARIANT>(wfd, drhoij, delx, dely, delz, agami[jtype], si, sj);
       }
       drhoi += coef * vol[j] * si;
       if (newton_pair || j < nlocal) drho[j] += coef * vi * sj;
@@ -359,9 +341,7 @@ void PairSPHDelta::compute(int eflag, int vflag)
       grow_work();
       volumes();
     }
-    const double e = 1.0 / gamma;
-    ser[0] = e;
-    for (int k = 1; k < 6; k++) ser[k] = ser[k - 1] * (e - k) / (k + 1);
+    series();
     const int dim3 = (domain->dimension == 3);
     if (variant == ANTUONO) {
       if (dim3) diffusion_loop<3, ANTUONO>();

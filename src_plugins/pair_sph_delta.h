@@ -57,6 +57,40 @@ class PairSPHDelta : public Pair {
   double rho0ref;     // reference density (FOURTAKAS) [kg/m^3]
   double gamma;       // Tait exponent (FOURTAKAS)
   double ser[6];      // Taylor coefficients of (1 + a)^(1/gamma) - 1 (FOURTAKAS)
+  void series()
+  {
+    const double e = 1.0 / gamma;
+    ser[0] = e;
+    for (int k = 1; k < 6; k++) ser[k] = ser[k - 1] * (e - k) / (k + 1);
+  }
+  // psi_ij . grad_i W_ij and psi_ji . grad_j W_ji of the single-pass variants (MOLTENI, FOURTAKAS) for one
+  // pair: wfd = dW/dr / r, drhoij = rho_j - rho_i, del = x_i - x_j, agam = gamma / c0^2 of the pair.
+  // FOURTAKAS: rho^H_ji / rho0 = (1 + a)^(1/gamma) - 1, a = gamma g.r_ji / c0^2, and rho^H_ij with -a,
+  // by the Taylor series to a^6 where |a| < 0.01 (remainder < 1e-16), pow() beyond
+  template <int VARIANT>
+  void single_pass_flux(double wfd, double drhoij, double delx, double dely, double delz, double agam_ij,
+                        double &si, double &sj) const
+  {
+    if (VARIANT == MOLTENI) {
+      si = -2.0 * wfd * drhoij;
+      sj = -si;
+      return;
+    }
+    const double a = -agam_ij * (grav[0] * delx + grav[1] * dely + grav[2] * delz);
+    double fji, fij;
+    if (fabs(a) < 0.01) {
+      const double a2 = a * a;
+      const double odd = a * (ser[0] + a2 * (ser[2] + a2 * ser[4]));
+      const double even = a2 * (ser[1] + a2 * (ser[3] + a2 * ser[5]));
+      fji = odd + even;
+      fij = even - odd;
+    } else {
+      fji = pow(1.0 + a, 1.0 / gamma) - 1.0;
+      fij = pow(1.0 - a, 1.0 / gamma) - 1.0;
+    }
+    si = -2.0 * wfd * (drhoij - rho0ref * fji);
+    sj = -2.0 * wfd * (-drhoij - rho0ref * fij);
+  }
 
   double **cut;       // kernel support radius h [m]
   double **delta;     // delta coefficient [-]

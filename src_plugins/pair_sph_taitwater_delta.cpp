@@ -153,9 +153,7 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
     }
   }
 
-  const double e = 1.0 / gamma;
-  ser[0] = e;
-  for (int k = 1; k < 6; k++) ser[k] = ser[k - 1] * (e - k) / (k + 1);
+  series();
 
   const int dim3 = (domain->dimension == 3);
   if (variant == MOLTENI) {
@@ -238,27 +236,8 @@ template <int DIM, int VARIANT> void PairSPHTaitwaterDelta::loop()
       // density diffusion, as sph/delta
       double di = 0.0, dj = 0.0;
       if (deltai[jtype] != 0.0 && rsq > 0.0) {
-        const double drhoij = rhoj - rhoi;
         double si, sj;
-        if (VARIANT == MOLTENI) {
-          si = -2.0 * wfd * drhoij;
-          sj = -si;
-        } else {
-          const double a = -agami[jtype] * (grav[0] * delx + grav[1] * dely + grav[2] * delz);
-          double fji, fij;
-          if (fabs(a) < 0.01) {
-            const double a2 = a * a;
-            const double odd = a * (ser[0] + a2 * (ser[2] + a2 * ser[4]));
-            const double even = a2 * (ser[1] + a2 * (ser[3] + a2 * ser[5]));
-            fji = odd + even;
-            fij = even - odd;
-          } else {
-            fji = pow(1.0 + a, 1.0 / gamma) - 1.0;
-            fij = pow(1.0 - a, 1.0 / gamma) - 1.0;
-          }
-          si = -2.0 * wfd * (drhoij - rho0ref * fji);
-          sj = -2.0 * wfd * (-drhoij - rho0ref * fij);
-        }
+        single_pass_flux<VARIANT>(wfd, rhoj - rhoi, delx, dely, delz, agami[jtype], si, sj);
         const double coef = coefi[jtype];
         di = coef * vol[j] * si;
         dj = coef * voli * sj;

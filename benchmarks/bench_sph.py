@@ -23,6 +23,12 @@ OPTIONS = {
                                              f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
     "sph/delta fourtakas dissipative global": (f"sph/delta fourtakas 0 0 -{G} {RHO0} dissipative global",
                                                f"pair_coeff 1 1 sph/delta 0.1 {H} {C0}"),
+    "sph/taitwater/delta fourtakas (one loop)": ("", f"pair_style sph/taitwater/delta fourtakas 0 0 -{G} {RHO0}\n"
+                                                    f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0\n"
+                                                    f"pair_coeff 1 1 {RHO0} {C0} {ALPHA} {H} 0.1"),
+    "sph/taitwater/delta molteni (one loop)": ("", f"pair_style sph/taitwater/delta molteni\n"
+                                                  f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0\n"
+                                                  f"pair_coeff 1 1 {RHO0} {C0} {ALPHA} {H} 0.1"),
     "sph/split + fix sph/hydrostatic": (f"sph/split {L} {RHO0} {C0} 0 0 -{G}",
                                         f"pair_coeff * * sph/split {H}\n"
                                         f"fix hs fluid sph/hydrostatic {L} {RHO0} {C0} 0 0 -{G}"),

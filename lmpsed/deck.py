@@ -299,7 +299,7 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
     # binned lists sized by the longest cut-off; when a grain's cut-off (fluid-grain D_w + r_s, or the granular
     # contact 2 r_s) is much longer than the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid
-    # search small (AA3D, r_s = 3 ds: a list build 3.5x cheaper on the benchmarks/settling_speed.py case)
+    # search small (AA3D, r_s = 3 ds: a list build 3.5-4.5x cheaper on the benchmarks/settling_speed.py case)
     sph_cut = der.get("kernel_support", 0.0)
     mlj_cut = max((g.mlj.get("D_w", 0.0) + g.radius for g in grains if g.mlj), default=0.0)
     contact_cut = 2.0 * max((g.radius for g in grains), default=0.0)

@@ -67,7 +67,8 @@ PairSPHDelta::PairSPHDelta(LAMMPS *lmp) : Pair(lmp)
   grav[0] = grav[1] = grav[2] = 0.0;
   rho0ref = 0.0;
   gamma = 7.0;
-  cut = delta = csound = nullptr;
+  series();
+  cut = delta = csound = kfac = dcoef = agam = nullptr;
   nmax = 0;
   renorm = grad = nullptr;
   dpos = dneg = vol = nullptr;
@@ -119,20 +120,18 @@ void PairSPHDelta::grow_work()
 }
 
 /* ----------------------------------------------------------------------
-   per type pair: the Lucy dW/dr prefactor, delta h c0 / 2 and gamma / c0^2
+   per type pair (from init_one, both orders): the Lucy dW/dr prefactor,
+   delta h c0 / 2 and gamma / c0^2
 ------------------------------------------------------------------------- */
 
-void PairSPHDelta::tables()
+void PairSPHDelta::pair_tables(int i, int j)
 {
-  const int ntypes = atom->ntypes;
-  const double kl = (domain->dimension == 3) ? 25.066903536973515383 : 19.098593171027440292;
-  for (int i = 1; i <= ntypes; i++)
-    for (int j = 1; j <= ntypes; j++) {
-      const double h = cut[i][j], c0 = csound[i][j];
-      kfac[i][j] = (h > 0.0) ? -kl / pow(h, domain->dimension + 4) : 0.0;    // lucy_wfd = kfac (h - r)^2
-      dcoef[i][j] = delta[i][j] * 0.5 * h * c0;
-      agam[i][j] = (c0 > 0.0) ? gamma / (c0 * c0) : 0.0;
-    }
+  const int dim = domain->dimension;
+  const double kl = (dim == 3) ? 25.066903536973515383 : 19.098593171027440292;
+  const double h = cut[i][j], c0 = csound[i][j];
+  kfac[i][j] = kfac[j][i] = (h > 0.0) ? -kl / pow(h, dim + 4) : 0.0;    // lucy_wfd = kfac (h - r)^2
+  dcoef[i][j] = dcoef[j][i] = delta[i][j] * 0.5 * h * c0;
+  agam[i][j] = agam[j][i] = (c0 > 0.0) ? gamma / (c0 * c0) : 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -154,7 +153,7 @@ void PairSPHDelta::volumes()
    atom's sums are kept in registers, the partner's added in memory
 ------------------------------------------------------------------------- */
 
-template <int DIM> void PairSPHDelta::gradient_loop()
+void PairSPHDelta::gradient_loop()
 {
   double **x = atom->x;
   double *rho = atom->rho;
@@ -188,7 +187,7 @@ template <int DIM> void PairSPHDelta::gradient_loop()
       if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
 
       const double u = cuti[jtype] - sqrt(rsq);
-      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, DIM)
+      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, dim)
       const double vj = vol[j];
       const double drho = rho[j] - rhoi;
       // A_i += V_j grad_i W (x) r_ji = -V_j wfd del (x) del (same form for j)
@@ -219,7 +218,7 @@ template <int DIM> void PairSPHDelta::gradient_loop()
    the owned atom's sum kept in a register
 ------------------------------------------------------------------------- */
 
-template <int DIM, int VARIANT> void PairSPHDelta::diffusion_loop()
+template <int VARIANT> void PairSPHDelta::diffusion_loop()
 {
   double **x = atom->x;
   double *rho = atom->rho;
@@ -261,7 +260,7 @@ template <int DIM, int VARIANT> void PairSPHDelta::diffusion_loop()
       if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
 
       const double u = cuti[jtype] - sqrt(rsq);
-      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, DIM)
+      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, dim)
       const double coef = coefi[jtype];
       const double drhoij = rho[j] - rhoi;
       double si, sj;
@@ -294,8 +293,7 @@ void PairSPHDelta::gradient_pass()
   grow_work();
   if (nall > 0) memset(&renorm[0][0], 0, sizeof(double) * 9 * nall);
   volumes();
-  if (dim == 3) gradient_loop<3>();
-  else gradient_loop<2>();
+  gradient_loop();
 
   if (newton_pair) comm->reverse_comm(this);
 
@@ -334,25 +332,15 @@ void PairSPHDelta::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
 
-  tables();
   if (variant == ANTUONO) gradient_pass();
   if (dissipative == 0) {
     if (variant != ANTUONO) {
       grow_work();
       volumes();
     }
-    series();
-    const int dim3 = (domain->dimension == 3);
-    if (variant == ANTUONO) {
-      if (dim3) diffusion_loop<3, ANTUONO>();
-      else diffusion_loop<2, ANTUONO>();
-    } else if (variant == MOLTENI) {
-      if (dim3) diffusion_loop<3, MOLTENI>();
-      else diffusion_loop<2, MOLTENI>();
-    } else {
-      if (dim3) diffusion_loop<3, FOURTAKAS>();
-      else diffusion_loop<2, FOURTAKAS>();
-    }
+    if (variant == ANTUONO) diffusion_loop<ANTUONO>();
+    else if (variant == MOLTENI) diffusion_loop<MOLTENI>();
+    else diffusion_loop<FOURTAKAS>();
     return;
   }
 
@@ -485,7 +473,8 @@ void PairSPHDelta::allocate()
   memory->create(dcoef, n + 1, n + 1, "pair:dcoef");
   memory->create(agam, n + 1, n + 1, "pair:agam");
   for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) cut[i][j] = delta[i][j] = csound[i][j] = 0.0;
+    for (int j = 0; j <= n; j++)
+      cut[i][j] = delta[i][j] = csound[i][j] = kfac[i][j] = dcoef[i][j] = agam[i][j] = 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -530,6 +519,7 @@ void PairSPHDelta::settings(int narg, char **arg)
   if (dissipative == GLOBAL && variant != FOURTAKAS)
     error->all(FLERR, "Illegal pair_style sph/delta command: dissipative global needs the fourtakas variant "
                "(its rho0 gives the pressures)");
+  series();
 }
 
 /* ----------------------------------------------------------------------
@@ -578,6 +568,7 @@ double PairSPHDelta::init_one(int i, int j)
   cut[j][i] = cut[i][j];
   delta[j][i] = delta[i][j];
   csound[j][i] = csound[i][j];
+  pair_tables(i, j);
   return cut[i][j];
 }
 

@@ -95,7 +95,7 @@ class PairSPHDelta : public Pair {
   double **cut;       // kernel support radius h [m]
   double **delta;     // delta coefficient [-]
   double **csound;    // c0 [m/s]
-  double **kfac, **dcoef, **agam;   // per type pair, set each step: Lucy dW/dr / (h - r)^2, delta h c0 / 2, gamma / c0^2
+  double **kfac, **dcoef, **agam;   // per type pair, set in init_one: Lucy dW/dr / (h - r)^2, delta h c0 / 2, gamma / c0^2
 
   int nmax;           // size of the per-atom work arrays
   double **renorm;    // per atom: 6 symmetric entries of A, 3 of b (ANTUONO)
@@ -106,9 +106,9 @@ class PairSPHDelta : public Pair {
   double *vol;        // per atom: volume m/rho (owned and ghosts)
   void gradient_pass();
   void volumes();
-  void tables();
-  template <int DIM> void gradient_loop();
-  template <int DIM, int VARIANT> void diffusion_loop();
+  void pair_tables(int, int);
+  void gradient_loop();
+  template <int VARIANT> void diffusion_loop();
 };
 
 }    // namespace LAMMPS_NS

@@ -121,6 +121,7 @@ double PairSPHTaitwaterDelta::init_one(int i, int j)
   delta[j][i] = delta[i][j];
   csound[j][i] = csound[i][j];
   visc[j][i] = visc[i][j];
+  pair_tables(i, j);
   return cut[i][j];
 }
 
@@ -129,7 +130,6 @@ double PairSPHTaitwaterDelta::init_one(int i, int j)
 void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  tables();
   grow_work();
   volumes();
 
@@ -153,23 +153,15 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
     }
   }
 
-  series();
-
-  const int dim3 = (domain->dimension == 3);
-  if (variant == MOLTENI) {
-    if (dim3) loop<3, MOLTENI>();
-    else loop<2, MOLTENI>();
-  } else {
-    if (dim3) loop<3, FOURTAKAS>();
-    else loop<2, FOURTAKAS>();
-  }
+  if (variant == MOLTENI) loop<MOLTENI>();
+  else loop<FOURTAKAS>();
 
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
 /* ---------------------------------------------------------------------- */
 
-template <int DIM, int VARIANT> void PairSPHTaitwaterDelta::loop()
+template <int VARIANT> void PairSPHTaitwaterDelta::loop()
 {
   double **x = atom->x;
   double **f = atom->f;

@@ -36,7 +36,7 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   int nmaxp;
 
   void allocate_tait();
-  template <int DIM, int VARIANT> void loop();
+  template <int VARIANT> void loop();
 };
 
 }    // namespace LAMMPS_NS

@@ -367,61 +367,99 @@ def _trial(case_file, out: Path, param: str, value: float, extra_sets, np_: int,
             "out": str(out)}
 
 
-def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "error_pct", target: float = 0.0,
-              bracket: tuple[float, float] = (0.3, 0.6), tol: float = 0.5, max_trials: int = 10,
-              limits: tuple[float, float] = (0.05, 0.95), extra_sets=(), np_: int = 1, log=print) -> dict:
-    """Find ``param`` with ``metric`` = ``target`` (within ``tol``) by a bracketing root search on short runs.
+def bracket_search(f, bracket: tuple[float, float], tol: float, max_trials: int,
+                   limits: tuple[float, float] = (0.05, 0.95), scan: int = 0, f_many=None) -> None:
+    """Search x with |f(x)| <= tol; ``f`` returns the residual (metric - target) or None for a failed run.
 
-    The bracket is evaluated first and, without a sign change, widened outwards (within ``limits``); then
-    the Illinois variant of regula falsi (a secant step that keeps the root bracketed; bisection when a
-    step would leave the bracket) until |metric - target| <= tol or ``max_trials`` runs. Every trial (value,
-    metric, force, wall time, run folder) is recorded in ``calibration.json``; the best trial's run is
-    copied to ``out/best`` and its results.json gets a ``calibration`` entry with the calibrated value.
+    Without ``scan``: the bracket is evaluated first and, without a sign change, widened outwards (within
+    ``limits``); then the Illinois variant of regula falsi (a secant step that keeps the root bracketed;
+    bisection when a step would leave the bracket) until |f| <= tol or ``max_trials`` evaluations.
+    With ``scan = n >= 2``: n equally spaced values across the bracket are evaluated first (through
+    ``f_many(xs)`` if given, e.g. in parallel), and regula falsi continues in the sign-changing neighbour
+    interval with the smallest |f_a| + |f_b|: for a response that is not a smooth function of x (the corona's
+    discrete arrangements, docs/buoyancy.md) the plain search converges on a jump, not on a root. Without a
+    sign change on the grid, the remaining trials halve the interval between the closest value and its closer
+    neighbour (and switch to regula falsi as soon as a sign change appears).
+    The caller records the evaluations; this function only decides where to evaluate.
     """
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    trials: list[dict] = []
+    n = [0]
 
-    def f(x):
-        tr = _trial(case_file, out / f"trial{len(trials) + 1:02d}", param, round(float(x), 6), extra_sets, np_,
-                    metric)
-        trials.append(tr)
-        y = tr[metric]
-        log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = "
-            f"{'FAILED' if y is None else f'{y:+.3f}'}  ({tr['wall_time_s']:.1f} s)")
-        _save(out, case_file, param, metric, target, trials, None)
-        return None if y is None else y - target
+    def g(x):
+        n[0] += 1
+        return f(x)
 
     a, b = sorted(bracket)
-    fa, fb = f(a), f(b)
-    # a failed run (too stiff a law for the time step, lost particles) moves that end towards the other
-    while (fa is None) != (fb is None) and len(trials) < max_trials and abs(b - a) > 1e-3:
-        if fa is None:
-            a = 0.5 * (a + b)
-            fa = f(a)
-        else:
-            b = 0.5 * (a + b)
-            fb = f(b)
-    step = b - a
-    while fa is not None and fb is not None and fa * fb > 0 and len(trials) < max_trials:
-        if abs(fa) <= tol or abs(fb) <= tol:
-            break
-        # widen towards the side where the metric gets closer to the target
-        if abs(fa) < abs(fb) and a > limits[0]:
-            a, b, fb = max(limits[0], a - step), a, fa
-            fa = f(a)
-        elif b < limits[1]:
-            a, fa, b = b, fb, min(limits[1], b + step)
-            fb = f(b)
-        else:
-            break
+    if scan >= 2:
+        xs = [a + (b - a) * k / (scan - 1) for k in range(scan)]
+        ys = list(f_many(xs)) if f_many else [f(x) for x in xs]
+        n[0] += len(xs)
+        if any(y is not None and abs(y) <= tol for y in ys):
+            return
+        pts = dict(zip(xs, ys))
+        while True:
+            xs = sorted(x for x in pts if pts[x] is not None)
+            ys = [pts[x] for x in xs]
+            pairs = [(abs(ys[k]) + abs(ys[k + 1]), k) for k in range(len(xs) - 1) if ys[k] * ys[k + 1] <= 0]
+            if pairs or n[0] >= max_trials or not xs:
+                break
+            # no sign change: refine next to the closest value, towards its closer neighbour
+            k = min(range(len(xs)), key=lambda i: abs(ys[i]))
+            nb = [i for i in (k - 1, k + 1) if 0 <= i < len(xs)]
+            if not nb:
+                return
+            j = min(nb, key=lambda i: abs(ys[i]))
+            x = 0.5 * (xs[k] + xs[j])
+            if abs(x - xs[k]) < 1e-4:
+                return
+            pts[x] = g(x)
+            if pts[x] is not None and abs(pts[x]) <= tol:
+                return
+        if not pairs:
+            return
+        k = min(pairs)[1]
+        a, fa, b, fb = xs[k], ys[k], xs[k + 1], ys[k + 1]
+    else:
+        fa, fb = g(a), g(b)
+        # a failed run (too stiff a law for the time step, lost particles) moves that end towards the other
+        while (fa is None) != (fb is None) and n[0] < max_trials and abs(b - a) > 1e-3:
+            if fa is None:
+                a = 0.5 * (a + b)
+                fa = g(a)
+            else:
+                b = 0.5 * (a + b)
+                fb = g(b)
+        step = b - a
+        seen = [a, b]
+
+        def was_seen(x):
+            return any(abs(x - y) <= 1e-9 * max(1.0, abs(y)) for y in seen)
+        while fa is not None and fb is not None and fa * fb > 0 and n[0] < max_trials:
+            if abs(fa) <= tol or abs(fb) <= tol:
+                break
+            # widen towards the side where the metric gets closer to the target; stop when that side was
+            # evaluated already (the closest value lies between evaluated ones: no sign change to follow)
+            if abs(fa) < abs(fb) and a > limits[0]:
+                x = max(limits[0], a - step)
+                if was_seen(x):
+                    break
+                a, b, fb = x, a, fa
+                fa = g(a)
+            elif b < limits[1]:
+                x = min(limits[1], b + step)
+                if was_seen(x):
+                    break
+                a, fa, b = b, fb, x
+                fb = g(b)
+            else:
+                break
+            seen.append(x)
     side = 0
-    while (fa is not None and fb is not None and fa * fb <= 0 and len(trials) < max_trials
+    while (fa is not None and fb is not None and fa * fb <= 0 and n[0] < max_trials
            and min(abs(fa), abs(fb)) > tol):
         x = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
         if not (min(a, b) < x < max(a, b)) or abs(b - a) < 1e-4:
             x = 0.5 * (a + b)
-        fx = f(x)
+        fx = g(x)
         if fx is None:
             break
         if fx * fb < 0:
@@ -431,6 +469,46 @@ def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "err
             fa = fa / 2 if side == -1 else fa     # Illinois: halve the stale end's value
             side = -1
         b, fb = x, fx
+
+
+def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "error_pct", target: float = 0.0,
+              bracket: tuple[float, float] = (0.3, 0.6), tol: float = 0.5, max_trials: int = 10,
+              limits: tuple[float, float] = (0.05, 0.95), extra_sets=(), np_: int = 1, scan: int = 0,
+              jobs: int = 1, log=print) -> dict:
+    """Find ``param`` with ``metric`` = ``target`` (within ``tol``) by a bracketing root search on short runs.
+
+    The search is :func:`bracket_search` (optionally after a scan of ``scan`` values, run ``jobs`` at a time).
+    Every trial (value, metric, force, wall time, run folder) is recorded in ``calibration.json``; the best
+    trial's run is copied to ``out/best`` and its results.json gets a ``calibration`` entry with the calibrated
+    value.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    trials: list[dict] = []
+
+    def record(tr, x):
+        trials.append(tr)
+        y = tr[metric]
+        log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = "
+            f"{'FAILED' if y is None else f'{y:+.3f}'}  ({tr['wall_time_s']:.1f} s)")
+        _save(out, case_file, param, metric, target, trials, None)
+        return None if y is None else y - target
+
+    def run(x, k):
+        return _trial(case_file, out / f"trial{k:02d}", param, round(float(x), 6), extra_sets, np_, metric)
+
+    def f(x):
+        return record(run(x, len(trials) + 1), x)
+
+    def f_many(xs):
+        k0 = len(trials) + 1
+        with ThreadPoolExecutor(max(1, jobs)) as pool:
+            done = list(pool.map(lambda kx: run(kx[1], k0 + kx[0]), enumerate(xs)))
+        return [record(tr, x) for tr, x in zip(done, xs)]
+
+    bracket_search(f, bracket, tol, max_trials, limits, scan=scan, f_many=f_many)
     ok = [t for t in trials if t[metric] is not None]
     best = min(ok, key=lambda t: abs(t[metric] - target)) if ok else None
     summary = _save(out, case_file, param, metric, target, trials, best, tol)

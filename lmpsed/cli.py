@@ -125,12 +125,19 @@ def _cmd_calibrate(args) -> int:
         print("lmpsed: --target must be METRIC=VALUE, e.g. error_pct=0", file=sys.stderr)
         return 2
     metric, value = args.target.split("=", 1)
+    if args.scan and not 2 <= args.scan <= args.max_trials:
+        print(f"lmpsed: --scan must be 0 (no scan) or between 2 and --max-trials ({args.max_trials}), got {args.scan}",
+              file=sys.stderr)
+        return 2
+    if args.jobs < 1:
+        print(f"lmpsed: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
+        return 2
     param = args.param if "." in args.param else f"coupling.{args.param}"
     out = Path(args.out or f"runs/calibrate/{Path(args.case).stem}")
     print(f"lmpsed: calibrating {param} of {args.case} for {metric} = {value} (tol {args.tol}) -> {out}")
     s = calibrate(args.case, out, param=param, metric=metric.strip(), target=float(value),
                   bracket=tuple(args.bracket), tol=args.tol, max_trials=args.max_trials, extra_sets=args.set,
-                  np_=args.np)
+                  np_=args.np, scan=args.scan, jobs=args.jobs)
     print(f"lmpsed: {param} = {s['calibrated_value']} -> {metric} = {s['best_metric']} "
           f"({'converged' if s['converged'] else 'NOT converged'}, {s['n_trials']} trials, "
           f"{s['total_wall_time_s']:.0f} s); trials in {out / 'calibration.json'}, best run in {out / 'best'}")
@@ -177,6 +184,10 @@ def main(argv=None) -> int:
     s.add_argument("--max-trials", type=int, default=10)
     s.add_argument("--out", help="folder for the trials (default runs/calibrate/<case>)")
     s.add_argument("--np", type=int, default=1, help="MPI ranks per trial")
+    s.add_argument("--scan", type=int, default=0, metavar="N",
+                   help="first evaluate N equally spaced values across the bracket (they count as trials), then "
+                        "refine in the sign-changing interval closest to the target: for a response with jumps")
+    s.add_argument("--jobs", type=int, default=1, help="trials of the scan run at the same time (default 1)")
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="extra overrides")
     s.set_defaults(func=_cmd_calibrate)
     s = sub.add_parser("report", help="build an experiment's report (Markdown table and PNG) from its runs")

@@ -286,6 +286,34 @@ def analyse_run(run_dir) -> tuple[dict, dict, dict]:
 THESIS_CSV = "thesis_settling.csv"
 
 
+# -- ensembles: the same case released at N points across one particle spacing -------------------------
+# two-sided 95 % Student-t quantiles for n - 1 degrees of freedom
+T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228,
+       11: 2.201, 12: 2.179, 15: 2.131, 20: 2.086}
+
+
+def ensemble_offsets(spacing: float, members: int) -> list[float]:
+    """Sideways release offsets k ds / N, k = 0 .. N-1 [m]: the phases of the particle lattice the body meets."""
+    return [k * spacing / members for k in range(members)]
+
+
+def ensemble_summary(values, target: float) -> dict:
+    """Mean, sample standard deviation, standard error and 95 % Student-t interval of the members' terminal
+    velocities, and the mean's relative error against ``target`` (with its 95 % interval)."""
+    v = [float(x) for x in values]
+    n = len(v)
+    if n < 2:
+        raise ValueError(f"an ensemble needs at least 2 steady members, got {n}")
+    mean = float(np.mean(v))
+    sd = float(np.std(v, ddof=1))
+    se = sd / math.sqrt(n)
+    t = T95.get(n - 1) or T95[max(k for k in T95 if k <= n - 1)]
+    half = t * se
+    return {"n": n, "mean": mean, "std": sd, "standard_error": se, "ci95": [mean - half, mean + half],
+            "target": target, "relative_error_of_mean": mean / target - 1.0,
+            "relative_error_ci95": [(mean - half) / target - 1.0, (mean + half) / target - 1.0]}
+
+
 def thesis_table(path=None) -> list[dict]:
     """Tab. 5-8 rows (study, case, dim, ds, alpha, d_w0_over_h, w_s, comp_time_min, note)."""
     import csv
@@ -358,6 +386,51 @@ def collect(run_dirs) -> list[dict]:
     return rows
 
 
+def collect_ensembles(ensemble_files) -> list[dict]:
+    """One row per ``ensemble.json`` (benchmarks/settling_ensemble.py): its members re-analysed with
+    :func:`collect`, the steady ones summarised by :func:`ensemble_summary`."""
+    import json
+    from pathlib import Path
+
+    out = []
+    for f in ensemble_files:
+        f = Path(f)
+        meta = json.loads(f.read_text())
+        members = collect(sorted(p for p in f.parent.iterdir() if (p / "results.json").exists()))
+        ok = [r for r in members if "error" not in r and r["steady"]]
+        row = {"dir": str(f.parent), "sets": meta.get("sets", []), "members": len(members), "steady_members": len(ok)}
+        if members and "error" not in members[0]:
+            r0 = members[0]
+            row.update({k: r0[k] for k in ("case", "label", "variant", "dim", "ds", "terminal_velocity_target")})
+            row["wall_time_s"] = [r["wall_time_s"] for r in members if "error" not in r]
+        if len(ok) >= 2:
+            row["summary"] = ensemble_summary([r["terminal_velocity"] for r in ok], row["terminal_velocity_target"])
+        out.append(row)
+    return out
+
+
+def ensemble_table(ens) -> str:
+    out = ["| case | variant | dim | ds [m] | steady members | mean w_s [m/s] | std | 95 % interval [m/s] | target | "
+           "error of the mean (95 %) | overrides | wall time per member [min] |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for e in sorted(ens, key=lambda e: (e.get("dim", 9), -(e.get("ds") or 0), e.get("variant", ""))):
+        sm = e.get("summary")
+        if not sm:
+            out.append(f"| {e.get('label', e['dir'])} | {e.get('variant') or 'standard'} | {e.get('dim', '–')} | "
+                       f"{e.get('ds', '–')} | {e['steady_members']} of {e['members']} | – | – | – | – | – | "
+                       f"{' '.join(e['sets'])} | – |")
+            continue
+        lo, hi = sm["relative_error_ci95"]
+        wt = e.get("wall_time_s") or []
+        out.append(f"| {e['label']} | {e['variant'] or 'standard'} | {e['dim']} | {e['ds']:g} | "
+                   f"{e['steady_members']} of {e['members']} | {sm['mean']:.3f} | {sm['std']:.3f} | "
+                   f"[{sm['ci95'][0]:.3f}, {sm['ci95'][1]:.3f}] | {sm['target']:.2f} | "
+                   f"{100 * sm['relative_error_of_mean']:+.1f} % ({100 * lo:+.1f} to {100 * hi:+.1f} %) | "
+                   f"{' '.join(e['sets']) or '–'} | "
+                   f"{(sum(wt) / len(wt) / 60.0) if wt else float('nan'):.1f} |")
+    return "\n".join(out) + "\n"
+
+
 def markdown_table(rows, thesis=None) -> str:
     thesis = thesis if thesis is not None else thesis_table()
     out = ["| case | variant | dim | ds [m] | h_f [m] | particles | w_s [m/s] | ± | steady | target | error | "
@@ -385,9 +458,9 @@ def markdown_table(rows, thesis=None) -> str:
     return "\n".join(out) + "\n"
 
 
-def plot(rows, path, thesis=None) -> None:
+def plot(rows, path, thesis=None, ensembles=()) -> None:
     """Terminal velocity against ds for the standard cases (MLJ) and the variants _bp and _split, 2D and 3D,
-    with the targets and Tab. 5-8."""
+    with the targets and Tab. 5-8; ensemble means with their 95 % intervals where given."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -410,6 +483,14 @@ def plot(rows, path, thesis=None) -> None:
             for r in std:
                 if not r["steady"]:
                     ax.annotate("not steady", (r["ds"], r["terminal_velocity"]), fontsize=7)
+        for variant in sorted({e.get("variant", "") for e in ensembles if e.get("summary") and e["dim"] == dim}):
+            ee = sorted((e for e in ensembles if e.get("summary") and e["dim"] == dim and e["variant"] == variant),
+                        key=lambda e: e["ds"])
+            sm = [e["summary"] for e in ee]
+            ax.errorbar([e["ds"] * 1.04 for e in ee], [m["mean"] for m in sm],
+                        yerr=[[m["mean"] - m["ci95"][0] for m in sm], [m["ci95"][1] - m["mean"] for m in sm]],
+                        fmt="*:", ms=9, capsize=4,
+                        label=f"ensemble mean, 95 % ({variant or 'standard'}, N = {'/'.join(str(m['n']) for m in sm)})")
         th = sorted((r for r in thesis if int(r["dim"]) == dim and r["study"] == "resolution"),
                     key=lambda r: float(r["ds"]))
         if th:
@@ -433,9 +514,10 @@ def plot(rows, path, thesis=None) -> None:
     plt.close(fig)
 
 
-def report(run_dirs, out_dir) -> tuple:
-    """Write ``settling.md`` (our table beside Tab. 5-8) and ``settling_velocity.png`` into ``out_dir``; also
-    add the fluid-force series to each run's timeseries.h5. Returns (markdown path, png path, rows)."""
+def report(run_dirs, out_dir, ensemble_files=()) -> tuple:
+    """Write ``settling.md`` (our table beside Tab. 5-8, and the ensembles' table) and ``settling_velocity.png``
+    into ``out_dir``; also add the fluid-force series to each run's timeseries.h5. Returns (markdown path, png
+    path, rows)."""
     from pathlib import Path
 
     out_dir = Path(out_dir)
@@ -446,21 +528,27 @@ def report(run_dirs, out_dir) -> tuple:
         except Exception:
             pass
     rows = collect(run_dirs)
+    ens = collect_ensembles(ensemble_files)
     md = out_dir / "settling.md"
     png = out_dir / "settling_velocity.png"
+    ens_md = ("\n## Ensembles (the case released at N points across one spacing, "
+              "benchmarks/settling_ensemble.py)\n\n" + ensemble_table(ens)) if ens else ""
     md.write_text("# Settling velocity (Vetsch 2012, section 5.3): lmpsed beside Tab. 5-8\n\n"
                   "Terminal velocity w_s = Delta h / Delta t over the longest steady window (lmpsed/settling.py); "
-                  "targets with wall correction: 2D 0.76 m/s, 3D 1.16 m/s.\n\n" + markdown_table(rows) +
+                  "targets with wall correction: 2D 0.76 m/s, 3D 1.16 m/s.\n\n" + markdown_table(rows) + ens_md +
                   f"\n![terminal velocity vs ds]({png.name})\n")
-    plot(rows, png)
+    plot(rows, png, ensembles=ens)
     return md, png, rows
 
 
 def build_report(runs, out) -> list:
     """``lmpsed report settling``: every run folder under ``runs`` (any depth) whose results.json is a
-    settling run -> ``out/settling.md`` and ``out/settling_velocity.png``."""
+    settling run -> ``out/settling.md`` and ``out/settling_velocity.png``; a folder with an ``ensemble.json``
+    is one ensemble row (its members are not listed one by one)."""
     from pathlib import Path
 
-    dirs = sorted({p.parent for p in Path(runs).rglob("results.json")})
-    md, png, _ = report(dirs, out)
+    ens_files = sorted(Path(runs).rglob("ensemble.json"))
+    ens_dirs = {f.parent for f in ens_files}
+    dirs = sorted(d for d in {p.parent for p in Path(runs).rglob("results.json")} if d.parent not in ens_dirs)
+    md, png, _ = report(dirs, out, ensemble_files=ens_files)
     return [md, png]

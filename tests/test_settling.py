@@ -88,3 +88,35 @@ def test_boundary_particle_coupling_case_a(tmp_path):
     assert m["steady"] is True
     assert 0.50 <= m["terminal_velocity"] <= 0.70
     assert m["fluid_force_over_weight"] == pytest.approx(1.0, abs=0.15)
+
+
+def test_ensemble_summary_statistics():
+    """Mean, sample std, standard error and the Student-t 95 % interval (t = 2.776 for 4 degrees of freedom)."""
+    from lmpsed.settling import ensemble_offsets, ensemble_summary
+
+    v = [0.70, 0.72, 0.68, 0.71, 0.69]
+    s = ensemble_summary(v, target=0.76)
+    sd = np.std(v, ddof=1)
+    assert s["mean"] == pytest.approx(0.70) and s["std"] == pytest.approx(sd)
+    assert s["standard_error"] == pytest.approx(sd / np.sqrt(5))
+    assert s["ci95"] == pytest.approx([0.70 - 2.776 * sd / np.sqrt(5), 0.70 + 2.776 * sd / np.sqrt(5)])
+    assert s["relative_error_of_mean"] == pytest.approx(0.70 / 0.76 - 1)
+    assert ensemble_offsets(0.01, 4) == pytest.approx([0.0, 0.0025, 0.005, 0.0075])
+    with pytest.raises(ValueError, match="at least 2"):
+        ensemble_summary([0.7], 0.76)
+
+
+def test_report_lists_an_ensemble_as_one_row(run_a, tmp_path):
+    """A folder with ensemble.json is one row (mean, interval), its members are not listed one by one."""
+    import shutil
+
+    d, _ = run_a
+    ens = tmp_path / "runs" / "ens_A"
+    for k in range(2):
+        shutil.copytree(d, ens / f"member{k:02d}")
+    (ens / "ensemble.json").write_text(json.dumps({"case": str(CASE), "sets": SHORT[:4], "members": []}))
+    subprocess.run(lmpsed_cmd("report", "settling", "--runs", tmp_path / "runs", "--out", tmp_path / "rep"),
+                   check=True, capture_output=True)
+    md = (tmp_path / "rep" / "settling.md").read_text()
+    assert "## Ensembles" in md and "| A | standard | 2 | 0.01 | 2 of 2 |" in md
+    assert "| A | standard (calming 0.5 s) |" not in md          # the members are not rows of the run table

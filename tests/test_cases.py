@@ -1,0 +1,37 @@
+"""Every committed case file loads (schema and ranges checked), builds its particles and gives a LAMMPS deck,
+and the settling files follow the issue's naming: cases/settling/<label>[_<variant>].toml with the thesis'
+labels and a case name that says the same (about 10 s for all files)."""
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+from lmpsed.builder import build_system
+from lmpsed.deck import make_deck
+from lmpsed.scenario import load_case
+
+CASE_FILES = sorted((ROOT / "cases").rglob("*.toml"))
+LABELS = {"A": 2, "AA": 2, "AAA": 2, "AAAA": 2, "A3D": 3, "AA3D": 3}
+SPACING = {"A": 0.01, "AA": 0.005, "AAA": 0.0025, "AAAA": 0.00125, "A3D": 0.01, "AA3D": 0.005}
+
+
+@pytest.mark.parametrize("path", CASE_FILES, ids=lambda p: str(p.relative_to(ROOT / "cases")))
+def test_case_file_builds_a_deck(path: Path):
+    case = load_case(path)
+    system = build_system(case)
+    deck = make_deck(case, system, None).text()
+    assert "run" in deck and "pair_style" in deck
+    assert len(system.x) > 0 and len(system.type) == len(system.x)
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "cases" / "settling").glob("*.toml")), ids=lambda p: p.stem)
+def test_settling_file_names_follow_the_thesis_labels(path: Path):
+    label, _, variant = path.stem.partition("_")
+    assert label in LABELS, f"{path.name}: label {label!r} not one of {sorted(LABELS)}"
+    case = load_case(path)
+    assert case.case.name == f"settling_{path.stem}"
+    assert case.dimension == LABELS[label]
+    assert case.fluid.spacing == pytest.approx(SPACING[label])
+    if variant == "fourtakas":
+        assert case.fluid.density_diffusion_variant == "fourtakas"
+        assert "sph/taitwater/delta" in make_deck(case, build_system(case), None).text()

@@ -474,13 +474,16 @@ def bracket_search(f, bracket: tuple[float, float], tol: float, max_trials: int,
 def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "error_pct", target: float = 0.0,
               bracket: tuple[float, float] = (0.3, 0.6), tol: float = 0.5, max_trials: int = 10,
               limits: tuple[float, float] = (0.05, 0.95), extra_sets=(), np_: int = 1, scan: int = 0,
-              jobs: int = 1, log=print) -> dict:
+              jobs: int = 1, max_drift: float | None = None, log=print) -> dict:
     """Find ``param`` with ``metric`` = ``target`` (within ``tol``) by a bracketing root search on short runs.
 
     The search is :func:`bracket_search` (optionally after a scan of ``scan`` values, run ``jobs`` at a time).
     Every trial (value, metric, force, wall time, run folder) is recorded in ``calibration.json``; the best
     trial's run is copied to ``out/best`` and its results.json gets a ``calibration`` entry with the calibrated
-    value.
+    value. With ``max_drift`` (in the units of ``load_cell_drift_pct``, % of F_g*) a trial whose reading still
+    drifts by more than that across its window is recorded as ``"drifting"`` and counts as no reading: the
+    search does not follow it and it cannot be the calibrated value (a drifting reading that crosses the target
+    in the window is not a calibration, docs/buoyancy.md).
     """
     from concurrent.futures import ThreadPoolExecutor
 
@@ -488,11 +491,19 @@ def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "err
     out.mkdir(parents=True, exist_ok=True)
     trials: list[dict] = []
 
+    def settled(tr):
+        d = tr.get("load_cell_drift_pct")
+        return max_drift is None or (d is not None and abs(d) <= max_drift)
+
     def record(tr, x):
+        if tr[metric] is not None and not settled(tr):
+            tr["status"] = "drifting"
         trials.append(tr)
-        y = tr[metric]
-        log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = "
-            f"{'FAILED' if y is None else f'{y:+.3f}'}  ({tr['wall_time_s']:.1f} s)")
+        y = tr[metric] if tr["status"] == "ok" else None
+        shown = 'FAILED' if tr[metric] is None else f"{tr[metric]:+.3f}"
+        if tr["status"] == "drifting":
+            shown += f" (drifting {tr['load_cell_drift_pct']:+.1f} %: no reading)"
+        log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = {shown}  ({tr['wall_time_s']:.1f} s)")
         _save(out, case_file, param, metric, target, trials, None)
         return None if y is None else y - target
 
@@ -509,9 +520,10 @@ def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "err
         return [record(tr, x) for tr, x in zip(done, xs)]
 
     bracket_search(f, bracket, tol, max_trials, limits, scan=scan, f_many=f_many)
-    ok = [t for t in trials if t[metric] is not None]
+    ok = [t for t in trials if t[metric] is not None and t["status"] == "ok"]
     best = min(ok, key=lambda t: abs(t[metric] - target)) if ok else None
     summary = _save(out, case_file, param, metric, target, trials, best, tol)
+    summary["max_drift"] = max_drift
     if best is not None:
         dest = out / "best"
         if dest.exists():

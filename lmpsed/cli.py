@@ -129,6 +129,9 @@ def _cmd_calibrate(args) -> int:
         print(f"lmpsed: --scan must be 0 (no scan) or between 2 and --max-trials ({args.max_trials}), got {args.scan}",
               file=sys.stderr)
         return 2
+    if args.max_drift is not None and args.max_drift <= 0:
+        print(f"lmpsed: --max-drift must be > 0 (per cent of F_g*), got {args.max_drift}", file=sys.stderr)
+        return 2
     if args.jobs < 1:
         print(f"lmpsed: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
         return 2
@@ -137,7 +140,7 @@ def _cmd_calibrate(args) -> int:
     print(f"lmpsed: calibrating {param} of {args.case} for {metric} = {value} (tol {args.tol}) -> {out}")
     s = calibrate(args.case, out, param=param, metric=metric.strip(), target=float(value),
                   bracket=tuple(args.bracket), tol=args.tol, max_trials=args.max_trials, extra_sets=args.set,
-                  np_=args.np, scan=args.scan, jobs=args.jobs)
+                  np_=args.np, scan=args.scan, jobs=args.jobs, max_drift=args.max_drift)
     print(f"lmpsed: {param} = {s['calibrated_value']} -> {metric} = {s['best_metric']} "
           f"({'converged' if s['converged'] else 'NOT converged'}, {s['n_trials']} trials, "
           f"{s['total_wall_time_s']:.0f} s); trials in {out / 'calibration.json'}, best run in {out / 'best'}")
@@ -188,6 +191,8 @@ def main(argv=None) -> int:
                    help="first evaluate N equally spaced values across the bracket (they count as trials), then "
                         "refine in the sign-changing interval closest to the target: for a response with jumps")
     s.add_argument("--jobs", type=int, default=1, help="trials of the scan run at the same time (default 1)")
+    s.add_argument("--max-drift", type=float, default=None, metavar="PCT",
+                   help="a trial whose load_cell_drift_pct exceeds PCT in magnitude is no reading (still drifting)")
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="extra overrides")
     s.set_defaults(func=_cmd_calibrate)
     s = sub.add_parser("report", help="build an experiment's report (Markdown table and PNG) from its runs")

@@ -3,6 +3,8 @@ of a smooth function within the trial budget, widen a bracket without a sign cha
 and, with a scan, find a zero crossing of a response with jumps that the plain search converges past."""
 import math
 
+import pytest
+
 from lmpsed.buoyancy import bracket_search
 
 
@@ -74,3 +76,31 @@ def test_scan_without_sign_change_refines_next_to_the_closest_value():
     bracket_search(f, (0.30, 0.45), tol=0.2, max_trials=12, scan=6)
     assert len(calls) <= 12
     assert min(abs(dip(x)) for x in calls) <= 0.2, [(round(x, 4), round(dip(x), 2)) for x in calls]
+
+
+def test_calibrate_does_not_accept_a_drifting_reading(tmp_path, monkeypatch):
+    """lmpsed.buoyancy.calibrate with max_drift: a trial that hits the target while its reading still drifts
+    (what the 6 s protocol did for the light spheres, docs/buoyancy.md) is recorded as "drifting" and is not
+    the calibrated value; the settled trial closest to the target is."""
+    import json
+
+    import lmpsed.buoyancy as B
+
+    def fake_trial(case_file, out, param, value, extra_sets, np_, metric):
+        out.mkdir(parents=True)
+        err, drift = (0.1, 30.0) if abs(value - 0.45) < 1e-9 else (10.0 * (value - 0.45) / 0.05 + 2.0, 0.5)
+        (out / "results.json").write_text(json.dumps({"metrics": {metric: err}}))
+        return {"value": value, metric: err, "load_cell_force": None, "load_cell_drift_pct": drift,
+                "status": "ok", "error": None, "wall_time_s": 1.0, "out": str(out)}
+
+    monkeypatch.setattr(B, "_trial", fake_trial)
+    s = B.calibrate("case.toml", tmp_path / "a", bracket=(0.4, 0.5), tol=0.5, max_trials=5, scan=3,
+                    max_drift=5.0, log=lambda m: None)
+    statuses = {t["value"]: t["status"] for t in s["trials"]}
+    assert statuses[0.45] == "drifting"
+    # the settled ends 0.40 (-8 %) and 0.50 (+12 %) bracket the root 0.44 of the settled response
+    assert s["calibrated_value"] == pytest.approx(0.44, abs=1e-6) and s["converged"]
+    # without the criterion the drifting crossing is taken
+    s0 = B.calibrate("case.toml", tmp_path / "b", bracket=(0.4, 0.5), tol=0.5, max_trials=5, scan=3,
+                     log=lambda m: None)
+    assert s0["calibrated_value"] == 0.45 and s0["converged"]

@@ -7,6 +7,10 @@ Layout of the runs folder (written by ``benchmarks/buoyancy_calibrate.py`` and `
 * ``rule/<name>/results.json``: case A with the transferred rule psi_eq(ds, dim) (``rule.json``)
 * ``plain/<name>/results.json``: cases B and C (psi_eq of the rule, else the case file's value)
 * ``boundary/<name>/results.json``: any case with ``coupling.method = "boundary_particles"`` (nothing calibrated)
+* ``transfer/<dim>d_ds<ds>/transfer.json``: one psi_eq per (dim, ds) applied to every density with one load cell
+  and body-fitted water, 20 s (``benchmarks/buoyancy_transfer.py``)
+* ``settle*/settle.json``: the case files run for 20 s, the error in [5, 6] s against the last quarter
+  (``benchmarks/buoyancy_settle.py``): is the calibrated reading settled?
 """
 from __future__ import annotations
 
@@ -36,6 +40,29 @@ def transferred_rule(runs: Path) -> dict:
     return {k: {"psi_eq": statistics.median(v), "from": v} for k, v in sorted(vals.items())}
 
 
+def transfer_runs(runs: Path) -> dict:
+    """{(dim, ds): transfer.json} of ``benchmarks/buoyancy_transfer.py`` (one load cell, body-fitted water)."""
+    out = {}
+    for f in sorted((runs / "transfer").glob("*/transfer.json")):
+        t = json.loads(f.read_text())
+        out[(int(t["dim"]), float(t["ds"]))] = t
+    return out
+
+
+def settle_runs(runs: Path) -> dict:
+    """{configuration name: row of settle.json} (``benchmarks/buoyancy_settle.py``), any ``settle*`` folder."""
+    out = {}
+    for f in sorted(runs.glob("settle*/settle.json")):
+        t = json.loads(f.read_text())
+        for r in t["runs"]:
+            if "error_last_quarter" in r:
+                out[r["name"]] = {**r, "time": t["time"]}
+    return out
+
+
+SETTLED_DRIFT_PCT = 5.0     # |drift| across the window below which a reading counts as settled in the report
+
+
 def _fmt(v, f="{:.3f}"):
     return "–" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f.format(v)
 
@@ -44,6 +71,8 @@ def collect(runs: Path) -> dict:
     thesis_a = {(int(r["dim"]), int(r["rho_s"]), r["ds"]): r for r in B.thesis_table("caseA")}
     thesis_bc = {(r["case"], int(r["dim"]), r["ds"]): r for r in B.thesis_table("caseBC")}
     rows_a, rows_bc = [], []
+    transfer = transfer_runs(runs)
+    settle = settle_runs(runs)
     for c in B.configurations():
         name = B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
         bp = (_load(runs / "boundary" / name / "results.json") or {}).get("metrics", {})
@@ -64,6 +93,13 @@ def collect(runs: Path) -> dict:
                            "rule_error": rm.get("error_pct"), "rule_wall_s": rm.get("wall_time_s"),
                            "particles": (best.get("particles") or rule.get("particles") or {}).get("total"),
                            "bp_error": bp.get("error_pct"), "bp_wall_s": bp.get("wall_time_s")})
+            tr = transfer.get((c["dim"], float(c["ds"])))
+            tm = next((x for x in (tr or {}).get("runs", []) if float(x["rho_s"]) == float(c["rho_s"])), {})
+            st = settle.get(name, {})
+            rows_a[-1].update(settle_psi=st.get("psi_eq"), settle_error=st.get("error_last_quarter"),
+                              settle_drift=st.get("drift_last_quarter"))
+            rows_a[-1].update(one_cell_psi=(tr or {}).get("psi_eq"), one_cell_error=tm.get("error_pct"),
+                              one_cell_drift=tm.get("load_cell_drift_pct"), one_cell_wall_s=tm.get("wall_time_s"))
         else:
             t = thesis_bc.get((c["case"], c["dim"], c["ds"]), {})
             res = _load(runs / "plain" / name / "results.json") or {}
@@ -81,6 +117,7 @@ def collect(runs: Path) -> dict:
         if cal:
             trials[r["name"]] = cal["trials"]
     return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs), "trials": trials,
+            "transfer": [{k: v for k, v in t.items()} for _, t in sorted(transfer.items())],
             "speed": _load(runs / "speed" / "speed.json")}
 
 
@@ -93,8 +130,10 @@ def markdown(data: dict) -> str:
          "## Case A (Tab. 5-4)", "",
          "| dim | rho_s | ds [m] | particles | thesis psi_eq | thesis error % | ours psi_eq (calibrated) | ours error % "
          "| drift % | trials | rule psi_eq | error % with rule | case-file psi_eq | error % (speed run) "
-         "| thesis time [min] | our time per run [s] | boundary particles error % | its time [s] |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| thesis time [min] | our time per run [s] | boundary particles error % | its time [s] "
+         "| one-cell rule psi_eq | error % with it (20 s) | its drift % "
+         "| psi_eq run 20 s | error % in [15, 20] s | its drift % |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["A"]:
         L.append(f"| {r['dim']} | {r['rho_s']} | {r['ds']:g} | {_fmt(r['particles'], '{}')} | "
                  f"{_fmt(r['thesis_psi'])} | {_fmt(r['thesis_error'], '{:+.2f}')} | {_fmt(r['psi'], '{:.4f}')} | "
@@ -102,7 +141,10 @@ def markdown(data: dict) -> str:
                  f"{_fmt(r['rule_psi'], '{:.4f}')} | {_fmt(r['rule_error'], '{:+.2f}')} | "
                  f"{_fmt(r['case_psi'], '{:.4f}')} | {_fmt(r['case_error'], '{:+.2f}')} | "
                  f"{_fmt(r['thesis_min'], '{:g}')} | {_fmt(r['wall_s'], '{:.1f}')} | "
-                 f"{_fmt(r['bp_error'], '{:+.2f}')} | {_fmt(r['bp_wall_s'], '{:.1f}')} |")
+                 f"{_fmt(r['bp_error'], '{:+.2f}')} | {_fmt(r['bp_wall_s'], '{:.1f}')} | "
+                 f"{_fmt(r.get('one_cell_psi'), '{:.4f}')} | {_fmt(r.get('one_cell_error'), '{:+.2f}')} | "
+                 f"{_fmt(r.get('one_cell_drift'), '{:+.1f}')} | {_fmt(r.get('settle_psi'), '{:.4f}')} | "
+                 f"{_fmt(r.get('settle_error'), '{:+.2f}')} | {_fmt(r.get('settle_drift'), '{:+.1f}')} |")
     ok1 = [r for r in data["A"] if r["error"] is not None]
     ok2 = [r for r in data["A"] if r["rule_error"] is not None]
     spd = data.get("speed") or {}
@@ -120,6 +162,29 @@ def markdown(data: dict) -> str:
           "", "Transferred rule psi_eq(ds, dim) = median of the calibrated values over the densities:", ""]
     for k, v in data["rule"].items():
         L.append(f"- {k}: psi_eq = {v['psi_eq']:.4f} (from {', '.join(f'{x:.4f}' for x in v['from'])})")
+    okt = [r for r in data["A"] if r.get("one_cell_error") is not None]
+    if okt:
+        L += ["", "One-cell rule (benchmarks/buoyancy_transfer.py): one psi_eq per (dim, ds), calibrated on one "
+                  "density and applied to all, with one load cell for every density (c_lc = F_g*(2800) / 1 mm), "
+                  "the water laid out body-fitted in the law's equilibrium gap, 20 s simulated and the force "
+                  "averaged over [15, 20] s: "
+                  f"{sum(abs(r['one_cell_error']) <= 1 for r in okt)} of {len(okt)} run within 1 %, "
+                  f"{sum(abs(r['one_cell_error']) <= 2 for r in okt)} within 2 %; settled (|drift| <= "
+                  f"{SETTLED_DRIFT_PCT:g} % of F_g* across the window) and within 2 %: "
+                  f"{sum(abs(r['one_cell_error']) <= 2 and abs(r['one_cell_drift'] or 99) <= SETTLED_DRIFT_PCT for r in okt)}."]
+        for t in data.get("transfer", []):
+            cal = t.get("calibration") or {}
+            L.append(f"- {t['dim']}d_ds{t['ds']:g}: psi_eq = {t['psi_eq']} (calibrated on rho_s = "
+                     f"{t['calibrated_on']:g}: {_fmt(cal.get('best_metric'), '{:+.2f}')} %, {cal.get('n_trials')} "
+                     f"trials)")
+    oks = [r for r in data["A"] if r.get("settle_error") is not None]
+    if oks:
+        L += ["", "Settled? (benchmarks/buoyancy_settle.py: the case files' psi_eq run for 20 s instead of 6 s, the "
+                  "force averaged over [15, 20] s): "
+                  f"{sum(abs(r['settle_error']) <= 1 for r in oks)} of {len(oks)} run within 1 %, "
+                  f"{sum(abs(r['settle_error']) <= 2 for r in oks)} within 2 % (against "
+                  f"{sum(abs(r['error']) <= 1 for r in oks if r['error'] is not None)} within 1 % in the 6 s "
+                  "protocol's window [5, 6] s for the same configurations)."]
     L += ["", "## Cases B and C (Tab. 5-5)", "",
           "Ratio F_lc / F_g*; 'dry below contacts' is the exact load when no fluid reaches the sphere below its "
           "contacts with the supports (weight plus the hydrostatic pressure on the wetted cap only, the "

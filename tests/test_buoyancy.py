@@ -139,3 +139,17 @@ def test_case_a_2d_ds001_within_one_percent(tmp_path):
     assert abs(m["error_pct"]) <= 1.0, m
     with h5py.File(out / "timeseries.h5") as h5:
         assert len(h5["grain1/load_cell_force_y"]) == len(h5["time"]) > 500
+
+
+def test_case_a_2d_ds001_heavy_sphere_reading_is_settled(tmp_path):
+    """The same configuration run for 20 s, the force averaged over [15, 20] s (about 8 s wall): the calibrated
+    heavy-sphere reading holds once the corona has settled (measured -0.67 %, drift -0.6 % of F_g* across the
+    window), unlike the light spheres' (docs/buoyancy.md, "Is the reading settled?")."""
+    out = tmp_path / "A2d20"
+    subprocess.run(lmpsed_cmd("run", CASES / "A2d_rho2800_ds0.01.toml", "--out", out, "--quiet",
+                              "--set", "run.time=20.0", "--set", "analysis.window=[15.0, 20.0]"),
+                   check=True, capture_output=True)
+    m = json.loads((out / "results.json").read_text())["metrics"]
+    assert m["averaging_window"] == [15.0, 20.0]
+    assert abs(m["error_pct"]) <= 1.0, m
+    assert abs(m["load_cell_drift_pct"]) <= 2.0, m

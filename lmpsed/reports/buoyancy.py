@@ -11,6 +11,8 @@ Layout of the runs folder (written by ``benchmarks/buoyancy_calibrate.py`` and `
   and body-fitted water, 20 s (``benchmarks/buoyancy_transfer.py``)
 * ``settle*/settle.json``: the case files run for 20 s, the error in [5, 6] s against the last quarter
   (``benchmarks/buoyancy_settle.py``): is the calibrated reading settled?
+* ``calibrate20/<name>/calibration.json``: calibrations on settled readings (20 s, window [15, 20] s,
+  ``lmpsed calibrate --max-drift``)
 """
 from __future__ import annotations
 
@@ -95,6 +97,9 @@ def collect(runs: Path) -> dict:
                            "bp_error": bp.get("error_pct"), "bp_wall_s": bp.get("wall_time_s")})
             tr = transfer.get((c["dim"], float(c["ds"])))
             tm = next((x for x in (tr or {}).get("runs", []) if float(x["rho_s"]) == float(c["rho_s"])), {})
+            c20 = _load(runs / "calibrate20" / name / "calibration.json") or {}
+            rows_a[-1].update(settled_cal_psi=c20.get("calibrated_value"), settled_cal_error=c20.get("best_metric"),
+                              settled_cal_trials=c20.get("n_trials"))
             st = settle.get(name, {})
             rows_a[-1].update(settle_psi=st.get("psi_eq"), settle_error=st.get("error_last_quarter"),
                               settle_drift=st.get("drift_last_quarter"))
@@ -132,8 +137,9 @@ def markdown(data: dict) -> str:
          "| drift % | trials | rule psi_eq | error % with rule | case-file psi_eq | error % (speed run) "
          "| thesis time [min] | our time per run [s] | boundary particles error % | its time [s] "
          "| one-cell rule psi_eq | error % with it (20 s) | its drift % "
-         "| psi_eq run 20 s | error % in [15, 20] s | its drift % |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "| psi_eq run 20 s | error % in [15, 20] s | its drift % "
+         "| psi_eq calibrated on settled readings (20 s) | its error % | its trials |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in data["A"]:
         L.append(f"| {r['dim']} | {r['rho_s']} | {r['ds']:g} | {_fmt(r['particles'], '{}')} | "
                  f"{_fmt(r['thesis_psi'])} | {_fmt(r['thesis_error'], '{:+.2f}')} | {_fmt(r['psi'], '{:.4f}')} | "
@@ -144,7 +150,9 @@ def markdown(data: dict) -> str:
                  f"{_fmt(r['bp_error'], '{:+.2f}')} | {_fmt(r['bp_wall_s'], '{:.1f}')} | "
                  f"{_fmt(r.get('one_cell_psi'), '{:.4f}')} | {_fmt(r.get('one_cell_error'), '{:+.2f}')} | "
                  f"{_fmt(r.get('one_cell_drift'), '{:+.1f}')} | {_fmt(r.get('settle_psi'), '{:.4f}')} | "
-                 f"{_fmt(r.get('settle_error'), '{:+.2f}')} | {_fmt(r.get('settle_drift'), '{:+.1f}')} |")
+                 f"{_fmt(r.get('settle_error'), '{:+.2f}')} | {_fmt(r.get('settle_drift'), '{:+.1f}')} | "
+                 f"{_fmt(r.get('settled_cal_psi'), '{:.4f}')} | {_fmt(r.get('settled_cal_error'), '{:+.2f}')} | "
+                 f"{_fmt(r.get('settled_cal_trials'), '{}')} |")
     ok1 = [r for r in data["A"] if r["error"] is not None]
     ok2 = [r for r in data["A"] if r["rule_error"] is not None]
     spd = data.get("speed") or {}
@@ -185,6 +193,10 @@ def markdown(data: dict) -> str:
                   f"{sum(abs(r['settle_error']) <= 2 for r in oks)} within 2 % (against "
                   f"{sum(abs(r['error']) <= 1 for r in oks if r['error'] is not None)} within 1 % in the 6 s "
                   "protocol's window [5, 6] s for the same configurations)."]
+    okc = [r for r in data["A"] if r.get("settled_cal_error") is not None]
+    if okc:
+        L += ["", "Calibrated on settled readings (20 s, window [15, 20] s, trials still drifting by more than 5 % of "
+                  f"F_g* rejected): {sum(abs(r['settled_cal_error']) <= 1 for r in okc)} of {len(okc)} within 1 %."]
     L += ["", "## Cases B and C (Tab. 5-5)", "",
           "Ratio F_lc / F_g*; 'dry below contacts' is the exact load when no fluid reaches the sphere below its "
           "contacts with the supports (weight plus the hydrostatic pressure on the wetted cap only, the "

@@ -30,16 +30,13 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from lmpsed import buoyancy as B  # noqa: E402
-from lmpsed import physics  # noqa: E402
 
-RHO_F = 998.21
-R_S = 0.015
-G = 9.81
+R_S = 0.015    # the sphere of Tab. 5-3
 
 
 def one_load_cell_stiffness(dim: int) -> float:
     """c_lc = F_g*(rho_s = 2800) / 1 mm [N/m; 2D: N/m per m]: the thesis' rho_s = 2800 spring for every density."""
-    return physics.submerged_weight(R_S, 2800.0, RHO_F, dim=dim, g=G) / 1e-3
+    return B.submerged_weight_exact(R_S, 2800.0, B.RHO_F, dim) / 1e-3
 
 
 def protocol_sets(dim: int, time: float) -> list[str]:

@@ -504,7 +504,7 @@ def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "err
         if tr["status"] == "drifting":
             shown += f" (drifting {tr['load_cell_drift_pct']:+.1f} %: no reading)"
         log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = {shown}  ({tr['wall_time_s']:.1f} s)")
-        _save(out, case_file, param, metric, target, trials, None)
+        _save(out, case_file, param, metric, target, trials, None, max_drift=max_drift)
         return None if y is None else y - target
 
     def run(x, k):
@@ -520,10 +520,9 @@ def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "err
         return [record(tr, x) for tr, x in zip(done, xs)]
 
     bracket_search(f, bracket, tol, max_trials, limits, scan=scan, f_many=f_many)
-    ok = [t for t in trials if t[metric] is not None and t["status"] == "ok"]
+    ok = [t for t in trials if t["status"] == "ok"]
     best = min(ok, key=lambda t: abs(t[metric] - target)) if ok else None
-    summary = _save(out, case_file, param, metric, target, trials, best, tol)
-    summary["max_drift"] = max_drift
+    summary = _save(out, case_file, param, metric, target, trials, best, tol, max_drift)
     if best is not None:
         dest = out / "best"
         if dest.exists():
@@ -536,8 +535,9 @@ def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "err
     return summary
 
 
-def _save(out, case_file, param, metric, target, trials, best, tol=None) -> dict:
+def _save(out, case_file, param, metric, target, trials, best, tol=None, max_drift=None) -> dict:
     s = {"case_file": str(case_file), "param": param, "metric": metric, "target": target, "tol": tol,
+         "max_drift": max_drift,
          "calibrated_value": best["value"] if best else None, "best_metric": best[metric] if best else None,
          "converged": bool(best and tol is not None and abs(best[metric] - target) <= tol),
          "n_trials": len(trials), "total_wall_time_s": sum(t["wall_time_s"] for t in trials), "trials": trials}

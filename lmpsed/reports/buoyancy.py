@@ -98,12 +98,12 @@ def collect(runs: Path) -> dict:
             tr = transfer.get((c["dim"], float(c["ds"])))
             tm = next((x for x in (tr or {}).get("runs", []) if float(x["rho_s"]) == float(c["rho_s"])), {})
             c20 = _load(runs / "calibrate20" / name / "calibration.json") or {}
-            rows_a[-1].update(settled_cal_psi=c20.get("calibrated_value"), settled_cal_error=c20.get("best_metric"),
-                              settled_cal_trials=c20.get("n_trials"))
             st = settle.get(name, {})
-            rows_a[-1].update(settle_psi=st.get("psi_eq"), settle_error=st.get("error_last_quarter"),
-                              settle_drift=st.get("drift_last_quarter"))
-            rows_a[-1].update(one_cell_psi=(tr or {}).get("psi_eq"), one_cell_error=tm.get("error_pct"),
+            rows_a[-1].update(settled_cal_psi=c20.get("calibrated_value"), settled_cal_error=c20.get("best_metric"),
+                              settled_cal_trials=c20.get("n_trials"), settled_cal_max_drift=c20.get("max_drift"),
+                              settle_psi=st.get("psi_eq"), settle_error=st.get("error_last_quarter"),
+                              settle_drift=st.get("drift_last_quarter"),
+                              one_cell_psi=(tr or {}).get("psi_eq"), one_cell_error=tm.get("error_pct"),
                               one_cell_drift=tm.get("load_cell_drift_pct"), one_cell_wall_s=tm.get("wall_time_s"))
         else:
             t = thesis_bc.get((c["case"], c["dim"], c["ds"]), {})
@@ -122,7 +122,7 @@ def collect(runs: Path) -> dict:
         if cal:
             trials[r["name"]] = cal["trials"]
     return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs), "trials": trials,
-            "transfer": [{k: v for k, v in t.items()} for _, t in sorted(transfer.items())],
+            "transfer": [t for _, t in sorted(transfer.items())],
             "speed": _load(runs / "speed" / "speed.json")}
 
 
@@ -195,8 +195,10 @@ def markdown(data: dict) -> str:
                   "protocol's window [5, 6] s for the same configurations)."]
     okc = [r for r in data["A"] if r.get("settled_cal_error") is not None]
     if okc:
-        L += ["", "Calibrated on settled readings (20 s, window [15, 20] s, trials still drifting by more than 5 % of "
-                  f"F_g* rejected): {sum(abs(r['settled_cal_error']) <= 1 for r in okc)} of {len(okc)} within 1 %."]
+        drifts = sorted({r["settled_cal_max_drift"] for r in okc if r.get("settled_cal_max_drift") is not None})
+        L += ["", "Calibrated on settled readings (20 s, window [15, 20] s, trials still drifting by more than "
+                  f"{'/'.join(f'{d:g}' for d in drifts) or '?'} % of F_g* rejected): "
+                  f"{sum(abs(r['settled_cal_error']) <= 1 for r in okc)} of {len(okc)} within 1 %."]
     L += ["", "## Cases B and C (Tab. 5-5)", "",
           "Ratio F_lc / F_g*; 'dry below contacts' is the exact load when no fluid reaches the sphere below its "
           "contacts with the supports (weight plus the hydrostatic pressure on the wetted cap only, the "

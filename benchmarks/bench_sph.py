@@ -2,7 +2,7 @@
 fixed wall particles with fix sph/stationary, support h = 3 ds) with each lmpsed SPH option, as a ratio to
 plain sph/taitwater with the same commands.
 
-    .venv/bin/python benchmarks/bench_sph.py [--steps 40] [--repeat 1]
+    .venv/bin/python benchmarks/bench_sph.py [--steps 40] [--repeat 3] [--only NAME ...]
 """
 from __future__ import annotations
 
@@ -35,6 +35,7 @@ OPTIONS = {
     "sph/artstress": ("sph/artstress", f"pair_coeff * * sph/artstress {RHO0} {C0} 0.2 4 {H} {DS}"),
     "fix sph/xsph": ("", f"fix xs fluid sph/xsph 0.5 {H}"),
     "fix sph/shepard N=20": ("", f"fix sh fluid sph/shepard 20 {H}"),
+    "fix sph/shift A=2": ("", f"fix sf fluid sph/shift 2 {H} {DS} all"),
 }
 
 
@@ -87,12 +88,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--repeat", type=int, default=3, help="take the fastest of this many runs per option")
+    ap.add_argument("--only", nargs="+", default=None,
+                    help="time only the options whose name contains one of these words (and the plain baseline)")
     args = ap.parse_args()
+    options = {k: v for k, v in OPTIONS.items()
+               if k == "plain sph/taitwater" or not args.only or any(w in k for w in args.only)}
     # round robin over the options, fastest of `repeat` runs each (the machine may be shared)
-    times = {name: float("inf") for name in OPTIONS}
+    times = {name: float("inf") for name in options}
     natoms = 0
     for _ in range(args.repeat):
-        for name, (ov, ex) in OPTIONS.items():
+        for name, (ov, ex) in options.items():
             t, natoms = time_per_step(ov, ex, args.steps)
             times[name] = min(times[name], t)
     base = times["plain sph/taitwater"]

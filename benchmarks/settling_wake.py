@@ -2,11 +2,12 @@
 
     .venv/bin/python benchmarks/settling_wake.py [--time 0.9] [--out DIR]
 
-Runs 2D case A three ways with particle dumps: boundary particles (`cases/settling/A_bp.toml`, the whole
+Runs 2D case A five ways with particle dumps: boundary particles (`cases/settling/A_bp.toml`, the whole
 pressure in the SPH pairs), the hydrostatic split without background pressure (`A_split.toml` with
-`fluid.hydrostatic_split_background = 0`) and with it (`A_split.toml` as committed, 1000 Pa), and counts the fluid
+`fluid.hydrostatic_split_background = 0`) and with it (`A_split.toml` as committed, 1000 Pa), the last two with
+particle shifting (`fluid.shifting = 2`, fix sph/shift), and counts the fluid
 particles in rings around the cylinder at the given time, ahead of (below) and behind (above) its centre.
-Writes DIR/wake.json and prints a table (DIR default runs/benchmarks/settling_wake). About 1 minute.
+Writes DIR/wake.json and prints a table (DIR default runs/benchmarks/settling_wake). About 2 minutes.
 """
 from __future__ import annotations
 
@@ -62,10 +63,13 @@ def main(argv=None):
     lmpsed = Path(sys.executable).parent / "lmpsed"
     runs = {"whole pressure in the pairs (A_bp)": ("A_bp", []),
             "split, no background (A_split, 0 Pa)": ("A_split", ["fluid.hydrostatic_split_background=0"]),
-            "split, background 1000 Pa (A_split)": ("A_split", [])}
+            "split, background 1000 Pa (A_split)": ("A_split", []),
+            "split, no background, shifting A = 2": ("A_split", ["fluid.hydrostatic_split_background=0",
+                                                                 "fluid.shifting=2"]),
+            "split, background 1000 Pa, shifting A = 2": ("A_split", ["fluid.shifting=2"])}
     result = {}
     for label, (case, sets) in runs.items():
-        d = args.out / (case + ("_pb0" if sets else ""))
+        d = args.out / (case + "".join("_" + x.split(".")[-1].replace("=", "") for x in sets))
         cmd = [str(lmpsed), "run", str(ROOT / f"cases/settling/{case}.toml"), "--out", str(d), "--quiet",
                "--set", "output.dump_every=256"]
         for s in sets:

@@ -197,6 +197,8 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
     else:
         groups.append("group grains empty")
     groups.append("group mobile union fluid grains")
+    if has_fluid and case.fluid.shifting > 0:   # what fills the kernel for the particle shifting
+        groups.append("group sph_support union fluid boundary" + (" grain_surface" if S else ""))
 
     masses = []
     fluid_mass = der["particle_mass"] if has_fluid else 1.0    # without water the fluid types hold no atoms
@@ -345,6 +347,9 @@ def make_deck(case: Case, system: System, plugin_path: str | None, source: str =
                 fixes.append(f"fix             hydrostatic_grains grains sph/hydrostatic {split} grain")
     if has_fluid and case.fluid.xsph_epsilon > 0:
         fixes.append(f"fix             xsph fluid sph/xsph {case.fluid.xsph_epsilon:.10g} {der['kernel_support']:.10g}")
+    if has_fluid and case.fluid.shifting > 0:   # particle shifting (Lind et al. 2012), fix_sph_shift.md
+        fixes.append(f"fix             shift fluid sph/shift {case.fluid.shifting:.10g} {der['kernel_support']:.10g} "
+                     f"{case.fluid.spacing:.10g} sph_support")
     if has_fluid and case.fluid.shepard_every > 0:
         fixes.append(f"fix             shepard fluid sph/shepard {case.fluid.shepard_every} {der['kernel_support']:.10g}")
     if gmag > 0:

@@ -1,0 +1,332 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: fix sph/shift
+
+   Particle shifting (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys.
+   231, 1499-1523; the anti-clumping factor of Monaghan 2000, as in
+   Lind et al. eq. 10): each step every particle of the group is moved by
+
+     dr_i = -D grad C_i,   D = A (H/2) U dt,
+     grad C_i = sum_j V_j [1 + R (W_ij / W(ds))^4] grad_i W_ij,
+     V_j = m_j / rho_j,  R = 0.2,
+
+   (H the Lucy kernel support, H/2 the smoothing length of Lind et al.;
+   U the group's largest speed at that step, or a fixed value), i.e. down
+   the gradient of the particle concentration, towards a uniform
+   arrangement. The sum runs over the neighbours in the support group
+   (water, walls, a grain's surface particles: everything that fills the
+   kernel). Free surface: a particle whose kernel sum
+   lambda_i = sum_j V_j W_ij (self included) is below lambda_s is a
+   surface particle and is not shifted; a particle with a surface particle
+   within H is shifted only along the surface: the component of dr_i
+   along n_i (the direction from it to its surface neighbours, weighted
+   by W) is removed. |dr_i| is capped at cap * ds.
+
+   Hook into fix sph as fix sph/xsph: dr is evaluated in post_force of
+   step n from x^n (the state of that step's pair forces) and added to x
+   in initial_integrate of step n+1. v, vest and rho are not changed.
+------------------------------------------------------------------------- */
+
+#include "fix_sph_shift.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "update.h"
+
+#include "sph_common.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+using sph_common::lucy_w;
+using sph_common::lucy_wfd;
+
+static constexpr double ANTICLUMP_R = 0.2;   // Lind et al. (2012), after Monaghan (2000)
+
+/* ---------------------------------------------------------------------- */
+
+FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), list(nullptr)
+{
+  if (atom->rho_flag != 1)
+    error->all(FLERR, "Fix sph/shift requires atom attribute density, e.g. in atom_style sph");
+  if (narg < 7)
+    error->all(FLERR, "Illegal fix sph/shift command: fix ID group sph/shift A H ds support-group "
+               "[surface lambda_s] [cap c] [velocity U]");
+  coeff = utils::numeric(FLERR, arg[3], false, lmp);
+  cut = utils::numeric(FLERR, arg[4], false, lmp);
+  spacing = utils::numeric(FLERR, arg[5], false, lmp);
+  const int igroup2 = group->find(arg[6]);
+  if (igroup2 < 0) error->all(FLERR, "Fix sph/shift: support group {} does not exist", arg[6]);
+  support_bit = group->bitmask[igroup2];
+  lambda_s = 0.95;
+  cap = 0.05;
+  uref = -1.0;
+  for (int iarg = 7; iarg < narg; iarg += 2) {
+    if (iarg + 1 >= narg) error->all(FLERR, "Illegal fix sph/shift command: {} needs a value", arg[iarg]);
+    const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (strcmp(arg[iarg], "surface") == 0) lambda_s = val;
+    else if (strcmp(arg[iarg], "cap") == 0) cap = val;
+    else if (strcmp(arg[iarg], "velocity") == 0) uref = val;
+    else error->all(FLERR, "Illegal fix sph/shift keyword {}", arg[iarg]);
+  }
+  if (coeff < 0.0 || cut <= 0.0 || spacing <= 0.0 || spacing >= cut)
+    error->all(FLERR, "Illegal fix sph/shift command: need A >= 0, H > 0 and 0 < ds < H");
+  if (lambda_s <= 0.0 || lambda_s > 1.0 || cap <= 0.0)
+    error->all(FLERR, "Illegal fix sph/shift command: need 0 < lambda_s <= 1 and cap > 0");
+  nmax = 0;
+  ready = 0;
+  dtv = 0.0;
+  for (double &l : last) l = 0.0;
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extvector = 0;
+  comm_forward = 1;
+}
+
+FixSPHShift::~FixSPHShift()
+{
+  memory->destroy(dr);
+  memory->destroy(lambda);
+  memory->destroy(gradc);
+}
+
+int FixSPHShift::setmask()
+{
+  int mask = 0;
+  mask |= INITIAL_INTEGRATE;
+  mask |= POST_FORCE;
+  return mask;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHShift::init()
+{
+  dtv = update->dt;
+  if (!force->pair) error->all(FLERR, "Fix sph/shift requires a pair style");
+  if (cut > force->pair->cutforce + neighbor->skin)
+    error->all(FLERR, "Fix sph/shift: H = {} exceeds the neighbour list cut-off {}", cut,
+               force->pair->cutforce + neighbor->skin);
+  neighbor->add_request(this, NeighConst::REQ_FULL);
+}
+
+void FixSPHShift::init_list(int /*id*/, NeighList *ptr)
+{
+  list = ptr;
+}
+
+void FixSPHShift::reset_dt()
+{
+  dtv = update->dt;
+}
+
+void FixSPHShift::setup(int vflag)
+{
+  post_force(vflag);
+}
+
+int FixSPHShift::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) buf[m++] = lambda[list[i]];
+  return m;
+}
+
+void FixSPHShift::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) lambda[i] = buf[m++];
+}
+
+/* ----------------------------------------------------------------------
+   dr of every owned atom in the group, from x and rho of owned and ghosts
+------------------------------------------------------------------------- */
+
+void FixSPHShift::post_force(int /*vflag*/)
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(dr);
+    memory->destroy(lambda);
+    memory->destroy(gradc);
+    memory->create(dr, nmax, 3, "sph/shift:dr");
+    memory->create(lambda, nmax, "sph/shift:lambda");
+    memory->create(gradc, nmax, 3, "sph/shift:gradc");
+  }
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  if (nlocal > 0) memset(&dr[0][0], 0, sizeof(double) * 3 * nlocal);
+  for (int i = 0; i < nall; i++) lambda[i] = 1.0;
+  ready = 1;
+  for (double &l : last) l = 0.0;
+  if (coeff == 0.0) return;
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double *rho = atom->rho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  int *mask = atom->mask;
+  const int dim = domain->dimension;
+  const double cutsq = cut * cut;
+  const double w0 = lucy_w(0.0, cut, dim);
+  const double iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
+
+  // reference velocity: the group's largest speed (the same on every rank)
+  double u = uref;
+  if (u < 0.0) {
+    double umax = 0.0;
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) {
+        const double s = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+        if (s > umax) umax = s;
+      }
+    MPI_Allreduce(&umax, &u, 1, MPI_DOUBLE, MPI_MAX, world);
+    u = sqrt(u);
+  }
+  const double D = coeff * 0.5 * cut * u * dtv;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  // pass 1: kernel sum and concentration gradient of the owned group atoms
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double lam = (rho[i] > 0.0) ? mass[type[i]] / rho[i] * w0 : 0.0;
+    double gx = 0.0, gy = 0.0, gz = 0.0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & support_bit) || rho[j] <= 0.0) continue;
+      const double delx = x[i][0] - x[j][0];
+      const double dely = x[i][1] - x[j][1];
+      const double delz = x[i][2] - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsq) continue;
+      const double vj = mass[type[j]] / rho[j];
+      const double w = lucy_w(rsq, cut, dim);
+      lam += vj * w;
+      const double q = w * iwds;
+      const double f = vj * (1.0 + ANTICLUMP_R * q * q * q * q) * lucy_wfd(sqrt(rsq), cut, dim);
+      gx += f * delx;
+      gy += f * dely;
+      gz += f * delz;
+    }
+    lambda[i] = lam;
+    gradc[i][0] = gx;
+    gradc[i][1] = gy;
+    gradc[i][2] = gz;
+  }
+  comm->forward_comm(this);
+
+  // pass 2: the shift, with the free-surface treatment
+  const double capd = cap * spacing;
+  double nsurf = 0.0, nnear = 0.0, ninner = 0.0, drmax = 0.0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    if (lambda[i] < lambda_s) {
+      nsurf += 1.0;
+      continue;
+    }
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double nx = 0.0, ny = 0.0, nz = 0.0;
+    int near = 0;
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!(mask[j] & groupbit) || lambda[j] >= lambda_s) continue;
+      const double delx = x[j][0] - x[i][0];
+      const double dely = x[j][1] - x[i][1];
+      const double delz = x[j][2] - x[i][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsq) continue;
+      const double w = lucy_w(rsq, cut, dim);
+      near = 1;
+      nx += w * delx;
+      ny += w * dely;
+      nz += w * delz;
+    }
+    double d[3] = {-D * gradc[i][0], -D * gradc[i][1], -D * gradc[i][2]};
+    if (near) {
+      nnear += 1.0;
+      const double nn = sqrt(nx * nx + ny * ny + nz * nz);
+      if (nn > 0.0) {
+        nx /= nn;
+        ny /= nn;
+        nz /= nn;
+        const double dn = d[0] * nx + d[1] * ny + d[2] * nz;
+        d[0] -= dn * nx;
+        d[1] -= dn * ny;
+        d[2] -= dn * nz;
+      }
+    } else {
+      ninner += 1.0;
+    }
+    if (dim == 2) d[2] = 0.0;
+    double s = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (s > capd) {
+      const double c = capd / s;
+      for (double &dk : d) dk *= c;
+      s = capd;
+    }
+    if (s > drmax) drmax = s;
+    dr[i][0] = d[0];
+    dr[i][1] = d[1];
+    dr[i][2] = d[2];
+  }
+  double loc[3] = {nsurf, nnear, ninner}, all[3];
+  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&drmax, &last[0], 1, MPI_DOUBLE, MPI_MAX, world);
+  last[1] = all[0];
+  last[2] = all[1];
+  last[3] = all[2];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixSPHShift::initial_integrate(int /*vflag*/)
+{
+  if (!ready || coeff == 0.0) return;
+  double **x = atom->x;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (mask[i] & groupbit) {
+      x[i][0] += dr[i][0];
+      x[i][1] += dr[i][1];
+      x[i][2] += dr[i][2];
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   vector: 1 largest |dr| [m], 2 surface, 3 near-surface, 4 interior
+   particles of the last evaluation
+------------------------------------------------------------------------- */
+
+double FixSPHShift::compute_vector(int n)
+{
+  return (n >= 0 && n < 4) ? last[n] : 0.0;
+}
+
+double FixSPHShift::memory_usage()
+{
+  return 7.0 * nmax * sizeof(double);
+}

@@ -1,0 +1,58 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   lmpsed plugin: particle shifting (Lind et al. 2012, with the
+   anti-clumping term of Monaghan 2000) for particles integrated by
+   fix sph, with a free-surface treatment.
+   Documentation: fix_sph_shift.md
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(sph/shift,FixSPHShift);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SPH_SHIFT_H
+#define LMP_FIX_SPH_SHIFT_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixSPHShift : public Fix {
+ public:
+  FixSPHShift(class LAMMPS *, int, char **);
+  ~FixSPHShift() override;
+  int setmask() override;
+  void init() override;
+  void init_list(int, class NeighList *) override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void post_force(int) override;
+  void reset_dt() override;
+  double compute_vector(int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+ protected:
+  double coeff;       // A of D = A (H/2) U dt [-]
+  double cut;         // kernel support radius H [m]
+  double spacing;     // particle spacing ds [m] (the anti-clumping reference W(ds))
+  double lambda_s;    // kernel sum below which a particle is a free-surface particle [-]
+  double cap;         // largest shift per step, in ds [-]
+  double uref;        // fixed reference velocity [m/s]; < 0: the group's largest speed each step
+  double dtv;
+  int support_bit;    // group whose atoms fill the kernel (fluid, walls, grain surface particles)
+  int nmax;
+  double **dr;        // shift of owned atoms for the next step [m]
+  double *lambda;     // kernel sum of owned and ghost group atoms [-]
+  double **gradc;     // concentration gradient of owned atoms [1/m]
+  int ready;
+  double last[4];     // largest |dr| [m], surface / near-surface / interior counts of the last evaluation
+  class NeighList *list;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

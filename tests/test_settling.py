@@ -120,3 +120,39 @@ def test_report_lists_an_ensemble_as_one_row(run_a, tmp_path):
     md = (tmp_path / "rep" / "settling.md").read_text()
     assert "## Ensembles" in md and "| A | standard | 2 | 0.01 | 2 of 2 |" in md
     assert "| A | standard (calming 0.5 s) |" not in md          # the members are not rows of the run table
+
+
+def _last_frame(path):
+    """Columns and array of the last frame of a LAMMPS text dump."""
+    lines = path.read_text().splitlines()
+    k = max(i for i, s in enumerate(lines) if s.startswith("ITEM: TIMESTEP"))
+    n = int(lines[k + 3])
+    cols = lines[k + 8].split()[2:]
+    return cols, np.loadtxt(lines[k + 9:k + 9 + n])
+
+
+@pytest.mark.parametrize("shifting", [0, 2])
+def test_particle_shifting_closes_the_void_behind_the_body(tmp_path, shifting):
+    """Case A with the hydrostatic split and no background pressure (cases/settling/A_split.toml with
+    fluid.hydrostatic_split_background = 0): at t = 0.9 s (0.4 s after release) the first ring of water behind
+    the cylinder, [r_s, r_s + ds), is empty and the cylinder falls at 0.46 m/s with the void on its back; with
+    particle shifting (fluid.shifting = 2, fix sph/shift) the ring holds 6 particles (as many as ahead of the body)
+    and the cylinder is at 0.66 m/s, its terminal velocity (measured, benchmarks/settling_wake.py,
+    docs/settling.md). Bounds: <= 2 particles and < 0.55 m/s without, >= 4 and > 0.6 m/s with."""
+    sets = ["fluid.hydrostatic_split_background=0", f"fluid.shifting={shifting}", "run.time=0.9",
+            "output.dump_every=256"]
+    cmd = lmpsed_cmd("run", ROOT / "cases" / "settling" / "A_split.toml", "--out", tmp_path, "--quiet",
+                     *[a for s in sets for a in ("--set", s)])
+    subprocess.run(cmd, check=True, capture_output=True)
+    cols, a = _last_frame(tmp_path / "dump.lammpstrj")
+    c = {k: i for i, k in enumerate(cols)}
+    grain = a[a[:, c["type"]] == 3][0]
+    fluid = a[a[:, c["type"]] == 1]
+    dx, dy = fluid[:, c["x"]] - grain[c["x"]], fluid[:, c["y"]] - grain[c["y"]]
+    r = np.hypot(dx, dy)
+    behind = int(((r >= 0.015) & (r < 0.025) & (dy > 0)).sum())
+    w = -grain[c["vy"]]
+    if shifting:
+        assert behind >= 4 and w > 0.6
+    else:
+        assert behind <= 2 and w < 0.55

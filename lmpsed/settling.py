@@ -359,6 +359,44 @@ def _thesis_match(rows, label, variant):
     return None
 
 
+def _flat(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flat(v, key + "."))
+        elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            for i, x in enumerate(v):
+                out.update(_flat(x, f"{key}.{i}."))
+        else:
+            out[key] = v
+    return out
+
+
+# overrides the report shows otherwise (calming) or that do not change the physics
+_NOT_SHOWN = ("run.time", "grains.0.hold_until", "grains.0.center", "output.", "case.")
+
+
+def overrides(res) -> list[str]:
+    """The ``--set`` overrides of a run: its parameters against those of the case file it was made from
+    (``results.json["source"]``), as ``key=value``, without the calming, run time, release point and output;
+    [] when the case file is not found."""
+    from pathlib import Path
+
+    from .scenario import load_case
+
+    src = Path(res.get("source", ""))
+    if not src.is_file():
+        return []
+    try:
+        base = _flat(load_case(src).model_dump(mode="json"))
+    except Exception:
+        return []
+    run = _flat(res.get("parameters", {}))
+    return [f"{k}={run[k]}" for k in sorted(run) if k in base and run[k] != base[k]
+            and not any(k == n or (n.endswith(".") and k.startswith(n)) for n in _NOT_SHOWN)]
+
+
 def collect(run_dirs) -> list[dict]:
     """One row per settling run folder (results.json + timeseries.h5), recomputed with :func:`analyse_run`."""
     from pathlib import Path
@@ -382,7 +420,7 @@ def collect(run_dirs) -> list[dict]:
                      "particles": res.get("particles", {}).get("total"), "steps": res.get("steps"),
                      "simulated_time": res.get("simulated_time"), "nprocs": res.get("nprocs"),
                      "hold_until": p["grains"][0]["hold_until"],
-                     "depth": (p.get("tank") or {}).get("depth"), **m})
+                     "depth": (p.get("tank") or {}).get("depth"), "overrides": overrides(res), **m})
     return rows
 
 
@@ -448,6 +486,8 @@ def markdown_table(rows, thesis=None) -> str:
         status = "" if r["status"] == "ok" else f" ({r['status']})"
         if abs(r["hold_until"] - 2.0) > 1e-9:
             status += f" (calming {r['hold_until']:g} s)"
+        if r.get("overrides"):
+            status += " (" + ", ".join(r["overrides"]) + ")"
         out.append(
             f"| {r['label']} | {r['variant'] or 'standard'}{status} | {r['dim']} | {r['ds']:g} | {r['depth']} | {r['particles']} | "
             f"{f(w, '.3f')} | {f(u, '.3f')} | {'yes' if r['steady'] else 'no'} | {r['terminal_velocity_target']:.2f} | "

@@ -156,3 +156,16 @@ def test_particle_shifting_closes_the_void_behind_the_body(tmp_path, shifting):
         assert behind >= 4 and w > 0.6
     else:
         assert behind <= 2 and w < 0.55
+
+
+def test_report_names_the_overrides_of_a_run():
+    """A run made with --set is listed with its overrides (parameters against its case file), so that two rows of
+    the same case file can be told apart; calming, run time and output are not listed."""
+    from lmpsed.scenario import load_case
+    from lmpsed.settling import overrides
+
+    src = ROOT / "cases" / "settling" / "A_split.toml"
+    p = load_case(src, ["fluid.shifting=2", "grains.0.hold_until=0.3", "run.time=1.0"]).model_dump(mode="json")
+    assert overrides({"source": str(src), "parameters": p}) == ["fluid.shifting=2.0"]
+    assert overrides({"source": str(src), "parameters": load_case(src).model_dump(mode="json")}) == []
+    assert overrides({"source": "no/such/file.toml", "parameters": p}) == []

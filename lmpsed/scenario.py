@@ -142,7 +142,8 @@ class Fluid(Strict):
     # p' ~ 0 and nothing pushes it back onto the body: a void opens behind it (measured, docs/settling.md).
     # 0 = the whole column split off.
     hydrostatic_split_background: Annotated[float, Field(ge=0)] = 0.0
-    # particle shifting (Lind et al. 2012, fix sph/shift): coefficient A of D = A (h/2) U dt, usual 1-6; 0 = off.
+    # particle shifting (Lind et al. 2012, fix sph/shift): coefficient A of D = A h U dt (h = smoothing_ratio ds,
+    # half the kernel support), usual 1-6; 0 = off.
     # Moves the water down the gradient of the particle concentration, towards a uniform arrangement (free surface:
     # along it only); not in the thesis
     shifting: Annotated[float, Field(ge=0, le=10)] = 0.0

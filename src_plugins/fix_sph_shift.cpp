@@ -49,6 +49,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 using sph_common::lucy_w;
+using sph_common::lucy_w_r;
 using sph_common::lucy_wfd;
 
 static constexpr double ANTICLUMP_R = 0.2;   // Lind et al. (2012), after Monaghan (2000)
@@ -220,10 +221,11 @@ void FixSPHShift::post_force(int /*vflag*/)
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq) continue;
       const double vj = mass[type[j]] / rho[j];
-      const double w = lucy_w(rsq, cut, dim);
+      const double r = sqrt(rsq);
+      const double w = lucy_w_r(r, cut, dim);
       lam += vj * w;
       const double q = w * iwds;
-      const double f = vj * (1.0 + ANTICLUMP_R * q * q * q * q) * lucy_wfd(sqrt(rsq), cut, dim);
+      const double f = vj * (1.0 + ANTICLUMP_R * q * q * q * q) * lucy_wfd(r, cut, dim);
       gx += f * delx;
       gy += f * dely;
       gz += f * delz;

@@ -109,14 +109,19 @@ struct Column {
   }
 };
 
-// Lucy kernel W(r) for r^2 = rsq < h^2, support h: C/h^dim (1 + 3q)(1 - q)^3, q = r/h
-inline double lucy_w(double rsq, double h, int dim)
+// Lucy kernel W(r) for r < h, support h: C/h^dim (1 + 3q)(1 - q)^3, q = r/h
+inline double lucy_w_r(double r, double h, int dim)
 {
-  const double r = std::sqrt(rsq);
   const double q = r / h;
   const double u = 1.0 - q;
   const double norm = (dim == 3) ? 2.0889086280811262819e0 / (h * h * h) : 1.5915494309189533576e0 / (h * h);
   return norm * (1.0 + 3.0 * q) * u * u * u;
+}
+
+// the same from r^2
+inline double lucy_w(double rsq, double h, int dim)
+{
+  return lucy_w_r(std::sqrt(rsq), h, dim);
 }
 
 // Lucy kernel derivative dW/dr divided by r, support h (as LAMMPS' SPH pair styles)

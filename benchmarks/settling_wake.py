@@ -17,42 +17,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
-RINGS = [(1.0, 1.667), (1.667, 2.333), (2.333, 3.333)]   # in radii: [r_s, r_s + ds), ... at ds = 0.01 m
-
-
-def read_frame(path: Path, step: int):
-    """The LAMMPS text dump frame at `step`: column names and the array."""
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                raise ValueError(f"{path}: no frame at step {step}")
-            if line.startswith("ITEM: TIMESTEP"):
-                s = int(f.readline())
-                f.readline()
-                n = int(f.readline())
-                for _ in range(4):
-                    f.readline()
-                cols = f.readline().split()[2:]
-                rows = [f.readline() for _ in range(n)]
-                if s == step:
-                    return cols, np.loadtxt(rows)
-
-
-def rings(cols, a, radius, grain_type=3, fluid_type=1):
-    c = {k: i for i, k in enumerate(cols)}
-    g = a[a[:, c["type"]] == grain_type][0]
-    fl = a[a[:, c["type"]] == fluid_type]
-    dx, dy = fl[:, c["x"]] - g[c["x"]], fl[:, c["y"]] - g[c["y"]]
-    r = np.hypot(dx, dy) / radius
-    out = []
-    for lo, hi in RINGS:
-        m = (r >= lo) & (r < hi)
-        out.append({"ring_radii": [lo, hi], "ahead": int((m & (dy < 0)).sum()), "behind": int((m & (dy > 0)).sum())})
-    return {"centre_y": float(g[c["y"]]), "velocity_y": float(g[c["vy"]]), "rings": out}
+sys.path.insert(0, str(ROOT))
+from lmpsed.settling import read_dump_frame, wake_rings  # noqa: E402
 
 
 def main(argv=None):
@@ -78,8 +45,8 @@ def main(argv=None):
         res = json.loads((d / "results.json").read_text())
         dt = res["derived"]["timestep"]["dt"]
         step = int(round(args.time / dt / 256)) * 256
-        cols, a = read_frame(d / "dump.lammpstrj", step)
-        result[label] = rings(cols, a, radius=0.015) | {"time": step * dt,
+        cols, a = read_dump_frame(d / "dump.lammpstrj", step)
+        result[label] = wake_rings(cols, a, radius=0.015) | {"time": step * dt,
                                                         "terminal_velocity": res["metrics"]["terminal_velocity"]}
     (args.out / "wake.json").write_text(json.dumps(result, indent=1))
     print(f"fluid particles around the cylinder at t = {args.time} s (ahead / behind), rings in radii")

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, lmpsed_cmd
-from lmpsed.settling import steady_window
+from lmpsed.settling import read_dump_frame, steady_window, wake_rings
 
 CASE = ROOT / "cases" / "settling" / "A.toml"
 SHORT = ["--set", "grains.0.hold_until=0.5", "--set", "run.time=1.4", "--quiet"]
@@ -122,15 +122,6 @@ def test_report_lists_an_ensemble_as_one_row(run_a, tmp_path):
     assert "| A | standard (calming 0.5 s) |" not in md          # the members are not rows of the run table
 
 
-def _last_frame(path):
-    """Columns and array of the last frame of a LAMMPS text dump."""
-    lines = path.read_text().splitlines()
-    k = max(i for i, s in enumerate(lines) if s.startswith("ITEM: TIMESTEP"))
-    n = int(lines[k + 3])
-    cols = lines[k + 8].split()[2:]
-    return cols, np.loadtxt(lines[k + 9:k + 9 + n])
-
-
 @pytest.mark.parametrize("shifting", [0, 2])
 def test_particle_shifting_closes_the_void_behind_the_body(tmp_path, shifting):
     """Case A with the hydrostatic split and no background pressure (cases/settling/A_split.toml with
@@ -144,14 +135,9 @@ def test_particle_shifting_closes_the_void_behind_the_body(tmp_path, shifting):
     cmd = lmpsed_cmd("run", ROOT / "cases" / "settling" / "A_split.toml", "--out", tmp_path, "--quiet",
                      *[a for s in sets for a in ("--set", s)])
     subprocess.run(cmd, check=True, capture_output=True)
-    cols, a = _last_frame(tmp_path / "dump.lammpstrj")
-    c = {k: i for i, k in enumerate(cols)}
-    grain = a[a[:, c["type"]] == 3][0]
-    fluid = a[a[:, c["type"]] == 1]
-    dx, dy = fluid[:, c["x"]] - grain[c["x"]], fluid[:, c["y"]] - grain[c["y"]]
-    r = np.hypot(dx, dy)
-    behind = int(((r >= 0.015) & (r < 0.025) & (dy > 0)).sum())
-    w = -grain[c["vy"]]
+    wake = wake_rings(*read_dump_frame(tmp_path / "dump.lammpstrj"), radius=0.015)
+    behind = wake["rings"][0]["behind"]           # [r_s, r_s + ds)
+    w = -wake["velocity_y"]
     if shifting:
         assert behind >= 4 and w > 0.6
     else:

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/buoyancy_calibrate.py [--runs runs/buoyancy] [--only A2d] [--bracket 0.3 0.6]
         [--ds 0.0025] [--tol 0.5] [--max-trials 10] [--scan N --jobs J]
 
-For every selected case-A configuration: ``lmpsed.buoyancy.calibrate`` (bracketing root search of
+For every selected case-A configuration: ``lmpsed.calibration.calibrate`` (bracketing root search of
 coupling.psi_eq for error_pct = 0, every trial recorded) into RUNS/calibrate/<name>/; a configuration already
 calibrated there (converged calibration.json) is skipped, so the script can be resumed.
 """
@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from lmpsed import buoyancy as B  # noqa: E402
+from lmpsed.experiments import buoyancy as B  # noqa: E402
 
 
 def main():

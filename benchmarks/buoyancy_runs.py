@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/buoyancy_runs.py [--runs runs/buoyancy] [--what rule bc] [--np 1]
 
 * ``rule``: every case-A configuration with the transferred rule psi_eq(ds, dim) (median of the calibrated
-  values over the densities, ``lmpsed.reports.buoyancy.transferred_rule``) into RUNS/rule/<name>; writes
+  values over the densities, ``lmpsed.experiments.buoyancy.report.transferred_rule``) into RUNS/rule/<name>; writes
   RUNS/rule.json and RUNS/speed_caseA_2d.json with the total wall time of all case-A 2D runs (issue 6: < 10 min
   on 2 cores).
 * ``bc``: cases B and C with the rule's psi_eq for their (ds, dim) (section 5.2.3: the case-A values are used)
@@ -20,8 +20,8 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from lmpsed import buoyancy as B  # noqa: E402
-from lmpsed.reports.buoyancy import transferred_rule  # noqa: E402
+from lmpsed.experiments import buoyancy as B  # noqa: E402
+from lmpsed.experiments.buoyancy.report import transferred_rule  # noqa: E402
 
 LMPSED = str(Path(sys.executable).parent / "lmpsed")
 

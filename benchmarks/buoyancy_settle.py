@@ -21,7 +21,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from lmpsed import buoyancy as B  # noqa: E402
+from lmpsed.experiments import buoyancy as B  # noqa: E402
 
 
 def window_errors(run_dir: Path, time: float) -> dict:

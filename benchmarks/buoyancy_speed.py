@@ -19,7 +19,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from lmpsed import buoyancy as B  # noqa: E402
+from lmpsed.experiments import buoyancy as B  # noqa: E402
 
 LMPSED = str(Path(sys.executable).parent / "lmpsed")
 

@@ -13,7 +13,7 @@ protocol that makes the load-cell reading a property of the coupling and not of 
   the rho_s = 900 reading calibrated to -0.5 % in [5, 6] s reads +63 % at 20 s; with this protocol the
   rho_s = 2800 reading moves by < 0.01 N/m after 14 s).
 
-psi_eq is calibrated (``lmpsed.buoyancy.calibrate``, with a scan) on ``--calibrate-on`` (default 900, the
+psi_eq is calibrated (``lmpsed.calibration.calibrate``, with a scan) on ``--calibrate-on`` (default 900, the
 smallest |F_g*| and so the tightest bound: 1 % = 0.007 N/m in 2D), then every density of Tab. 5-3 is run with
 it. Writes OUT/<dim>d_ds<ds>/calibrate/ (the trials), OUT/<dim>d_ds<ds>/rho<rho_s>/ (the runs) and
 OUT/<dim>d_ds<ds>/transfer.{json,md}.
@@ -29,7 +29,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from lmpsed import buoyancy as B  # noqa: E402
+from lmpsed.experiments import buoyancy as B  # noqa: E402
 
 R_S = 0.015    # the sphere of Tab. 5-3
 
@@ -40,7 +40,7 @@ def one_load_cell_stiffness(dim: int) -> float:
 
 
 def protocol_sets(dim: int, time: float) -> list[str]:
-    return [f'grains.0.load_cell={{initial_force="submerged_weight", stiffness={one_load_cell_stiffness(dim)!r}}}',
+    return [f'analysis.load_cell={{grain=1, initial_force="submerged_weight", stiffness={one_load_cell_stiffness(dim)!r}}}',
             "coupling.body_fitted_fluid=true", f"run.time={time!r}",
             f"analysis.window=[{0.75 * time!r}, {time!r}]"]
 

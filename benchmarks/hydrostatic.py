@@ -19,7 +19,7 @@ Runs, one after another (never in parallel), ``lmpsed run`` for
             Antuono) and alpha_s = 0.25;
 - tank3d_long (not default): the 3D kgrad tank to 0.6 s.
 
-and tabulates results.json metrics (lmpsed/hydrostatic.py) plus, for the dam break, the same noise, mass and
+and tabulates results.json metrics (lmpsed/experiments/still_tank.py) plus, for the dam break, the same noise, mass and
 energy measures computed from its timeseries.h5.
 """
 from __future__ import annotations
@@ -108,7 +108,7 @@ def run_one(name, case, sets):
 
 def dambreak_metrics(case_path, sets, out):
     from lmpsed.builder import build_system
-    from lmpsed.hydrostatic import energy_metrics, mass_metrics, noise_metrics
+    from lmpsed.experiments.still_tank import energy_metrics, mass_metrics, noise_metrics
     from lmpsed.scenario import load_case
 
     case = load_case(ROOT / case_path, sets)
@@ -191,7 +191,7 @@ def main(argv=None):
             "Criteria (2D 0.2 x 0.1 m, 3D 0.1 m cube; ds = 0.005 m, c_s = 14 m/s): pressure on the vertical centre "
             "line within 2% of rho g H of rho g (H - z) (up to h below the surface), surface spread <= ds = 0.005 m, "
             "no particle outside the walls. `plain` = no density diffusion (LAMMPS sph/taitwater alone); "
-            "`delta` = the case's density diffusion (Fourtakas, 0.1). Metrics from lmpsed/hydrostatic.py.", ""]
+            "`delta` = the case's density diffusion (Fourtakas, 0.1). Metrics from lmpsed/experiments/still_tank.py.", ""]
     text.append(table(results, list(results)))
     pairs = [(n, n.replace("_delta", "_plain")) for n in results if n.endswith("_delta")
              and n.replace("_delta", "_plain") in results]

@@ -24,7 +24,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from lmpsed.scenario import load_case  # noqa: E402
-from lmpsed.settling import ensemble_offsets, ensemble_summary  # noqa: E402
+from lmpsed.experiments.settling import ensemble_offsets, ensemble_summary  # noqa: E402
 
 def run_member(lmpsed: Path, case_file: Path, center, offset: float, sets: list[str], out: Path) -> dict:
     pos = [center[0] + offset] + list(center[1:])

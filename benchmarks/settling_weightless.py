@@ -51,7 +51,7 @@ def main(argv=None) -> int:
     system = build_system(case)
     water = (system.type == FLUID) | (system.type == BOUNDARY)
     system.rho[water] = case.fluid.rest_density
-    deck = make_deck(case, system, str(build()))
+    deck = make_deck(system, str(build()))
     deck.setup = weightless_setup(deck.setup)
     if is_root():
         deck.write(out)

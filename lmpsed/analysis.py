@@ -1,33 +1,17 @@
-"""Metrics of a finished run, from its time series (one function per kind of case)."""
+"""Metrics of a finished run, from its time series: the generic trajectory metrics of every run and those of
+the case's experiment plug-in (:mod:`lmpsed.experiments`, its ``metrics`` hook)."""
 from __future__ import annotations
 
-import math
 
-import numpy as np
-
-from . import physics
-
-
-def analyse_case(case, system, series: dict) -> tuple[dict, dict]:
+def analyse_case(case, system, series) -> tuple[dict, dict]:
     """``(metrics, reference)`` for the case's ``[analysis] kind``."""
-    kind = case.analysis.kind
+    from . import experiments
+
     metrics = trajectory_metrics(case, system, series)
     reference = dict(case.analysis.reference)
-    if kind == "settling":
-        from .settling import settling_metrics
-
-        m, r = settling_metrics(case, system, series)
-        metrics.update(m), reference.update(r)
-    elif kind == "buoyancy":
-        from .buoyancy import buoyancy_metrics
-
-        m, r = buoyancy_metrics(case, system, series)
-        metrics.update(m), reference.update(r)
-    elif kind == "hydrostatic":
-        from .hydrostatic import hydrostatic_metrics
-
-        m, r = hydrostatic_metrics(case, system, series)
-        metrics.update(m), reference.update(r)
+    m, r = experiments.hook(case.analysis.kind, "metrics", case, system, series, default=({}, {}))
+    metrics.update(m)
+    reference.update(r)
     return metrics, reference
 
 
@@ -39,7 +23,7 @@ def trajectory_metrics(case, system, series) -> dict:
     for g in system.grains:
         key = f"grain{g.index}/position_{up}"
         if key in series and len(series[key]):
-            out[f"grain{g.index}_final_{'vertical'}_position"] = float(series[key][-1])
+            out[f"grain{g.index}_final_vertical_position"] = float(series[key][-1])
             out[f"grain{g.index}_initial_vertical_position"] = float(series[key][0])
             out[f"grain{g.index}_final_vertical_velocity"] = float(series[f"grain{g.index}/velocity_{up}"][-1])
     return out

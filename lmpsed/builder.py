@@ -1,8 +1,16 @@
 """Case builder: expand a validated :class:`~lmpsed.scenario.Case` into particles and derived parameters.
 
-``build_system(case)`` returns a :class:`System`: per-particle arrays (positions, LAMMPS types, diameters,
-masses, SPH densities), the grains, the force-law walls and every derived number (mass, B, h, support,
-stiffnesses, time step with the limit that set it), each computed by :mod:`lmpsed.physics`.
+``build_system(case)`` returns a :class:`System`, the complete intermediate representation of a run: per-particle
+arrays (positions, LAMMPS types, diameters, masses, SPH densities), the grains, the force-law walls, the resolved
+model settings the deck needs (``fluid``, ``coupling``, ``material``, ``run``, ``timeseries``), the experiment's
+instruments and every derived number (mass, B, h, support, stiffnesses, time step with the limit that set it),
+each computed by :mod:`lmpsed.physics`. The deck (:mod:`lmpsed.deck`) reads the System only, never the case;
+:meth:`System.save` writes it beside a run (``system.json``, ``system.npz``) and :func:`load_system` reads it
+back, so that post-processing never rebuilds the particles.
+
+The case's experiment (``[analysis] kind``, :mod:`lmpsed.experiments`) may add instruments in its ``build``
+hook: ``system.instruments[name]`` (data for its deck part) and ``system.timestep_limits`` (extra time-step
+candidates).
 
 LAMMPS types: 1 = fluid, 2 = fixed boundary particles (fix sph/stationary), 3.. = one type per grain
 (so each grain's MLJ stiffness, which depends on its radius (5.1), has its own pair coefficients); with
@@ -10,9 +18,11 @@ LAMMPS types: 1 = fluid, 2 = fixed boundary particles (fix sph/stationary), 3.. 
 """
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -33,7 +43,6 @@ class GrainSpec:
     hold_until: float
     fixed: bool
     velocity: list
-    load_cell: dict | None     # {"stiffness", "anchor", "initial_force"}
     mlj: dict                  # k, d_w0, D_w, friction, friction_slope, damping, reference_force
     surface: tuple | None = None   # boundary_particles coupling: (first, last) atom ID of its surface particles
 
@@ -62,6 +71,17 @@ class System:
     walls: list = field(default_factory=list)
     derived: dict = field(default_factory=dict)
     surface_type: int = 0      # LAMMPS type of the grains' surface particles (0: MLJ coupling, none)
+    # the resolved model settings (the deck reads these, never the case)
+    name: str = ""
+    description: str = ""
+    experiment: str = "trajectory"   # [analysis] kind: the plug-in whose deck part (instruments) is added
+    fluid: SimpleNamespace | None = None      # fluid model: every [fluid] setting but the blocks
+    coupling: SimpleNamespace | None = None   # method, no_slip, no_slip_mode
+    material: dict = field(default_factory=dict)   # grain material: youngs_modulus (effective), poisson, ...
+    run: SimpleNamespace | None = None        # time, thermo_interval, dump_every, dump_quantities, output_interval
+    timeseries: dict = field(default_factory=dict)  # user time series: name -> LAMMPS equal-style expression
+    instruments: dict = field(default_factory=dict)  # the experiment's instruments (its deck part reads them)
+    timestep_limits: dict = field(default_factory=dict)  # extra time-step candidates (name -> s)
 
     @property
     def ntypes(self) -> int:
@@ -75,6 +95,53 @@ class System:
         if self.surface_type:
             out["grain_surface"] = int(np.sum(self.type == self.surface_type))
         return out
+
+    ARRAYS = ("x", "type", "diameter", "mass", "rho")
+
+    def to_dict(self) -> dict:
+        """Everything but the per-particle arrays, as JSON-ready data (:meth:`save`)."""
+        out = {k: getattr(self, k) for k in ("dimension", "box_lo", "box_hi", "periodic", "derived", "surface_type",
+                                             "name", "description", "experiment", "material", "timeseries",
+                                             "instruments", "timestep_limits")}
+        for k in ("fluid", "coupling", "run"):
+            v = getattr(self, k)
+            out[k] = vars(v) if v is not None else None
+        out["grains"] = [{**asdict(g), "centers": np.asarray(g.centers).tolist()} for g in self.grains]
+        out["walls"] = [{**asdict(w), "region": w.region.model_dump(mode="json")} for w in self.walls]
+        return _jsonable(out)
+
+    def save(self, folder) -> None:
+        """``system.json`` (all but the particle arrays) and ``system.npz`` (the arrays) in ``folder``."""
+        folder = Path(folder)
+        (folder / "system.json").write_text(json.dumps(self.to_dict(), indent=1) + "\n")
+        np.savez_compressed(folder / "system.npz", **{k: getattr(self, k) for k in self.ARRAYS})
+
+
+def load_system(folder) -> System:
+    """The :class:`System` a run saved in ``folder`` (:meth:`System.save`), without rebuilding anything."""
+    folder = Path(folder)
+    d = json.loads((folder / "system.json").read_text())
+    with np.load(folder / "system.npz") as f:
+        arrays = {k: f[k] for k in System.ARRAYS}
+    grains = [GrainSpec(**{**g, "centers": np.asarray(g["centers"], float),
+                           "surface": tuple(g["surface"]) if g.get("surface") else None}) for g in d.pop("grains")]
+    walls = [WallSpec(**{**w, "region": Region.model_validate(w["region"])}) for w in d.pop("walls")]
+    ns = {k: SimpleNamespace(**d.pop(k)) if d.get(k) is not None else d.pop(k) for k in ("fluid", "coupling", "run")}
+    return System(**d, **ns, **arrays, grains=grains, walls=walls)
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, (np.floating, np.integer)):
+        return obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def lattice(lo, hi, ds) -> np.ndarray:
@@ -138,62 +205,25 @@ def expand_tank(case: Case) -> tuple[list, list, list]:
 
 
 def build_system(case: Case) -> System:
-    d = case.dimension
-    up = d - 1
-    g_vec = case.gravity_vector()
-    g = math.sqrt(sum(c * c for c in g_vec))
-    xs, types, rhos = [], [], []
-    derived: dict = {"gravity_vector": g_vec}
-    fluid = case.fluid
-    laws: list[Wall] = list(case.walls)
-    if fluid is not None:
-        ds = fluid.spacing
-        rho0 = fluid.rest_density
-        B = physics.tait_coefficient(fluid.sound_speed, rho0)
-        h = smoothing_length(case)
-        m = physics.particle_mass(ds, d, rho0)
-        derived.update(spacing=ds, smoothing_length=h, kernel_support=2.0 * h, particle_mass=m, tait_B=B,
-                       rest_density=rho0, sound_speed=fluid.sound_speed,
-                       lammps_alpha=fluid.alpha * h / (2.0 * h))
-        blocks = [b.model_dump() for b in fluid.blocks]
-        wall_boxes = []
-        particle_walls = [w for w in laws if w.kind == "particles"]
-        laws = [w for w in laws if w.kind != "particles"]
-        for w in particle_walls:
-            if w.region.style != "block":
-                raise ValueError("walls of kind 'particles' need a block region")
-            wall_boxes.append({"lo": w.region.lo, "hi": w.region.hi})
-        if case.tank is not None:
-            tb, tw, tl = expand_tank(case)
-            blocks += tb
-            wall_boxes += tw
-            laws += tl
-        surface_of_water = None
-        for b in blocks:
-            pts = lattice(b["lo"], b["hi"], ds)
-            surf = b.get("surface") if b.get("surface") is not None else b["hi"][up]
-            surface_of_water = surf if surface_of_water is None else max(surface_of_water, surf)
-            rho = _hydrostatic(pts[:, up], surf, rho0, B, g) if b.get("hydrostatic", True) else np.full(len(pts), rho0)
-            xs.append(pts), types.append(np.full(len(pts), FLUID)), rhos.append(rho)
-        for wbox in wall_boxes:
-            pts = lattice(wbox["lo"], wbox["hi"], ds)
-            surf = surface_of_water if surface_of_water is not None else wbox["hi"][up]
-            xs.append(pts), types.append(np.full(len(pts), BOUNDARY))
-            rhos.append(_hydrostatic(pts[:, up], surf, rho0, B, g))
-        derived["water_surface"] = surface_of_water
-    x = np.concatenate(xs) if xs else np.zeros((0, 3))
-    typ = np.concatenate(types).astype(int) if types else np.zeros(0, int)
-    rho = np.concatenate(rhos) if rhos else np.zeros(0)
-    diameter = np.zeros(len(x))
-    mass = np.full(len(x), derived.get("particle_mass", 0.0))
+    """The :class:`System` of ``case`` (module docstring); raises ValueError naming the field on geometry that
+    cannot run (particles outside the domain, grains overlapping each other or a wall)."""
+    from . import experiments
 
-    system = System(d, list(case.domain.lo), list(case.domain.hi),
-                    list(case.domain.periodic or [False] * d), x, typ, diameter, mass, rho, derived=derived)
+    d = case.dimension
+    derived: dict = {"gravity_vector": case.gravity_vector()}
+    system = System(d, list(case.domain.lo), list(case.domain.hi), list(case.domain.periodic or [False] * d),
+                    np.zeros((0, 3)), np.zeros(0, int), np.zeros(0), np.zeros(0), np.zeros(0), derived=derived)
+    _settings(case, system)
+    laws = [w for w in case.walls if w.kind != "particles"]
+    blocks = []
+    if case.fluid is not None:
+        blocks, tank_laws = _add_fluid(case, system)
+        laws += tank_laws
     _add_grains(case, system)
     body_fitted = case.coupling.body_fitted_fluid
     if body_fitted is None:
         body_fitted = case.coupling.method == "boundary_particles"
-    if body_fitted and system.grains and fluid is not None:
+    if body_fitted and system.grains and case.fluid is not None:
         _body_fitted_fluid(case, system, blocks)
     _remove_fluid_inside_grains(system)
     if case.coupling.method == "boundary_particles" and system.grains:
@@ -201,12 +231,130 @@ def build_system(case: Case) -> System:
     if system.grains:
         gs = min(system.grains, key=lambda s: s.radius)
         derived["youngs_modulus"] = case.material.effective_youngs_modulus(gs.radius, gs.density)
+        system.material["youngs_modulus"] = derived["youngs_modulus"]
     for i, w in enumerate(laws, start=1):
         system.walls.append(WallSpec(i, w.kind, w.region, w.grains, _wall_params(case, system, w)))
     _check_inside(case, system)
+    _check_grain_overlaps(system)
+    _check_grains_in_walls(case, system)
+    experiments.hook(case.analysis.kind, "build", case, system)
     derived["timestep"] = time_step(case, system)
     derived["counts"] = system.counts
     return system
+
+
+def _settings(case: Case, system: System) -> None:
+    """The resolved model settings the deck reads (System docstring)."""
+    system.name, system.description = case.case.name, case.case.description
+    system.experiment = case.analysis.kind
+    if case.fluid is not None:
+        system.fluid = SimpleNamespace(**case.fluid.model_dump(exclude={"blocks"}))
+        system.fluid.water_level = None     # set by _add_fluid
+    c = case.coupling
+    system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode)
+    m = case.material
+    system.material = {"poisson": m.poisson, "friction": m.friction, "rolling_friction": m.rolling_friction,
+                       "restitution": m.restitution, "impact_velocity": m.impact_velocity}
+    r, o = case.run, case.output
+    system.run = SimpleNamespace(time=r.time, thermo_interval=r.thermo_interval, output_interval=r.output_interval,
+                                 dump_interval=r.dump_interval, dump_every=o.dump_every,
+                                 dump_quantities=list(o.dump_quantities))
+    system.timeseries = dict(o.timeseries)
+
+
+def _add_fluid(case: Case, system: System) -> tuple[list, list]:
+    """Water blocks and walls of fixed particles (the ``[tank]`` expanded); returns (blocks, force-law walls of
+    the tank)."""
+    d, up, fluid, derived = case.dimension, case.dimension - 1, case.fluid, system.derived
+    g = math.sqrt(sum(c * c for c in derived["gravity_vector"]))
+    ds, rho0 = fluid.spacing, fluid.rest_density
+    B = physics.tait_coefficient(fluid.sound_speed, rho0)
+    h = smoothing_length(case)
+    m = physics.particle_mass(ds, d, rho0)
+    derived.update(spacing=ds, smoothing_length=h, kernel_support=2.0 * h, particle_mass=m, tait_B=B,
+                   rest_density=rho0, sound_speed=fluid.sound_speed, lammps_alpha=fluid.alpha * h / (2.0 * h))
+    blocks = [b.model_dump() for b in fluid.blocks]
+    wall_boxes = [{"lo": w.region.lo, "hi": w.region.hi} for w in case.walls if w.kind == "particles"]
+    laws = []
+    if case.tank is not None:
+        tb, tw, laws = expand_tank(case)
+        blocks += tb
+        wall_boxes += tw
+    xs, types, rhos = [], [], []
+    surface_of_water = None
+    for b in blocks:
+        pts = lattice(b["lo"], b["hi"], ds)
+        surf = b.get("surface") if b.get("surface") is not None else b["hi"][up]
+        surface_of_water = surf if surface_of_water is None else max(surface_of_water, surf)
+        rho = _hydrostatic(pts[:, up], surf, rho0, B, g) if b.get("hydrostatic", True) else np.full(len(pts), rho0)
+        xs.append(pts), types.append(np.full(len(pts), FLUID)), rhos.append(rho)
+    for wbox in wall_boxes:
+        pts = lattice(wbox["lo"], wbox["hi"], ds)
+        surf = surface_of_water if surface_of_water is not None else wbox["hi"][up]
+        xs.append(pts), types.append(np.full(len(pts), BOUNDARY))
+        rhos.append(_hydrostatic(pts[:, up], surf, rho0, B, g))
+    derived["water_surface"] = surface_of_water
+    system.fluid.water_level = surface_of_water
+    system.x = np.concatenate(xs) if xs else np.zeros((0, 3))
+    system.type = np.concatenate(types).astype(int) if types else np.zeros(0, int)
+    system.rho = np.concatenate(rhos) if rhos else np.zeros(0)
+    system.diameter = np.zeros(len(system.x))
+    system.mass = np.full(len(system.x), m)
+    return blocks, laws
+
+
+def _check_grain_overlaps(system: System, rel_tol: float = 1e-6) -> None:
+    """Refuse grains that overlap each other by more than ``rel_tol`` of the smaller radius (touching is
+    allowed): a Hertz contact that starts compressed explodes on the first step."""
+    d = system.dimension
+    c = [(gs.index, k, np.asarray(x[:d], float), float(r)) for gs in system.grains
+         for k, (x, r) in enumerate(zip(gs.centers, _radii(system, gs)))]
+    if len(c) < 2:
+        return
+    pts = np.array([x for _, _, x, _ in c])
+    rad = np.array([r for *_, r in c])
+    for i in range(len(c) - 1):
+        dist = np.linalg.norm(pts[i + 1:] - pts[i], axis=1)
+        gap = dist - (rad[i + 1:] + rad[i])
+        bad = np.flatnonzero(gap < -rel_tol * np.minimum(rad[i + 1:], rad[i]))
+        if len(bad):
+            j = i + 1 + int(bad[0])
+            raise ValueError(f"grains.{c[i][0] - 1}: grain {c[i][1]} at {pts[i].tolist()} overlaps grain {c[j][1]} "
+                             f"of grains.{c[j][0] - 1} at {pts[j].tolist()} by {-gap[bad[0]]:.4g} m (centre distance "
+                             f"must be >= the sum of the radii)")
+
+
+def _radii(system: System, gs: GrainSpec) -> np.ndarray:
+    """Per-grain radii of a grain entry (a bed has its own per grain)."""
+    sel = np.flatnonzero(system.type == gs.type)[:len(gs.centers)]
+    if len(sel) == len(gs.centers):
+        return system.diameter[sel] / 2.0
+    return np.full(len(gs.centers), gs.radius)
+
+
+def _check_grains_in_walls(case: Case, system: System) -> None:
+    """Refuse a grain whose sphere reaches into a wall of fixed particles or through a force-law plane it
+    collides with (``grains = true``)."""
+    d = system.dimension
+    boxes = [(f"walls.{i}", w.region) for i, w in enumerate(case.walls) if w.kind == "particles"]
+    for gs in system.grains:
+        for x, r in zip(gs.centers, _radii(system, gs)):
+            x = np.asarray(x[:d], float)
+            for name, reg in boxes:
+                lo, hi = np.asarray(reg.lo, float), np.asarray(reg.hi, float)
+                nearest = np.clip(x, lo, hi)
+                if np.linalg.norm(x - nearest) < r * (1.0 - 1e-6):
+                    raise ValueError(f"grains.{gs.index - 1}: the grain at {x.tolist()} (radius {r:g} m) reaches "
+                                     f"into the particle wall {name} [{reg.lo}, {reg.hi}]")
+            for w in system.walls:
+                reg = w.region
+                if w.grains and reg.style == "plane" and reg.side == "in":
+                    n = np.asarray(reg.normal[:d], float)
+                    dist = float(np.dot(x - np.asarray(reg.point[:d], float), n / np.linalg.norm(n)))
+                    if dist < r * (1.0 - 1e-6):
+                        raise ValueError(f"grains.{gs.index - 1}: the grain at {x.tolist()} (radius {r:g} m) lies "
+                                         f"{dist:.4g} m from the wall plane through {reg.point} (wall {w.index}); it "
+                                         f"must be at least its radius away on the water side")
 
 
 def _hydrostatic(z, surface, rho0, B, g):
@@ -240,25 +388,9 @@ def _add_grains(case: Case, system: System) -> None:
             spacing = gr.spacing or 2.0 * gr.radius
             centers = lattice(gr.lo, gr.hi, spacing)
         m = grain_mass(gr.radius, gr.density, d)
-        load_cell = None
-        if gr.load_cell is not None:
-            f0 = gr.load_cell.initial_force
-            if f0 == "submerged_weight":
-                f0 = abs(physics.submerged_weight(gr.radius, gr.density, rho_f, dim=d, g=g))
-            if gr.load_cell.stiffness is not None:
-                k_lc = gr.load_cell.stiffness
-                overlap = f0 / k_lc
-            else:
-                overlap = gr.load_cell.overlap
-                k_lc = f0 / overlap
-            # the spring pulls towards its anchor: above the grain for a heavy one, below for a light one
-            sign = 1.0 if gr.density > rho_f else -1.0
-            up = -g_vec / g if g > 0 else np.eye(3)[d - 1]
-            anchor = centers[0] + sign * overlap * up
-            load_cell = {"stiffness": k_lc, "anchor": anchor.tolist(), "initial_force": f0, "overlap": overlap}
-        mlj = _grain_mlj(case, gr, centers)
+        mlj = _grain_mlj(case, system, gr, centers)
         spec = GrainSpec(i, FIRST_GRAIN + i - 1, centers, gr.radius, gr.density, m, gr.hold_until, gr.fixed,
-                         (list(gr.velocity or [0.0] * d) + [0.0])[:3], load_cell, mlj)
+                         (list(gr.velocity or [0.0] * d) + [0.0])[:3], mlj)
         system.grains.append(spec)
         n = len(centers)
         system.x = np.vstack([system.x, centers])
@@ -429,7 +561,7 @@ def _add_grain_surfaces(case: Case, system: System) -> None:
     der["surface_particles_per_grain"] = [(g.surface[1] - g.surface[0] + 1) // len(g.centers) for g in system.grains]
 
 
-def _grain_mlj(case: Case, gr, centers) -> dict:
+def _grain_mlj(case: Case, system: System, gr, centers) -> dict:
     """MLJ parameters of the fluid-grain law, eq. (5.1): k = F ((h + r) / (h (1 - psi_eq)))^4."""
     if case.fluid is None or case.coupling.method != "mlj":
         return {}
@@ -440,17 +572,17 @@ def _grain_mlj(case: Case, gr, centers) -> dict:
     if c.reference_force in ("pressure", "pressure_hydrostatic"):
         # section 5.5: k follows each fluid particle's own pressure (pair mlj/pressure); this k (hydrostatic at the
         # grain's lowest point, the largest static value) is for the time step estimate and the report only
-        surface = case.tank.depth if case.tank else max(b.hi[d - 1] for b in case.fluid.blocks)
+        surface = system.derived["water_surface"]
         depth = max(surface - float(centers[0][d - 1]) + gr.radius, ds)
         force = depth * rho_f * g * ds ** (d - 1)
         basis = "pressure: F = max(p_f, F_min / ds^(dim-1)) ds^(dim-1) per fluid particle (mlj/pressure)"
     elif c.reference_force == "hydrostatic":
-        surface = case.tank.depth if case.tank else max(b.hi[d - 1] for b in case.fluid.blocks)
+        surface = system.derived["water_surface"]
         depth = max(surface - float(centers[0][d - 1]), ds)
         force = depth * rho_f * g * ds ** (d - 1)          # section 5.2.1
         basis = f"hydrostatic: (h_f - z_s) rho_f g ds^(dim-1), h_f - z_s = {depth:.4g} m"
     elif c.reference_force == "dynamic":
-        w = c.reference_velocity or reference_settling_velocity(gr.radius, gr.density, rho_f, d, g)
+        w = c.reference_velocity or unhindered_terminal_velocity(gr.radius, gr.density, rho_f, d, g)
         force = 0.5 * rho_f * w ** 2 * ds ** (d - 1)       # section 5.3.1
         basis = f"dynamic: 0.5 rho_f w_s^2 ds^(dim-1), w_s = {w:.4g} m/s"
     else:
@@ -469,8 +601,9 @@ def _grain_mlj(case: Case, gr, centers) -> dict:
                if c.reference_force in ("pressure", "pressure_hydrostatic") else {})}
 
 
-def reference_settling_velocity(radius, rho_s, rho_f, dim, g=9.81) -> float:
-    """Unhindered terminal velocity: sphere with C_D = 0.44 (5.3) or cylinder with C_D = 1.2 (5.5)."""
+def unhindered_terminal_velocity(radius, rho_s, rho_f, dim, g=9.81) -> float:
+    """The grain's unhindered terminal velocity, the velocity scale of the dynamic MLJ reference force (section
+    5.3.1): sphere with C_D = 0.44 (5.3) or cylinder with C_D = 1.2 (5.5)."""
     cd = 0.44 if dim == 3 else 1.2
     return float(physics.terminal_velocity(radius, rho_s, rho_f, cd, dim=dim, g=g))
 
@@ -484,7 +617,7 @@ def _wall_params(case: Case, system: System, w: Wall) -> dict:
     d, ds, rho_f = case.dimension, case.fluid.spacing, case.fluid.rest_density
     h = smoothing_length(case)
     g = math.sqrt(sum(v * v for v in case.gravity_vector()))
-    column = w.water_column or (case.tank.depth if case.tank else system.derived.get("water_surface") or h)
+    column = w.water_column or system.derived.get("water_surface") or h
     force = w.reference_force if w.reference_force != "water_column" else column * rho_f * g * ds ** (d - 1)
     d_eq = w.psi_eq * h
     if w.support == "kernel":
@@ -517,7 +650,7 @@ def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> di
     out = {"support": "kernel", "rho0": rho_f, "c_s": case.fluid.sound_speed, "kernel_support": support,
            "spacing": ds, "m_w": system.derived["particle_mass"],
            "rows": int(math.ceil(support / ds - 0.5 - 1e-9)), "gravity": list(case.gravity_vector()),
-           "surface": float(case.tank.depth if case.tank else system.derived.get("water_surface") or 0.0),
+           "surface": float(system.derived.get("water_surface") or 0.0),
            "reference_force": force}
     d_w0 = 0.5 * ds              # the first layer's height above the plane: the barrier is zero from there up
     if w.kind == "mlj":
@@ -566,9 +699,7 @@ def time_step(case: Case, system: System) -> dict:
             k_eff = 4.0 * mlj["k"] ** 0.25 * mlj["reference_force"] ** 0.75 / (mlj["d_w0"] + gs.radius)
             period = 2.0 * math.pi * math.sqrt(system.derived["particle_mass"] / k_eff)
             cands[f"mlj_oscillation grain{gs.index} (T/20)"] = period / 20.0
-        if gs.load_cell:
-            period = 2.0 * math.pi * math.sqrt(gs.mass / gs.load_cell["stiffness"])
-            cands[f"load_cell grain{gs.index} (T/50)"] = period / 50.0
+    cands.update(system.timestep_limits)     # the experiment's instruments (e.g. a spring's period)
     if system.grains and (any(w.grains for w in system.walls) or sum(len(g.centers) for g in system.grains) > 1):
         gs = min(system.grains, key=lambda s: s.radius)
         mat = case.material

@@ -90,6 +90,13 @@ def _cmd_run(args) -> int:
     out = Path(args.out or f"runs/{case.case.name}")
     if args.np and args.np > 1 and os.environ.get("LMPSED_INNER") != "1":
         from ._mpi import mpi_bin
+        from .builder import build_system
+
+        try:   # the geometry checks too, before mpirun starts
+            build_system(case)
+        except ValueError as exc:
+            print(f"lmpsed: {exc}", file=sys.stderr)
+            return 2
 
         cmd = [mpi_bin("mpirun"), "-np", str(args.np), sys.executable, "-m", "lmpsed", "run", str(args.case),
                "--out", str(out)] + sum((["--set", s] for s in args.set), [])
@@ -118,7 +125,7 @@ def _cmd_run(args) -> int:
 
 
 def _cmd_calibrate(args) -> int:
-    from .buoyancy import calibrate
+    from .calibration import calibrate
 
     _load(args)   # validate the case before any run
     if "=" not in args.target:
@@ -130,7 +137,7 @@ def _cmd_calibrate(args) -> int:
               file=sys.stderr)
         return 2
     if args.max_drift is not None and args.max_drift <= 0:
-        print(f"lmpsed: --max-drift must be > 0 (per cent of F_g*), got {args.max_drift}", file=sys.stderr)
+        print(f"lmpsed: --max-drift must be > 0, got {args.max_drift}", file=sys.stderr)
         return 2
     if args.jobs < 1:
         print(f"lmpsed: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
@@ -140,7 +147,8 @@ def _cmd_calibrate(args) -> int:
     print(f"lmpsed: calibrating {param} of {args.case} for {metric} = {value} (tol {args.tol}) -> {out}")
     s = calibrate(args.case, out, param=param, metric=metric.strip(), target=float(value),
                   bracket=tuple(args.bracket), tol=args.tol, max_trials=args.max_trials, extra_sets=args.set,
-                  np_=args.np, scan=args.scan, jobs=args.jobs, max_drift=args.max_drift)
+                  np_=args.np, scan=args.scan, jobs=args.jobs, max_drift=args.max_drift,
+                  drift_metric=args.drift_metric if args.max_drift is not None else None)
     print(f"lmpsed: {param} = {s['calibrated_value']} -> {metric} = {s['best_metric']} "
           f"({'converged' if s['converged'] else 'NOT converged'}, {s['n_trials']} trials, "
           f"{s['total_wall_time_s']:.0f} s); trials in {out / 'calibration.json'}, best run in {out / 'best'}")
@@ -148,10 +156,10 @@ def _cmd_calibrate(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from .reports import build_report
+    from . import experiments
 
-    paths = build_report(args.experiment, runs=Path(args.runs or f"runs/{args.experiment}"),
-                         out=Path(args.out) if args.out else None)
+    runs = Path(args.runs or f"runs/{args.experiment}")
+    paths = experiments.get(args.experiment).report(runs, Path(args.out) if args.out else runs)
     for p in paths:
         print(f"wrote {p}")
     return 0
@@ -191,12 +199,16 @@ def main(argv=None) -> int:
                    help="first evaluate N equally spaced values across the bracket (they count as trials), then "
                         "refine in the sign-changing interval closest to the target: for a response with jumps")
     s.add_argument("--jobs", type=int, default=1, help="trials of the scan run at the same time (default 1)")
-    s.add_argument("--max-drift", type=float, default=None, metavar="PCT",
-                   help="a trial whose load_cell_drift_pct exceeds PCT in magnitude is no reading (still drifting)")
+    s.add_argument("--max-drift", type=float, default=None, metavar="X",
+                   help="a trial whose drift metric exceeds X in magnitude is no reading (still drifting)")
+    s.add_argument("--drift-metric", default="load_cell_drift_pct",
+                   help="the metric --max-drift applies to (default load_cell_drift_pct, %% of F_g*)")
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="extra overrides")
     s.set_defaults(func=_cmd_calibrate)
     s = sub.add_parser("report", help="build an experiment's report (Markdown table and PNG) from its runs")
-    s.add_argument("experiment", choices=["buoyancy", "settling"])
+    from . import experiments
+
+    s.add_argument("experiment", choices=[n for n, m in experiments.registry().items() if hasattr(m, "report")])
     s.add_argument("--runs", help="folder of the runs (default runs/<experiment>)")
     s.add_argument("--out", help="report folder (default: the runs folder)")
     s.set_defaults(func=_cmd_report)

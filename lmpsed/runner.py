@@ -6,11 +6,15 @@ Everything a run writes lands in its output folder:
 - ``log.lammps``: LAMMPS' own log
 - ``timeseries.h5``: every time series (``/time`` and one dataset per quantity, e.g.
   ``/grain1/position_y``), written after every chunk so that a failed run keeps what it had
+- ``system.json``, ``system.npz``: the built system (the deck's intermediate representation), so that
+  post-processing never rebuilds particles (:func:`lmpsed.builder.load_system`)
 - ``results.json``: status, metrics, reference values, parameters (the case and every derived number),
-  versions, wall time, steps
+  versions, wall time, steps; written when the run starts (``"status": "running"``) and brought up to date
+  after every chunk, so that a killed run leaves one
 
-A failing run (LAMMPS error, lost atoms, NaN) stops with LAMMPS' message in ``results.json["error"]`` and
-raises :class:`RunFailed`; the files written so far stay.
+A failing run (LAMMPS error, lost atoms, NaN) stops with LAMMPS' message in ``results.json["error"]``
+(``"status": "failed"``) and raises :class:`RunFailed`; the files written so far stay. An exception in the
+analysis gives ``"status": "analysis_failed"`` with its message in ``analysis_error``.
 """
 from __future__ import annotations
 
@@ -24,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from .builder import build_system
+from .builder import _jsonable, build_system
 from .deck import make_deck
 from .engine import Engine, LammpsError, is_root, root_print
 from .scenario import Case
@@ -51,7 +55,8 @@ def versions() -> dict:
 
 
 def prepare(case: Case, out: Path, source: str = "<case>", plugin: bool = True):
-    """Build the system and its deck; write the deck and data file into ``out`` (rank 0)."""
+    """Build the system and its deck; write the deck, the data file and the system (``system.json``,
+    ``system.npz``) into ``out`` (rank 0)."""
     from .plugin import build
 
     system = build_system(case)
@@ -59,71 +64,30 @@ def prepare(case: Case, out: Path, source: str = "<case>", plugin: bool = True):
     if plugin:
         from .engine import world
         plugin_path = world().bcast(plugin_path, root=0)
-    deck = make_deck(case, system, plugin_path, source=source, version=__version__)
+    deck = make_deck(system, plugin_path, source=source, version=__version__)
     if is_root():
         deck.write(out)
+        system.save(out)
     return system, deck
 
 
-def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool = True,
-             analyse=None) -> dict:
-    """Run ``case`` with output in ``out``; return the results dictionary (also written to results.json)."""
-    from .analysis import analyse_case
-
+def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool = True) -> dict:
+    """Run ``case`` with output in ``out``; return the results dictionary (also written to results.json, with
+    ``"status": "running"`` from the start and brought up to date after every chunk)."""
     out = Path(out)
     if is_root():
         out.mkdir(parents=True, exist_ok=True)
     t_wall0 = time.perf_counter()
     system, deck = prepare(case, out, source)
-    nproc = _nprocs()
-    results = {
-        "status": "running", "case": case.case.name, "source": source, "nprocs": nproc,
-        "parameters": case.model_dump(mode="json"), "derived": _jsonable(system.derived),
-        "grains": [{"index": g.index, "radius": g.radius, "density": g.density, "mass": g.mass,
-                    "mlj": g.mlj, "load_cell": g.load_cell} for g in system.grains],
-        "walls": [{"index": w.index, "kind": w.kind, "params": w.params} for w in system.walls],
-        "versions": versions(), "files": {"deck": "in.lmpsed", "data": "particles.data",
-                                          "log": "log.lammps", "timeseries": "timeseries.h5"},
-    }
+    results = _initial_results(case, system, source)
     series = {"time": [], "step": []}
     series.update({name: [] for name in deck.variables})
-    h5 = out / "timeseries.h5"
-    chunk = max(1, int(round(case.run.output_interval / deck.dt)))
-    total_steps = sum(s.steps for s in deck.stages)
-    step = 0
-    error = None
+    _write_json(out, results)
+    error, step = None, 0
     eng = None
     try:
         eng = Engine(log=out / "log.lammps", plugin=False)
-        # the deck names its files relative to its folder; in-process they are made absolute
-        eng.commands(deck.setup_in(out))
-        eng.command("run 0")
-        _sample(eng, deck, series, 0)
-        t_run0 = time.perf_counter()
-        last_print = t_run0
-        for stage in deck.stages:
-            eng.commands(deck.stage_commands_in(stage, out))
-            if stage.commands:
-                eng.command("run 0 post no")
-            left = stage.steps
-            while left > 0:
-                n = min(chunk, left)
-                eng.command(f"run {n} pre no post no")
-                left -= n
-                step += n
-                _sample(eng, deck, series, step)
-                bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
-                if bad:
-                    raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
-                now = time.perf_counter()
-                if progress and now - last_print > 2.0:
-                    rate = step / (now - t_run0)
-                    eta = (total_steps - step) / rate if rate > 0 else float("nan")
-                    root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
-                               f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
-                    last_print = now
-                if len(series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
-                    _write_h5(h5, series)
+        step = _run_stages(eng, deck, out, series, results, t_wall0, progress)
         series.update(snapshot(eng, "final"))
     except LammpsError as exc:
         error = str(exc)
@@ -135,26 +99,102 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
         if eng is not None:
             eng.close()
     wall = time.perf_counter() - t_wall0
-    _write_h5(h5, series)
-    arrays = {k: np.asarray(v) for k, v in series.items()}   # time series and the "final/..." snapshot
-    results.update({"steps": step, "simulated_time": step * deck.dt, "dt": deck.dt,
-                    "wall_time_s": wall, "particles": system.counts,
-                    "steps_per_second": step / wall if wall > 0 else None})
-    try:
-        metrics, reference = analyse_case(case, system, arrays)
-    except Exception as exc:  # analysis must never hide the run's own outcome
-        metrics, reference = {}, {"analysis_error": repr(exc)}
-    results["metrics"] = metrics
-    results["metrics"]["wall_time_s"] = wall
-    results["reference"] = reference
-    results["status"] = "failed" if error else "ok"
+    _write_h5(out / "timeseries.h5", series)
+    _progress_fields(results, step, deck.dt, wall, system)
+    _analyse(case, system, series, results, wall)
     if error:
-        results["error"] = error
-    if is_root():
-        (out / "results.json").write_text(json.dumps(_jsonable(results), indent=2) + "\n")
+        results["status"], results["error"] = "failed", error
+    _write_json(out, results)
     if error:
         raise RunFailed(error, results)
     return results
+
+
+def _initial_results(case: Case, system, source: str) -> dict:
+    return {
+        "status": "running", "case": case.case.name, "source": source, "nprocs": _nprocs(),
+        "experiment": case.analysis.kind,
+        "parameters": case.model_dump(mode="json"), "derived": _jsonable(system.derived),
+        "grains": [{"index": g.index, "radius": g.radius, "density": g.density, "mass": g.mass,
+                    "mlj": g.mlj} for g in system.grains],
+        "walls": [{"index": w.index, "kind": w.kind, "params": w.params} for w in system.walls],
+        "instruments": _jsonable(system.instruments),
+        "versions": versions(), "files": {"deck": "in.lmpsed", "data": "particles.data", "log": "log.lammps",
+                                          "timeseries": "timeseries.h5", "system": "system.json"},
+    }
+
+
+def _run_stages(eng, deck, out: Path, series: dict, results: dict, t_wall0: float, progress: bool) -> int:
+    """The deck's set-up and stages in chunks of one output interval; a sample of every series after each chunk,
+    results.json updated after each, the HDF5 file every 20 samples. Returns the steps run."""
+    # the deck names its files relative to its folder; in-process they are made absolute
+    eng.commands(deck.setup_in(out))
+    eng.command("run 0")
+    _sample(eng, deck, series, 0)
+    chunk = max(1, int(round(deck.output_interval / deck.dt)))
+    total_steps = sum(s.steps for s in deck.stages)
+    step = 0
+    t_run0 = last_print = time.perf_counter()
+    for stage in deck.stages:
+        eng.commands(deck.stage_commands_in(stage, out))
+        if stage.commands:
+            eng.command("run 0 post no")
+        left = stage.steps
+        while left > 0:
+            n = min(chunk, left)
+            eng.command(f"run {n} pre no post no")
+            left -= n
+            step += n
+            _sample(eng, deck, series, step)
+            bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
+            if bad:
+                raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
+            now = time.perf_counter()
+            _progress_fields(results, step, deck.dt, now - t_wall0)
+            _write_json(out, results)
+            if progress and now - last_print > 2.0:
+                rate = step / (now - t_run0)
+                eta = (total_steps - step) / rate if rate > 0 else float("nan")
+                root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
+                           f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
+                last_print = now
+            if len(series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
+                _write_h5(out / "timeseries.h5", series)
+    return step
+
+
+def _progress_fields(results: dict, step: int, dt: float, wall: float, system=None) -> None:
+    results.update({"steps": step, "simulated_time": step * dt, "dt": dt, "wall_time_s": wall,
+                    "steps_per_second": step / wall if wall > 0 else None})
+    if system is not None:
+        results["particles"] = system.counts
+
+
+def _analyse(case: Case, system, series: dict, results: dict, wall: float) -> None:
+    """The metrics of the run; an exception in the analysis gives ``status = "analysis_failed"`` with its message
+    (the run's own files stay as they are)."""
+    from .analysis import analyse_case
+
+    arrays = {k: np.asarray(v) for k, v in series.items()}   # time series and the "final/..." snapshot
+    try:
+        metrics, reference = analyse_case(case, system, arrays)
+        results["status"] = "ok"
+    except Exception as exc:  # the analysis must never hide the run's own outcome
+        metrics, reference = {}, {}
+        results["status"] = "analysis_failed"
+        results["analysis_error"] = f"{type(exc).__name__}: {exc}"
+    results["metrics"] = metrics
+    results["metrics"]["wall_time_s"] = wall
+    results["reference"] = reference
+
+
+def _write_json(out: Path, results: dict) -> None:
+    """results.json, atomically (a reader never sees half a file)."""
+    if not is_root():
+        return
+    tmp = out / "results.json.tmp"
+    tmp.write_text(json.dumps(_jsonable(results), indent=2) + "\n")
+    tmp.replace(out / "results.json")
 
 
 def _nprocs():
@@ -195,17 +235,3 @@ def _write_h5(path: Path, series: dict) -> None:
         for name, values in series.items():
             f.create_dataset(name, data=np.asarray(values, dtype=float))
     tmp.replace(path)
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return obj.tolist()
-    if isinstance(obj, (np.floating, np.integer)):
-        return obj.item()
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj

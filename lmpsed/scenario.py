@@ -16,12 +16,13 @@ hand, the deck generator computes them from these physical parameters):
                  ``kind = "mlj"``/``"kgrad"`` (a force law on a LAMMPS region: plane, block, cylinder, prism,
                  union) with ``grains = true`` to let grains collide with it too, or ``kind = "solid"`` (grains only)
 ``[[grains]]``   DEM spheres: kind = "sphere" (center, radius) or "lattice" (region lo/hi, spacing, radius);
-                 density, velocity, hold_until (s: fixed in place until then), load_cell
+                 density, velocity, hold_until (s: fixed in place until then)
 ``[material]``   grain material (E, nu, friction, restitution); ``name = "granite"`` takes appendix A.1.5
 ``[coupling]``   fluid-grain MLJ law: d_w0_over_h, cutoff_over_h, psi_eq, reference_force, friction
 ``[run]``        time (s), dt ("auto" = eq. 4.46), cfl, output_interval (s), dump_interval (s)
 ``[output]``     extra named time series (LAMMPS expressions), dump_every (steps), dump_quantities
-``[analysis]``   which metrics to compute (kind) and reference values
+``[analysis]``   the experiment (kind: a plug-in of :mod:`lmpsed.experiments`), reference values, averaging
+                 window, and the experiment's own keys (its ``Options``, e.g. its instruments)
 
 Unknown keys, wrong types and out-of-range values are refused with the field's dotted name and the allowed
 range (:class:`CaseError`).
@@ -33,7 +34,7 @@ import tomllib
 from pathlib import Path
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 Pos = Annotated[float, Field(gt=0)]
 NonNeg = Annotated[float, Field(ge=0)]
@@ -105,7 +106,6 @@ class FluidBlock(Strict):
     hi: Vec
     hydrostatic: bool = True
     surface: float | None = None   # free-surface height for the hydrostatic density (default: block top)
-    velocity: Vec | None = None
 
     @model_validator(mode="after")
     def _check(self):
@@ -168,8 +168,7 @@ class Tank(Strict):
 
 class Wall(Strict):
     kind: Literal["particles", "mlj", "kgrad", "solid"]   # solid: acts on grains only
-    region: Region
-    layers: Annotated[int, Field(ge=1, le=6)] | None = None
+    region: Region          # kind "particles": a block, filled with fixed particles on the fluid lattice
     grains: bool = True                    # grains collide with it too (fix wall/gran/region)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5    # d_weq / d_w0 (section 5.2.2: 1/2)
     reference_force: Pos | Literal["water_column"] = "water_column"
@@ -179,24 +178,6 @@ class Wall(Strict):
     # the plane at the hydrostatic pressure of their depth, against the particle's own Tait pressure), plus the
     # kind's own law (mlj or kgrad) as a barrier below the first layer, zero from the first layer (ds/2) up
     support: Literal["law", "kernel"] = "law"
-
-
-class LoadCell(Strict):
-    """Linear spring between a fixed point and the sphere, acting on the sphere only (section 5.2.1), stiffness
-    c_lc = F_lc0 / delta_lc0. Give either ``overlap`` delta_lc0 (m; default 0.001, then c_lc follows the
-    initial force) or ``stiffness`` c_lc (N/m in 3D, N/m per m of cylinder in 2D; then delta_lc0 = F_lc0 / c_lc),
-    e.g. one stiffness for all sphere densities, so that the fluid sees the same sphere motion in each."""
-    initial_force: Pos | Literal["submerged_weight"] = "submerged_weight"
-    overlap: Pos | None = None      # delta_lc0 (m): spring extension at the start (0.001 unless stiffness is given)
-    stiffness: Pos | None = None    # c_lc
-
-    @model_validator(mode="after")
-    def _check(self):
-        if self.overlap is not None and self.stiffness is not None:
-            raise ValueError("load_cell: give overlap or stiffness, not both")
-        if self.overlap is None and self.stiffness is None:
-            self.overlap = 0.001
-        return self
 
 
 class Grain(Strict):
@@ -212,8 +193,7 @@ class Grain(Strict):
     offset: Vec | None = None         # bed: translation of the file's positions [m]
     velocity: Vec | None = None
     hold_until: NonNeg = 0.0          # s: held fixed (still acting on the fluid) until then
-    fixed: bool = False               # never moves (e.g. the close-packed support of buoyancy case B)
-    load_cell: LoadCell | None = None
+    fixed: bool = False               # never moves (e.g. a close-packed support)
     lo: Vec | None = None             # lattice
     hi: Vec | None = None
     spacing: Pos | None = None
@@ -318,10 +298,38 @@ class Output(Strict):
         return v
 
 
-class Analysis(Strict):
-    kind: Literal["trajectory", "settling", "buoyancy", "hydrostatic"] = "trajectory"
+class Analysis(BaseModel):
+    """``kind`` names an experiment plug-in (:mod:`lmpsed.experiments`); any further key belongs to that
+    experiment and is validated by its ``Options`` model (its instruments, e.g. a load cell)."""
+    model_config = ConfigDict(extra="allow", validate_assignment=True)
+    kind: str = "trajectory"
     reference: dict[str, float] = {}
     window: list[float] | None = None     # s, averaging window (default chosen by the analysis)
+    _options: dict = PrivateAttr(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _experiment(self):
+        from . import experiments
+
+        plugin = experiments.get(self.kind)     # ValueError naming the known kinds
+        extra = dict(self.model_extra or {})
+        schema = getattr(plugin, "Options", None)
+        if schema is None:
+            if extra:
+                raise ValueError(f"unknown key(s) {sorted(extra)} for kind = '{self.kind}' (it takes none)")
+            return self
+        try:
+            opts = schema.model_validate(extra)
+        except ValidationError as exc:
+            raise ValueError("; ".join(f"analysis.{'.'.join(str(p) for p in e['loc'])}: "
+                                       f"{e['msg'].removeprefix('Value error, ')}" for e in exc.errors())) from None
+        self._options = {k: getattr(opts, k) for k in type(opts).model_fields}
+        return self
+
+    @property
+    def options(self) -> dict:
+        """The experiment's own keys, validated (pydantic models of its ``Options``)."""
+        return self._options
 
 
 class Case(Strict):
@@ -336,7 +344,7 @@ class Case(Strict):
     coupling: Coupling = Coupling()
     run: Run
     output: Output = Output()
-    analysis: Analysis = Analysis()
+    analysis: Analysis = Field(default_factory=Analysis)
 
     @model_validator(mode="after")
     def _dims(self):
@@ -359,6 +367,11 @@ class Case(Strict):
         for i, b in enumerate(self.fluid.blocks if self.fluid else []):
             _dim_check(f"fluid.blocks.{i}.lo", b.lo, d)
             _dim_check(f"fluid.blocks.{i}.hi", b.hi, d)
+        for i, w in enumerate(self.walls):
+            if w.kind == "particles" and w.region.style != "block":
+                raise ValueError(f"walls.{i}: kind = 'particles' needs region.style = 'block' "
+                                 f"(got '{w.region.style}')")
+        _check_water_disjoint(self)
         for i, g in enumerate(self.grains):
             for name in ("center", "velocity", "lo", "hi", "offset"):
                 if getattr(g, name) is not None:
@@ -398,6 +411,9 @@ class Case(Strict):
                                  f"allowed 0 <= value < {p_bottom / 1.5:.6g} Pa (2/3 of the column's bottom pressure)")
         elif self.fluid is not None and self.fluid.hydrostatic_split_background > 0:
             raise ValueError("fluid.hydrostatic_split_background > 0 needs fluid.hydrostatic_split = true")
+        from . import experiments
+
+        experiments.hook(self.analysis.kind, "check", self)
         return self
 
     # -- derived ------------------------------------------------------------------------------------
@@ -430,6 +446,24 @@ class Case(Strict):
         return (vec + [0.0, 0.0, 0.0])[:3]
 
 
+def _check_water_disjoint(case: "Case") -> None:
+    """Refuse water boxes that overlap (coincident particles): the fluid blocks among themselves, with the
+    tank's water and with the walls of fixed particles."""
+    d = case.dimension
+    boxes = [(f"fluid.blocks.{i}", b.lo, b.hi) for i, b in enumerate(case.fluid.blocks if case.fluid else [])]
+    if case.tank is not None:
+        size = [case.tank.length] + ([case.tank.width] if d == 3 else []) + [case.tank.depth]
+        boxes.append(("tank (its water)", [0.0] * d, size))
+    walls = [(f"walls.{i}", w.region.lo, w.region.hi) for i, w in enumerate(case.walls)
+             if w.kind == "particles" and w.region.style == "block"]
+    for i, (na, la, ha) in enumerate(boxes):
+        for nb, lb, hb in boxes[i + 1:] + walls:
+            overlap = [min(ha[k], hb[k]) - max(la[k], lb[k]) for k in range(d)]
+            if all(o > 1e-12 for o in overlap):
+                raise ValueError(f"{na} [{la}, {ha}] overlaps {nb} [{lb}, {hb}]: the particles would coincide; "
+                                 "make the boxes touch, not overlap")
+
+
 def _dim_check(name, vec, d):
     if len(vec) != d:
         raise ValueError(f"{name} must have {d} components (case.dimension = {d}), got {len(vec)}")
@@ -449,19 +483,31 @@ def parse_override(item: str) -> tuple[list[str], object]:
 
 
 def apply_overrides(data: dict, overrides: list[str]) -> dict:
+    """Set each ``key=value`` of ``overrides`` in the raw case data; a path that runs through a missing list
+    entry or a value that is not a table is refused (:class:`CaseError` naming it). A new key in a table is
+    set, and then judged by the schema like any key of the file."""
     for item in overrides:
         path, value = parse_override(item)
         node = data
-        for i, part in enumerate(path[:-1]):
+        for i, part in enumerate(path):
+            where = ".".join(path[:i + 1])
+            last = i == len(path) - 1
             if isinstance(node, list):
-                node = node[int(part)]
+                if not part.lstrip("-").isdigit() or not -len(node) <= int(part) < len(node):
+                    raise CaseError(f"--set {item}: field `{where}`: no entry {part!r} in "
+                                    f"`{'.'.join(path[:i])}` (it has {len(node)}: indices 0 .. {len(node) - 1})")
+                if last:
+                    node[int(part)] = value
+                else:
+                    node = node[int(part)]
+            elif isinstance(node, dict):
+                if last:
+                    node[part] = value
+                else:
+                    node = node.setdefault(part, {})
             else:
-                node = node.setdefault(part, {})
-        last = path[-1]
-        if isinstance(node, list):
-            node[int(last)] = value
-        else:
-            node[last] = value
+                raise CaseError(f"--set {item}: field `{'.'.join(path[:i])}` is a value ({node!r}), not a table: "
+                                f"it has no key {part!r}")
     return data
 
 

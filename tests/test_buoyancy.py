@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, lmpsed_cmd
-from lmpsed import buoyancy as B
+from lmpsed.experiments import buoyancy as B
 from lmpsed import physics
 from lmpsed.builder import FLUID, build_system
 from lmpsed.deck import make_deck
@@ -25,11 +25,11 @@ def test_every_configuration_of_tab_5_3_has_a_valid_case_file():
     assert names == want and len(want) == 22
     for p in CASES.glob("*.toml"):
         case = load_case(p)
-        assert case.analysis.kind == "buoyancy" and case.grains[0].load_cell is not None
+        assert case.analysis.kind == "buoyancy" and case.analysis.options["load_cell"].grain == 1
         assert case.coupling.reference_force == "hydrostatic" and case.fluid.sound_speed == 14.0
         if p.stem.startswith(("B", "C")):
             assert case.grains[0].hold_until == 2.0 and case.run.time == 4.0
-            assert all(g.fixed and g.load_cell is None for g in case.grains[1:]) and len(case.grains) == 2
+            assert all(g.fixed for g in case.grains[1:]) and len(case.grains) == 2
 
 
 def test_submerged_weights_of_tab_5_4():
@@ -72,16 +72,19 @@ def test_load_cell_stiffness_gives_the_overlap_and_excludes_it():
     sits delta_lc0 above a heavy sphere's centre (below a light one's); giving both is refused, naming them."""
     for rho, sign in ((2800.0, 1.0), (900.0, -1.0)):
         data = _case_data(f"A2d_rho{rho:g}_ds0.01.toml")
-        data["grains"][0]["load_cell"] = {"initial_force": "submerged_weight", "stiffness": 12494.0}
+        data["analysis"]["load_cell"] = {"grain": 1, "initial_force": "submerged_weight", "stiffness": 12494.0}
         s = build_system(case_from_dict(data))
-        lc = s.grains[0].load_cell
+        lc = s.instruments["load_cell"]
         fg = abs(physics.submerged_weight(0.015, rho, 998.21, dim=2))
         assert lc["stiffness"] == 12494.0 and lc["initial_force"] == pytest.approx(fg, rel=1e-12)
         assert lc["overlap"] == pytest.approx(fg / 12494.0, rel=1e-12)
         assert lc["anchor"][1] - 0.05 == pytest.approx(sign * fg / 12494.0, rel=1e-9)
     data = _case_data("A2d_rho900_ds0.01.toml")
-    data["grains"][0]["load_cell"]["stiffness"] = 1.0e4
+    data["analysis"]["load_cell"]["stiffness"] = 1.0e4
     with pytest.raises(CaseError, match="load_cell.*overlap or stiffness"):
+        case_from_dict(data)
+    data["analysis"]["load_cell"] = {"grain": 3}
+    with pytest.raises(CaseError, match=r"analysis.load_cell.grain = 3: the case has 1 grain entries"):
         case_from_dict(data)
 
 
@@ -106,9 +109,9 @@ def test_mlj_body_fitted_water_starts_at_the_equilibrium_gap(psi_eq):
 def test_case_b_load_cell_only_on_the_sphere_and_no_contact_with_supports():
     case = load_case(CASES / "B2d_rho2800_ds0.01.toml")
     s = build_system(case)
-    assert [g.load_cell is not None for g in s.grains] == [True, False]
+    assert s.instruments["load_cell"]["grain"] == 1
     assert len(s.grains[1].centers) == 6 and s.grains[1].fixed
-    deck = make_deck(case, s, None)
+    deck = make_deck(s, None)
     assert "neigh_modify    exclude type 3 4" in deck.setup
     assert deck.setup.count("spring tether") == 1 and "integrate_grain2" not in deck.text()
     ref = B.case_reference(case, s)

@@ -1,11 +1,11 @@
-"""The calibration's root search (lmpsed.buoyancy.bracket_search) on analytic responses: it must find the root
+"""The calibration's root search (lmpsed.calibration.bracket_search) on analytic responses: it must find the root
 of a smooth function within the trial budget, widen a bracket without a sign change without re-running a value,
 and, with a scan, find a zero crossing of a response with jumps that the plain search converges past."""
 import math
 
 import pytest
 
-from lmpsed.buoyancy import bracket_search
+from lmpsed.calibration import bracket_search
 
 
 def recorder(fun):
@@ -79,14 +79,14 @@ def test_scan_without_sign_change_refines_next_to_the_closest_value():
 
 
 def test_calibrate_does_not_accept_a_drifting_reading(tmp_path, monkeypatch):
-    """lmpsed.buoyancy.calibrate with max_drift: a trial that hits the target while its reading still drifts
+    """lmpsed.calibration.calibrate with max_drift on a drift metric (here the load cell's): a trial that hits the target while its reading still drifts
     (what the 6 s protocol did for the light spheres, docs/buoyancy.md) is recorded as "drifting" and is not
     the calibrated value; the settled trial closest to the target is."""
     import json
 
-    import lmpsed.buoyancy as B
+    import lmpsed.calibration as B
 
-    def fake_trial(case_file, out, param, value, extra_sets, np_, metric):
+    def fake_trial(case_file, out, param, value, extra_sets, np_, metric, drift_metric=None):
         out.mkdir(parents=True)
         err, drift = (0.1, 30.0) if abs(value - 0.45) < 1e-9 else (10.0 * (value - 0.45) / 0.05 + 2.0, 0.5)
         (out / "results.json").write_text(json.dumps({"metrics": {metric: err}}))
@@ -95,7 +95,7 @@ def test_calibrate_does_not_accept_a_drifting_reading(tmp_path, monkeypatch):
 
     monkeypatch.setattr(B, "_trial", fake_trial)
     s = B.calibrate("case.toml", tmp_path / "a", bracket=(0.4, 0.5), tol=0.5, max_trials=5, scan=3,
-                    max_drift=5.0, log=lambda m: None)
+                    max_drift=5.0, drift_metric="load_cell_drift_pct", log=lambda m: None)
     statuses = {t["value"]: t["status"] for t in s["trials"]}
     assert statuses[0.45] == "drifting"
     # the settled ends 0.40 (-8 %) and 0.50 (+12 %) bracket the root 0.44 of the settled response

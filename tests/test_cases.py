@@ -19,7 +19,7 @@ SPACING = {"A": 0.01, "AA": 0.005, "AAA": 0.0025, "AAAA": 0.00125, "A3D": 0.01, 
 def test_case_file_builds_a_deck(path: Path):
     case = load_case(path)
     system = build_system(case)
-    deck = make_deck(case, system, None).text()
+    deck = make_deck(system, None).text()
     assert "run" in deck and "pair_style" in deck
     assert len(system.x) > 0 and len(system.type) == len(system.x)
 
@@ -34,4 +34,4 @@ def test_settling_file_names_follow_the_thesis_labels(path: Path):
     assert case.fluid.spacing == pytest.approx(SPACING[label])
     if variant == "fourtakas":
         assert case.fluid.density_diffusion_variant == "fourtakas"
-        assert "sph/taitwater/delta" in make_deck(case, build_system(case), None).text()
+        assert "sph/taitwater/delta" in make_deck(build_system(case), None).text()

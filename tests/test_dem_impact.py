@@ -1,9 +1,9 @@
 """Hertz impacts on LAMMPS GRANULAR against the closed form, and restitution (issue 8 acceptance)."""
-import csv
 import math
 
 import pytest
 
+from lmpsed.data import read_table
 from lmpsed.dem.cases import impact
 from lmpsed.dem.granular import (GRANITE, PIER_SCOUR_GRAVEL, effective_modulus, lammps_wall_modulus,
                                  restitution_from_damping_ratio, wall_model_args)
@@ -67,8 +67,7 @@ def test_damping_ratio_gives_oscillator_restitution():
 
 
 def _tab41():
-    with open("/work/shared/reference/thesis_hertz_stiffness.csv") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return read_table("thesis_hertz_stiffness.csv")
 
 
 def test_softened_modulus_reproduces_table_4_1():

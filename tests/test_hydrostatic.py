@@ -1,6 +1,6 @@
 """Still 2D tank (cases/hydrostatic/tank_2d.toml, coarsened to ds = 0.01 m; c_s = 14 m/s, alpha = 0.01,
 Fourtakas density diffusion 0.1 with the global energy limiter, alpha_s = 0.125), 2 s: the hydrostatic criteria of issue 5 computed by
-lmpsed/hydrostatic.py from ``lmpsed run``'s results.json, for the particle bottom, the force-law bottoms with the
+lmpsed/experiments/still_tank.py from ``lmpsed run``'s results.json, for the particle bottom, the force-law bottoms with the
 missing boundary rows (``tank.bottom_support = "kernel"``) and the thesis' kernel-gradient law alone (``"law"``).
 
 The full-size runs (ds = 0.005 m, 2D and 3D, all bottoms, with and without density diffusion) are in

@@ -1,22 +1,14 @@
 """DEM relations (section 4.3) against Tab. 4-1 and the worked examples of the thesis."""
-import csv
 import math
-from pathlib import Path
-
-import pytest
 
 import lmpsed.physics as ph
+from lmpsed.data import read_table
 
-REF = Path(__file__).resolve().parents[2] / "shared" / "reference"
 R_S, RHO_S, V_C, NU = 0.015, 2800.0, 0.16, 0.25  # Tab. 4-1: d_s = 0.03 m granite sphere, v_c = 0.16 m/s
 
 
 def tab_4_1():
-    path = REF / "thesis_hertz_stiffness.csv"
-    if not path.exists():
-        pytest.skip(f"reference table {path} not available")
-    with path.open() as fh:
-        rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(l for l in fh if not l.startswith("#"))]
+    rows = [{k: float(v) for k, v in row.items()} for row in read_table("thesis_hertz_stiffness.csv")]
     assert len(rows) == 6
     return rows
 

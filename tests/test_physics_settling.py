@@ -1,22 +1,12 @@
 """Settling (section 5.3, Tab. 5-4 F_g*) and hydrostatic forces (section 3.4.1) from lmpsed.physics."""
-import csv
 import math
-from pathlib import Path
 
 import pytest
 
 import lmpsed.physics as ph
+from lmpsed.data import read_table
 
-REF = Path(__file__).resolve().parents[2] / "shared" / "reference"
 R_S, RHO_S, RHO_F, MU = 0.015, 2800.0, 1000.0, 1.0e-3
-
-
-def read_reference(name):
-    path = REF / name
-    if not path.exists():
-        pytest.skip(f"reference table {path} not available")
-    with path.open() as fh:
-        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
 def test_karamanev_estimate_and_regime():
@@ -88,7 +78,7 @@ def test_stokes_regime():
 
 
 def test_submerged_weight_matches_tab_5_4():
-    rows = read_reference("thesis_buoyancy_caseA.csv")
+    rows = read_table("thesis_buoyancy_caseA.csv")
     assert rows
     for row in rows:
         f = ph.submerged_weight(R_S, float(row["rho_s"]), RHO_F, dim=int(row["dim"]))

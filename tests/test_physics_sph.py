@@ -1,14 +1,12 @@
 """SPH relations of section 4.2 and the set-ups of chapter 5."""
-import csv
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import lmpsed.physics as ph
+from lmpsed.data import read_table
 
-REF = Path(__file__).resolve().parents[2] / "shared" / "reference"
 
 
 def test_neighbour_counts_section_5_1():
@@ -53,11 +51,7 @@ def test_time_step_4_46():
 
 
 def test_mean_time_steps_of_tab_5_2_and_5_6_lie_within_the_alpha_range():
-    path = REF / "thesis_particle_counts.csv"
-    if not path.exists():
-        pytest.skip(f"reference table {path} not available")
-    with path.open() as fh:
-        rows = list(csv.DictReader(l for l in fh if not l.startswith("#")))
+    rows = read_table("thesis_particle_counts.csv")
     assert rows
     for row in rows:
         c_s = 14.0 if row["experiment"] == "buoyancy" else 24.0

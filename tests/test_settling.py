@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, lmpsed_cmd
-from lmpsed.settling import read_dump_frame, steady_window, wake_rings
+from lmpsed.experiments.settling import read_dump_frame, steady_window, wake_rings
 
 CASE = ROOT / "cases" / "settling" / "A.toml"
 SHORT = ["--set", "grains.0.hold_until=0.5", "--set", "run.time=1.4", "--quiet"]
@@ -92,7 +92,7 @@ def test_boundary_particle_coupling_case_a(tmp_path):
 
 def test_ensemble_summary_statistics():
     """Mean, sample std, standard error and the Student-t 95 % interval (t = 2.776 for 4 degrees of freedom)."""
-    from lmpsed.settling import ensemble_offsets, ensemble_summary
+    from lmpsed.experiments.settling import ensemble_offsets, ensemble_summary
 
     v = [0.70, 0.72, 0.68, 0.71, 0.69]
     s = ensemble_summary(v, target=0.76)
@@ -148,7 +148,7 @@ def test_report_names_the_overrides_of_a_run():
     """A run made with --set is listed with its overrides (parameters against its case file), so that two rows of
     the same case file can be told apart; calming, run time and output are not listed."""
     from lmpsed.scenario import load_case
-    from lmpsed.settling import overrides
+    from lmpsed.experiments.settling import overrides
 
     src = ROOT / "cases" / "settling" / "A_split.toml"
     p = load_case(src, ["fluid.shifting=2", "grains.0.hold_until=0.3", "run.time=1.0"]).model_dump(mode="json")

@@ -135,9 +135,9 @@ def test_case_option_writes_the_fix_and_checks_its_range():
 
     path = Path(__file__).resolve().parents[1] / "cases/settling/A_split.toml"
     case = load_case(path, ["fluid.shifting=2"])
-    deck = make_deck(case, build_system(case), None).text()
+    deck = make_deck(build_system(case), None).text()
     assert "group sph_support union fluid boundary grain_surface" in deck
     assert "fix             shift fluid sph/shift 2 0.03 0.01 sph_support" in deck
-    assert "sph/shift" not in make_deck(load_case(path), build_system(load_case(path)), None).text()
+    assert "sph/shift" not in make_deck(build_system(load_case(path)), None).text()
     with pytest.raises(Exception, match="shifting"):
         load_case(path, ["fluid.shifting=11"])

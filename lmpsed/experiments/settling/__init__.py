@@ -1,5 +1,10 @@
 """Settling-velocity experiment of Vetsch (2012), section 5.3: terminal velocity, steady window, fluid force.
 
+The experiment plug-in ``settling`` (``[analysis] kind = "settling"``, :mod:`lmpsed.experiments`): its metrics
+(:func:`metrics`), the derived fluid-force series, release-point ensembles and its report (``lmpsed report
+settling``: our table beside Tab. 5-8 and a picture). It needs no instrument: the release is the grain's own
+``hold_until`` and the sphere's series are the core's ``grain1/...``.
+
 Steady-window criterion (stated once, used everywhere):
 
 * only samples after the release (``t > hold_until``) with the sphere fully submerged (centre at least one
@@ -28,11 +33,14 @@ the discrete fluid particles (section 5.3.3).
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
-from . import physics
+from ... import physics
+from ...data import read_table
 
+NAME = "settling"
 MIN_DURATION = 0.1     # s
 MIN_SAMPLES = 20
 REL_TOL = 0.05
@@ -150,7 +158,7 @@ def spectrum(t, f):
     return float(freq[k]), float(np.std(f))
 
 
-def settling_metrics(case, system, series) -> tuple[dict, dict]:
+def metrics(case, system, series) -> tuple[dict, dict]:
     """Metrics of a settling run: terminal_velocity (+ uncertainty, steady window), terminal_velocity_target,
     relative_error, steady, reynolds_number (water's viscosity) and the numerical one of the artificial
     viscosity, the fluid force over the window (mean / weight, fluctuation frequency and rms), and the
@@ -233,22 +241,29 @@ def derived_series(case, system, series) -> dict:
     return fluid_force(case, system, series)
 
 
-def add_derived_to_h5(run_dir) -> list[str]:
-    """Write the fluid force on the sphere into ``run_dir/timeseries.h5`` as ``grain1/force_fluid_<axis>``
-    (rebuilding the case from results.json); returns the names written."""
+def _run_case_and_system(run_dir):
+    """(case, system, results.json) of a run folder: the case re-validated from results.json, the system read
+    from the run's ``system.json``/``system.npz`` (built again only for runs older than those files)."""
     import json
     from pathlib import Path
 
-    import h5py
-
-    from .builder import build_system
-    from .scenario import case_from_dict
+    from ...builder import build_system, load_system
+    from ...scenario import case_from_dict
 
     run_dir = Path(run_dir)
     res = json.loads((run_dir / "results.json").read_text())
     case = case_from_dict(res["parameters"])
-    system = build_system(case)
-    with h5py.File(run_dir / "timeseries.h5", "a") as f:
+    system = load_system(run_dir) if (run_dir / "system.json").exists() else build_system(case)
+    return case, system, res
+
+
+def add_derived_to_h5(run_dir) -> list[str]:
+    """Write the fluid force on the sphere into ``run_dir/timeseries.h5`` as ``grain1/force_fluid_<axis>``
+    (the case from results.json, the system the run saved); returns the names written."""
+    import h5py
+
+    case, system, _ = _run_case_and_system(run_dir)
+    with h5py.File(Path(run_dir) / "timeseries.h5", "a") as f:
         series = {k: f[k][()] for k in ("time",) + tuple(
             f"grain1/{q}_{ax}" for q in ("position", "force_total") for ax in "xyz"[:case.dimension])}
         out = fluid_force(case, system, series)
@@ -262,22 +277,13 @@ def add_derived_to_h5(run_dir) -> list[str]:
 def analyse_run(run_dir) -> tuple[dict, dict, dict]:
     """(metrics, reference, results.json) of a finished run folder, recomputed from its timeseries.h5 with this
     module's criterion (so a report never depends on the analysis version that wrote results.json)."""
-    import json
-    from pathlib import Path
-
     import h5py
 
-    from .builder import build_system
-    from .scenario import case_from_dict
-
-    run_dir = Path(run_dir)
-    res = json.loads((run_dir / "results.json").read_text())
-    case = case_from_dict(res["parameters"])
-    system = build_system(case)
-    with h5py.File(run_dir / "timeseries.h5", "r") as f:
+    case, system, res = _run_case_and_system(run_dir)
+    with h5py.File(Path(run_dir) / "timeseries.h5", "r") as f:
         series = {k: f[k][()] for k in ("time", "step") + tuple(
             f"grain1/{q}_{ax}" for q in ("position", "velocity", "force_total") for ax in "xyz"[:case.dimension])}
-    m, ref = settling_metrics(case, system, series)
+    m, ref = metrics(case, system, series)
     m["wall_time_s"] = res.get("wall_time_s")
     return m, ref, res
 
@@ -358,26 +364,15 @@ def ensemble_summary(values, target: float) -> dict:
 
 
 def thesis_table(path=None) -> list[dict]:
-    """Tab. 5-8 rows (study, case, dim, ds, alpha, d_w0_over_h, w_s, comp_time_min, note)."""
+    """Tab. 5-8 rows (study, case, dim, ds, alpha, d_w0_over_h, w_s, comp_time_min, note): the package data
+    ``lmpsed/data/thesis_settling.csv``, or the CSV file at ``path``."""
     import csv
     from pathlib import Path
 
-    path = Path(path) if path else _find_reference(THESIS_CSV)
-    if path is None or not path.exists():
-        return []
-    lines = [ln for ln in path.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
+    if path is None:
+        return read_table(THESIS_CSV)
+    lines = [ln for ln in Path(path).read_text().splitlines() if ln.strip() and not ln.startswith("#")]
     return list(csv.DictReader(lines))
-
-
-def _find_reference(name):
-    from pathlib import Path
-
-    here = Path(__file__).resolve().parent.parent
-    for cand in (here / "reference" / name, here.parent / "shared" / "reference" / name,
-                 here / "shared" / "reference" / name):
-        if cand.exists():
-            return cand
-    return None
 
 
 def _label_variant(case_name: str) -> tuple[str, str]:
@@ -426,7 +421,7 @@ def overrides(res) -> list[str]:
     [] when the case file is not found."""
     from pathlib import Path
 
-    from .scenario import load_case
+    from ...scenario import load_case
 
     src = Path(res.get("source", ""))
     if not src.is_file():
@@ -597,7 +592,7 @@ def plot(rows, path, thesis=None, ensembles=()) -> None:
     plt.close(fig)
 
 
-def report(run_dirs, out_dir, ensemble_files=()) -> tuple:
+def write_report(run_dirs, out_dir, ensemble_files=()) -> tuple:
     """Write ``settling.md`` (our table beside Tab. 5-8, and the ensembles' table) and ``settling_velocity.png``
     into ``out_dir``; also add the fluid-force series to each run's timeseries.h5. Returns (markdown path, png
     path, rows)."""
@@ -624,6 +619,11 @@ def report(run_dirs, out_dir, ensemble_files=()) -> tuple:
     return md, png, rows
 
 
+def report(runs, out) -> list:
+    """``lmpsed report settling`` (:func:`build_report`)."""
+    return build_report(runs, out)
+
+
 def build_report(runs, out) -> list:
     """``lmpsed report settling``: every run folder under ``runs`` (any depth) whose results.json is a
     settling run -> ``out/settling.md`` and ``out/settling_velocity.png``; a folder with an ``ensemble.json``
@@ -633,5 +633,5 @@ def build_report(runs, out) -> list:
     ens_files = sorted(Path(runs).rglob("ensemble.json"))
     ens_dirs = {f.parent for f in ens_files}
     dirs = sorted(d for d in {p.parent for p in Path(runs).rglob("results.json")} if d.parent not in ens_dirs)
-    md, png, _ = report(dirs, out, ensemble_files=ens_files)
+    md, png, _ = write_report(dirs, out, ensemble_files=ens_files)
     return [md, png]

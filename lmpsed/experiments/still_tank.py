@@ -1,5 +1,6 @@
-"""Metrics of the still-tank test (issue 5; thesis section 5.2.2, Fig. 5-4) and the SPH pressure-noise,
-mass and energy measures also used for the dam break.
+"""The still-tank test (thesis section 5.2.2, Fig. 5-4): the experiment plug-in ``still_tank`` (``[analysis]
+kind = "still_tank"``, :mod:`lmpsed.experiments`; the case files are ``cases/hydrostatic/``), and the SPH
+pressure-noise, mass and energy measures also used for the dam break.
 
 Everything is computed from the run's final per-particle snapshot (``final/x``, ``final/rho``, ``final/type``,
 ``final/mass``; fluid = type 1) and the time series:
@@ -28,9 +29,10 @@ import math
 
 import numpy as np
 
-from . import physics
+from .. import physics
+from ..builder import FLUID
 
-FLUID = 1
+NAME = "still_tank"
 
 
 def lucy_kernel(r, support, dim):
@@ -142,10 +144,13 @@ def noise_metrics(case, system, series) -> dict:
     return {"pressure_noise_pa": noise, "pressure_noise_pct": 100.0 * noise / pb if pb > 0 else float("nan")}
 
 
-def hydrostatic_metrics(case, system, series) -> tuple[dict, dict]:
+def check(case) -> None:
+    if case.tank is None or case.fluid is None:
+        raise ValueError("analysis.kind = 'still_tank' needs a [tank] with a [fluid]")
+
+
+def metrics(case, system, series) -> tuple[dict, dict]:
     """Still-tank metrics (see module docstring) and the reference values they are measured against."""
-    if case.tank is None:
-        raise ValueError("the hydrostatic analysis needs a [tank]")
     t, d, ds = case.tank, case.dimension, case.fluid.spacing
     der = system.derived
     rho0, B = case.fluid.rest_density, der["tait_B"]

@@ -1,13 +1,17 @@
 """Buoyancy experiment of Vetsch (2012) section 5.2: the submerged weight of a sphere measured by a load cell.
 
-Three parts:
+The experiment plug-in ``buoyancy`` (``[analysis] kind = "buoyancy"``, :mod:`lmpsed.experiments`):
 
+* its instrument, the load cell (``[analysis] load_cell``, :class:`LoadCell`): the spring's stiffness and anchor
+  (:func:`build`), the spring in the deck, its force as a time series and no contact between the measured
+  sphere and fixed supports (:func:`deck_part`),
 * the configurations of Tab. 5-3 as case files (:func:`case_dict`, :func:`write_case_files`, one file per
   configuration in ``cases/buoyancy/<case><dim>d_rho<rho_s>_ds<ds>.toml``),
-* the metrics of a finished run (:func:`buoyancy_metrics`, called by :func:`lmpsed.analysis.analyse_case` for
-  ``[analysis] kind = "buoyancy"``),
-* the calibration of the MLJ equilibrium ratio psi_eq (:func:`calibrate`): a bracketing root search on the
-  signed error, every trial recorded.
+* the metrics of a finished run (:func:`metrics`),
+* its report (:mod:`.report`, ``lmpsed report buoyancy``).
+
+The MLJ equilibrium ratio psi_eq is calibrated with the generic :func:`lmpsed.calibration.calibrate` on the
+metric ``error_pct`` (``lmpsed calibrate CASE --param coupling.psi_eq --target error_pct=0``).
 
 Load cell (section 5.2.1). A linear spring (LAMMPS ``fix spring tether``) between a fixed anchor and the sphere,
 acting on the sphere only; its stiffness is c_lc = F_g* / delta_lc0 with delta_lc0 = 1 mm. The measured force
@@ -32,19 +36,20 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
-import subprocess
-import sys
-import time
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from . import physics
+from ... import physics
+from ...calibration import bracket_search, calibrate  # noqa: F401  (the search this experiment first used)
+from ...data import read_table
+from ...deck.parts import Part
 
-ROOT = Path(__file__).resolve().parent.parent
+NAME = "buoyancy"
+ROOT = Path(__file__).resolve().parents[3]          # the repository (for the case generator)
 CASE_DIR = ROOT / "cases" / "buoyancy"
-REFERENCE_DIR = ROOT.parent / "shared" / "reference"
 
 RADIUS = 0.015
 DEPTH = 0.1
@@ -53,6 +58,94 @@ G = 9.81
 SOUND_SPEED = 14.0
 ALPHA = 0.5        # thesis convention; 0.01 (Tab. 5-1) is unstable with LAMMPS sph/taitwater (README)
 PSI_DEFAULT = {(2, 0.01): 0.51, (2, 0.005): 0.38, (2, 0.0025): 0.365, (3, 0.01): 0.49, (3, 0.005): 0.405}
+
+
+# -- the instrument: a load cell (section 5.2.1) -------------------------------------------------------
+class LoadCell(BaseModel):
+    """Linear spring between a fixed point and a sphere, acting on the sphere only (section 5.2.1), stiffness
+    c_lc = F_lc0 / delta_lc0. Give either ``overlap`` delta_lc0 (m; default 0.001, then c_lc follows the
+    initial force) or ``stiffness`` c_lc (N/m in 3D, N/m per m of cylinder in 2D; then delta_lc0 = F_lc0 / c_lc),
+    e.g. one stiffness for all sphere densities, so that the fluid sees the same sphere motion in each.
+    ``grain``: the 1-based number of the ``[[grains]]`` entry (a single sphere) it holds."""
+    model_config = ConfigDict(extra="forbid")
+    grain: int = Field(1, ge=1)
+    initial_force: float | Literal["submerged_weight"] = "submerged_weight"
+    overlap: float | None = Field(None, gt=0)
+    stiffness: float | None = Field(None, gt=0)
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.overlap is not None and self.stiffness is not None:
+            raise ValueError("load_cell: give overlap or stiffness, not both")
+        if self.overlap is None and self.stiffness is None:
+            self.overlap = 0.001
+        return self
+
+
+class Options(BaseModel):
+    """The buoyancy experiment's keys of ``[analysis]``."""
+    model_config = ConfigDict(extra="forbid")
+    load_cell: LoadCell
+
+
+def check(case) -> None:
+    lc = case.analysis.options["load_cell"]
+    n = len(case.grains)
+    if lc.grain > n:
+        raise ValueError(f"analysis.load_cell.grain = {lc.grain}: the case has {n} grain entries (1 .. {n})")
+    g = case.grains[lc.grain - 1]
+    if g.kind != "sphere" or g.fixed:
+        raise ValueError(f"analysis.load_cell.grain = {lc.grain}: the load cell holds a single free sphere "
+                         f"(grains.{lc.grain - 1} is kind = '{g.kind}'{', fixed' if g.fixed else ''})")
+
+
+def build(case, system) -> None:
+    """The load cell's stiffness, initial force and anchor (the spring pulls towards its anchor: above the grain
+    for a heavy one, below for a light one) and its time-step limit T/50 (T the spring-mass period)."""
+    lc = case.analysis.options["load_cell"]
+    gs = system.grains[lc.grain - 1]
+    d = case.dimension
+    rho_f = case.fluid.rest_density if case.fluid else 1000.0
+    g_vec = np.array(case.gravity_vector())
+    g = float(np.linalg.norm(g_vec))
+    f0 = lc.initial_force
+    if f0 == "submerged_weight":
+        f0 = abs(physics.submerged_weight(gs.radius, gs.density, rho_f, dim=d, g=g))
+    if lc.stiffness is not None:
+        k_lc, overlap = lc.stiffness, f0 / lc.stiffness
+    else:
+        overlap = lc.overlap
+        k_lc = f0 / overlap
+    sign = 1.0 if gs.density > rho_f else -1.0
+    up = -g_vec / g if g > 0 else np.eye(3)[d - 1]
+    anchor = gs.centers[0] + sign * overlap * up
+    system.instruments["load_cell"] = {"grain": gs.index, "stiffness": k_lc, "anchor": anchor.tolist(),
+                                       "initial_force": f0, "overlap": overlap}
+    period = 2.0 * math.pi * math.sqrt(gs.mass / k_lc)
+    system.timestep_limits[f"load_cell grain{gs.index} (T/50)"] = period / 50.0
+
+
+def deck_part(system) -> Part:
+    """The spring (``fix spring tether``, on the sphere only), its force as ``grain<i>/load_cell_force_<axis>``
+    and no contact between the sphere and fixed supports: the load cell measures the fluid force only (5.2.3)."""
+    part = Part()
+    lc = system.instruments.get("load_cell")
+    if not lc:
+        return part
+    d, i = system.dimension, lc["grain"]
+    gtype = system.grains[i - 1].type
+    for s in system.grains:
+        if s.fixed and s.type != gtype:
+            part.neighbor.append(f"neigh_modify    exclude type {min(gtype, s.type)} {max(gtype, s.type)}")
+    a = lc["anchor"]
+    comps = [f"{a[k]:.10g}" if k < d else "NULL" for k in range(3)]
+    part.fixes.append((60, f"fix             loadcell{i} grain{i} spring tether {lc['stiffness']:.10g} "
+                           f"{' '.join(comps)} 0.0"))
+    for k, ax in enumerate("xyz"[:d]):
+        name = f"g{i}_lc_{ax}"
+        part.outputs.append((20, f"variable        {name} equal f_loadcell{i}[{k + 1}]"))
+        part.variables.append((20, f"grain{i}/load_cell_force_{ax}", name))
+    return part
 
 
 # -- configurations (Tab. 5-3) ----------------------------------------------------------------------
@@ -121,8 +214,7 @@ def case_dict(case: str, dim: int, rho_s: float, ds: float, psi_eq: float | None
     tank = {"length": length, "depth": DEPTH, "wall_height": DEPTH + 0.02, "bottom": "kgrad"}
     if dim == 3:
         tank["width"] = length
-    grain = {"kind": "sphere", "center": center, "radius": RADIUS, "density": float(rho_s),
-             "load_cell": {"initial_force": "submerged_weight", "overlap": 0.001}}
+    grain = {"kind": "sphere", "center": center, "radius": RADIUS, "density": float(rho_s)}
     if hold > 0:
         grain["hold_until"] = hold
     where = {"A": "in the middle of the tank, z_s = h_f / 2", "B": "resting in the hollow of fixed close-packed "
@@ -143,7 +235,8 @@ def case_dict(case: str, dim: int, rho_s: float, ds: float, psi_eq: float | None
         "material": {"name": "granite, softened (no grain contacts take place)", "penetration_ratio": 0.2, "impact_velocity": 0.1},
         "coupling": {"d_w0_over_h": 1.0, "psi_eq": psi, "reference_force": "hydrostatic"},
         "run": {"time": t_end, "output_interval": 0.005},
-        "analysis": {"kind": "buoyancy"},
+        "analysis": {"kind": "buoyancy", "load_cell": {"grain": 1, "initial_force": "submerged_weight",
+                                                       "overlap": 0.001}},
     }
 
 
@@ -173,7 +266,7 @@ def to_toml(data: dict, header: str = "") -> str:
 
 
 HEADER = """Buoyancy experiment, Vetsch (2012) section 5.2: configuration {name} of Tab. 5-3.
-Generated by lmpsed.buoyancy.write_case_files(); edit the generator, not this file.
+Generated by lmpsed.experiments.buoyancy.write_case_files(); edit the generator, not this file.
 Tank {tank}, h_f = 0.1 m, sphere r_s = 0.015 m, c_s = 14 m/s, h = 1.5 ds, kernel-gradient bottom, 3 layers
 of fixed particles at the sides (LAMMPS' support 2h = 3 ds needs 3, the thesis used 2). MLJ from (5.1) with
 the reference force of section 5.2.1, F = (h_f - z_s) rho_f g ds^(dim-1). psi_eq: {psi_note}.
@@ -185,7 +278,7 @@ viscosity does not change the static equilibrium force.
 def update_case_files(runs: Path, folder: Path = CASE_DIR, overrides: dict | None = None) -> dict:
     """Write the case files with the calibrated psi_eq of ``runs/calibrate/<name>`` (where |error| <= 1 %) and,
     for cases B and C, the transferred rule of their (dim, ds) (section 5.2.3: the case-A values are used)."""
-    from .reports.buoyancy import transferred_rule
+    from .report import transferred_rule
 
     psi, notes = {}, {}
     rule = transferred_rule(Path(runs))
@@ -287,7 +380,7 @@ def case_reference(case, system) -> dict:
                     angles.append(math.acos(max(-1.0, min(1.0, -v[-1] / np.linalg.norm(v)))))
         if angles:
             ang = max(angles)
-            surface = case.tank.depth if case.tank else system.derived.get("water_surface")
+            surface = system.derived.get("water_surface")
             load = dry_below_load(g.radius, g.density, rho_f, d, float(c[-1]), surface, ang, gmag)
             eq = dry_below_load(g.radius, g.density, rho_f, d, float(c[-1]), surface, math.pi / 2, gmag)
             ref.update(contact_angle_deg=math.degrees(ang), load_dry_below=load,
@@ -307,13 +400,13 @@ def averaging_window(case) -> tuple[float, float]:
     return t_end - min(1.0, 0.5 * (t_end - t_free)), t_end
 
 
-def buoyancy_metrics(case, system, series) -> tuple[dict, dict]:
+def metrics(case, system, series) -> tuple[dict, dict]:
     """Load-cell metrics of grain 1 (the sphere with the load cell): see the module docstring."""
     d = case.dimension
     up_axis = "xyz"[d - 1]
     g = system.grains[0]
-    if g.load_cell is None:
-        raise ValueError("buoyancy analysis: grain 1 needs a load_cell")
+    if system.instruments.get("load_cell", {}).get("grain") != 1:
+        raise ValueError("buoyancy analysis: the load cell must hold grain 1 (analysis.load_cell.grain = 1)")
     gvec = np.array(case.gravity_vector()[:d])
     up = -gvec[d - 1] / abs(gvec[d - 1])                  # +1: the up axis points against gravity
     t = np.asarray(series["time"])
@@ -347,213 +440,17 @@ def buoyancy_metrics(case, system, series) -> tuple[dict, dict]:
     return m, ref
 
 
-# -- calibration -------------------------------------------------------------------------------------
-def _trial(case_file, out: Path, param: str, value: float, extra_sets, np_: int, metric: str) -> dict:
-    cmd = [str(Path(sys.executable).parent / "lmpsed"), "run", str(case_file), "--out", str(out), "--quiet",
-           "--set", f"{param}={value!r}"] + sum((["--set", s] for s in extra_sets), [])
-    if np_ > 1:
-        cmd += ["--np", str(np_)]
-    t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    res_file = out / "results.json"
-    res = json.loads(res_file.read_text()) if res_file.exists() else {}
-    m = res.get("metrics", {})
-    val = m.get(metric)
-    ok = proc.returncode == 0 and val is not None and math.isfinite(val)
-    return {"value": value, metric: val if ok else None, "load_cell_force": m.get("load_cell_force"),
-            "load_cell_drift_pct": m.get("load_cell_drift_pct"), "status": "ok" if ok else "failed",
-            "error": None if ok else (res.get("error") or proc.stderr[-500:]), "wall_time_s": wall,
-            "out": str(out)}
-
-
-def bracket_search(f, bracket: tuple[float, float], tol: float, max_trials: int,
-                   limits: tuple[float, float] = (0.05, 0.95), scan: int = 0, f_many=None) -> None:
-    """Search x with |f(x)| <= tol; ``f`` returns the residual (metric - target) or None for a failed run.
-
-    Without ``scan``: the bracket is evaluated first and, without a sign change, widened outwards (within
-    ``limits``); then the Illinois variant of regula falsi (a secant step that keeps the root bracketed;
-    bisection when a step would leave the bracket) until |f| <= tol or ``max_trials`` evaluations.
-    With ``scan = n >= 2``: n equally spaced values across the bracket are evaluated first (through
-    ``f_many(xs)`` if given, e.g. in parallel), and regula falsi continues in the sign-changing neighbour
-    interval with the smallest |f_a| + |f_b|: for a response that is not a smooth function of x (the corona's
-    discrete arrangements, docs/buoyancy.md) the plain search converges on a jump, not on a root. Without a
-    sign change on the grid, the remaining trials halve the interval between the closest value and its closer
-    neighbour (and switch to regula falsi as soon as a sign change appears).
-    The caller records the evaluations; this function only decides where to evaluate.
-    """
-    n = [0]
-
-    def g(x):
-        n[0] += 1
-        return f(x)
-
-    a, b = sorted(bracket)
-    if scan >= 2:
-        xs = [a + (b - a) * k / (scan - 1) for k in range(scan)]
-        ys = list(f_many(xs)) if f_many else [f(x) for x in xs]
-        n[0] += len(xs)
-        if any(y is not None and abs(y) <= tol for y in ys):
-            return
-        pts = dict(zip(xs, ys))
-        while True:
-            xs = sorted(x for x in pts if pts[x] is not None)
-            ys = [pts[x] for x in xs]
-            pairs = [(abs(ys[k]) + abs(ys[k + 1]), k) for k in range(len(xs) - 1) if ys[k] * ys[k + 1] <= 0]
-            if pairs or n[0] >= max_trials or not xs:
-                break
-            # no sign change: refine next to the closest value, towards its closer neighbour
-            k = min(range(len(xs)), key=lambda i: abs(ys[i]))
-            nb = [i for i in (k - 1, k + 1) if 0 <= i < len(xs)]
-            if not nb:
-                return
-            j = min(nb, key=lambda i: abs(ys[i]))
-            x = 0.5 * (xs[k] + xs[j])
-            if abs(x - xs[k]) < 1e-4:
-                return
-            pts[x] = g(x)
-            if pts[x] is not None and abs(pts[x]) <= tol:
-                return
-        if not pairs:
-            return
-        k = min(pairs)[1]
-        a, fa, b, fb = xs[k], ys[k], xs[k + 1], ys[k + 1]
-    else:
-        fa, fb = g(a), g(b)
-        # a failed run (too stiff a law for the time step, lost particles) moves that end towards the other
-        while (fa is None) != (fb is None) and n[0] < max_trials and abs(b - a) > 1e-3:
-            if fa is None:
-                a = 0.5 * (a + b)
-                fa = g(a)
-            else:
-                b = 0.5 * (a + b)
-                fb = g(b)
-        step = b - a
-        seen = [a, b]
-
-        def was_seen(x):
-            return any(abs(x - y) <= 1e-9 * max(1.0, abs(y)) for y in seen)
-        while fa is not None and fb is not None and fa * fb > 0 and n[0] < max_trials:
-            if abs(fa) <= tol or abs(fb) <= tol:
-                break
-            # widen towards the side where the metric gets closer to the target; stop when that side was
-            # evaluated already (the closest value lies between evaluated ones: no sign change to follow)
-            if abs(fa) < abs(fb) and a > limits[0]:
-                x = max(limits[0], a - step)
-                if was_seen(x):
-                    break
-                a, b, fb = x, a, fa
-                fa = g(a)
-            elif b < limits[1]:
-                x = min(limits[1], b + step)
-                if was_seen(x):
-                    break
-                a, fa, b = b, fb, x
-                fb = g(b)
-            else:
-                break
-            seen.append(x)
-    side = 0
-    while (fa is not None and fb is not None and fa * fb <= 0 and n[0] < max_trials
-           and min(abs(fa), abs(fb)) > tol):
-        x = b - fb * (b - a) / (fb - fa) if fb != fa else 0.5 * (a + b)
-        if not (min(a, b) < x < max(a, b)) or abs(b - a) < 1e-4:
-            x = 0.5 * (a + b)
-        fx = g(x)
-        if fx is None:
-            break
-        if fx * fb < 0:
-            a, fa = b, fb
-            side = 0
-        else:
-            fa = fa / 2 if side == -1 else fa     # Illinois: halve the stale end's value
-            side = -1
-        b, fb = x, fx
-
-
-def calibrate(case_file, out, param: str = "coupling.psi_eq", metric: str = "error_pct", target: float = 0.0,
-              bracket: tuple[float, float] = (0.3, 0.6), tol: float = 0.5, max_trials: int = 10,
-              limits: tuple[float, float] = (0.05, 0.95), extra_sets=(), np_: int = 1, scan: int = 0,
-              jobs: int = 1, max_drift: float | None = None, log=print) -> dict:
-    """Find ``param`` with ``metric`` = ``target`` (within ``tol``) by a bracketing root search on short runs.
-
-    The search is :func:`bracket_search` (optionally after a scan of ``scan`` values, run ``jobs`` at a time).
-    Every trial (value, metric, force, wall time, run folder) is recorded in ``calibration.json``; the best
-    trial's run is copied to ``out/best`` and its results.json gets a ``calibration`` entry with the calibrated
-    value. With ``max_drift`` (in the units of ``load_cell_drift_pct``, % of F_g*) a trial whose reading still
-    drifts by more than that across its window is recorded as ``"drifting"`` and counts as no reading: the
-    search does not follow it and it cannot be the calibrated value (a drifting reading that crosses the target
-    in the window is not a calibration, docs/buoyancy.md).
-    """
-    from concurrent.futures import ThreadPoolExecutor
-
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    trials: list[dict] = []
-
-    def settled(tr):
-        d = tr.get("load_cell_drift_pct")
-        return max_drift is None or (d is not None and abs(d) <= max_drift)
-
-    def record(tr, x):
-        if tr[metric] is not None and not settled(tr):
-            tr["status"] = "drifting"
-        trials.append(tr)
-        y = tr[metric] if tr["status"] == "ok" else None
-        shown = 'FAILED' if tr[metric] is None else f"{tr[metric]:+.3f}"
-        if tr["status"] == "drifting":
-            shown += f" (drifting {tr['load_cell_drift_pct']:+.1f} %: no reading)"
-        log(f"  trial {len(trials):2d}: {param} = {x:.5f} -> {metric} = {shown}  ({tr['wall_time_s']:.1f} s)")
-        _save(out, case_file, param, metric, target, trials, None, max_drift=max_drift)
-        return None if y is None else y - target
-
-    def run(x, k):
-        return _trial(case_file, out / f"trial{k:02d}", param, round(float(x), 6), extra_sets, np_, metric)
-
-    def f(x):
-        return record(run(x, len(trials) + 1), x)
-
-    def f_many(xs):
-        k0 = len(trials) + 1
-        with ThreadPoolExecutor(max(1, jobs)) as pool:
-            done = list(pool.map(lambda kx: run(kx[1], k0 + kx[0]), enumerate(xs)))
-        return [record(tr, x) for tr, x in zip(done, xs)]
-
-    bracket_search(f, bracket, tol, max_trials, limits, scan=scan, f_many=f_many)
-    ok = [t for t in trials if t["status"] == "ok"]
-    best = min(ok, key=lambda t: abs(t[metric] - target)) if ok else None
-    summary = _save(out, case_file, param, metric, target, trials, best, tol, max_drift)
-    if best is not None:
-        dest = out / "best"
-        if dest.exists():
-            shutil.rmtree(dest)
-        shutil.copytree(best["out"], dest)
-        res = json.loads((dest / "results.json").read_text())
-        res["calibration"] = {k: v for k, v in summary.items() if k != "trials"} | {"trials": trials}
-        res["metrics"]["calibrated_" + param.split(".")[-1]] = best["value"]
-        (dest / "results.json").write_text(json.dumps(res, indent=2) + "\n")
-    return summary
-
-
-def _save(out, case_file, param, metric, target, trials, best, tol=None, max_drift=None) -> dict:
-    s = {"case_file": str(case_file), "param": param, "metric": metric, "target": target, "tol": tol,
-         "max_drift": max_drift,
-         "calibrated_value": best["value"] if best else None, "best_metric": best[metric] if best else None,
-         "converged": bool(best and tol is not None and abs(best[metric] - target) <= tol),
-         "n_trials": len(trials), "total_wall_time_s": sum(t["wall_time_s"] for t in trials), "trials": trials}
-    (Path(out) / "calibration.json").write_text(json.dumps(s, indent=2) + "\n")
-    return s
-
-
 # -- thesis tables -----------------------------------------------------------------------------------
 def thesis_table(name: str) -> list[dict]:
-    """Rows of ``thesis_buoyancy_caseA.csv`` or ``thesis_buoyancy_caseBC.csv`` (numbers as floats)."""
-    import csv
+    """Rows of ``thesis_buoyancy_caseA.csv`` or ``thesis_buoyancy_caseBC.csv`` (package data, Tab. 5-4 and 5-5;
+    numbers as floats)."""
 
-    path = REFERENCE_DIR / f"thesis_buoyancy_{name}.csv"
-    rows = []
-    with open(path) as fh:
-        for row in csv.DictReader(ln for ln in fh if not ln.startswith("#")):
-            rows.append({k: (float(v) if v not in ("", None) and k != "case" else (v or None))
-                         for k, v in row.items()})
-    return rows
+    return [{k: (float(v) if v not in ("", None) and k != "case" else (v or None)) for k, v in row.items()}
+            for row in read_table(f"thesis_buoyancy_{name}.csv")]
+
+
+def report(runs, out) -> list:
+    """``lmpsed report buoyancy`` (:mod:`.report`)."""
+    from .report import build as _build
+
+    return _build(Path(runs), Path(out))

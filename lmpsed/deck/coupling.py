@@ -1,0 +1,73 @@
+"""The fluid-grain coupling's part of the deck: the MLJ law of the thesis (pair mlj, mlj/pressure) or the grains'
+surfaces of SPH boundary particles (groups, the surface integrator fix sph/moving, the no-slip overlay)."""
+from __future__ import annotations
+
+from ..builder import BOUNDARY, FLUID, System
+from .fluid import split_args, viscous_model
+from .parts import Part
+
+
+def coupling_part(system: System) -> Part:
+    part = Part()
+    if system.surface_type:
+        _surface_particles(system, part)
+    if system.fluid is not None and system.grains:
+        _mlj(system, part)
+    return part
+
+
+def _surface_particles(system: System, part: Part) -> None:
+    """Boundary-particle coupling: each grain + its surface particles are one rigid body."""
+    S, der, f, c = system.surface_type, system.derived, system.fluid, system.coupling
+    part.groups.append((30, f"group grain_surface type {S}"))
+    for g in system.grains:
+        part.groups.append((30, f"group grain{g.index}_surface id {g.surface[0]}:{g.surface[1]}"))
+        part.groups.append((30, f"group grain{g.index}_body union grain{g.index} grain{g.index}_surface"))
+    part.masses.append(f"mass {S} {der['particle_mass']:.12g}")    # the SPH sums read the per-type mass
+    # surface particles: no pairs within a body, none with the grain centres (granular only)
+    part.neighbor.append(f"neigh_modify    exclude type {S} {S}")
+    for g in system.grains:
+        part.neighbor.append(f"neigh_modify    exclude type {g.type} {S}")
+    if c.no_slip and c.no_slip_mode == "viscous":
+        # no-slip grain surface in the viscous term only: the mirrored velocity of fix sph/moving (pair sph/noslip)
+        model, coef = viscous_model(system)
+        part.pair_styles.append((30, f"sph/noslip integrate_surface {model}"))
+        part.pair_coeffs.append((30, f"{FLUID} {S} sph/noslip {coef} {der['kernel_support']:.10g}"))
+    # surface particles: density from the surrounding fluid's pressure (Adami et al. 2012), velocity (vest) from the
+    # rigid motion
+    gv = der["gravity_vector"]
+    split = split_args(system)
+    background = f" background {f.hydrostatic_split_background:.10g}" if split and \
+        f.hydrostatic_split_background > 0 else ""
+    part.fixes.append((15, f"fix             integrate_surface grain_surface sph/moving extrapolate fluid "
+                           f"{f.rest_density:.10g} {f.sound_speed:.10g} "
+                           f"{der['kernel_support']:.10g} {gv[0]:.10g} {gv[1]:.10g} {gv[2]:.10g}"
+                           + ((" noslip" + (" viscous" if c.no_slip_mode == "viscous" else "")) if c.no_slip else "")
+                           + (f" hydro {f.water_level:.10g}{background}" if split else "")))
+
+
+def _mlj(system: System, part: Part) -> None:
+    """The thesis' fluid-grain law (section 4.4.1): pair mlj, or mlj/pressure (section 5.5) per grain type."""
+    grains = system.grains
+    if any(g.mlj and not g.mlj.get("pressure") for g in grains):
+        part.pair_styles.append((60, "mlj"))
+    if any(g.mlj.get("pressure") for g in grains):
+        part.pair_styles.append((60, "mlj/pressure"))
+    for g in grains:
+        p = g.mlj
+        if not p:
+            continue
+        extra = ""
+        if p["friction"] > 0:
+            extra += f" friction {p['friction']:.10g} {p['friction_slope']:.10g}"
+        if p["damping"] > 0:
+            extra += f" damping {p['damping']:.10g}"
+        if p.get("pressure"):   # section 5.5: reference force from the fluid particle's pressure
+            q = p["pressure"]
+            part.pair_coeffs.append((60, f"{FLUID}*{BOUNDARY} {g.type} mlj/pressure {p['psi_eq']:.10g} "
+                                         f"{p['d_w0']:.10g} {p['D_w']:.10g} {q['ds']:.10g} {q['dim_exponent']} "
+                                         f"{q['rho0']:.10g} {q['c0']:.10g}{extra} floor {q['floor']:.10g} "
+                                         f"source {q['source']}"))
+            continue
+        part.pair_coeffs.append((60, f"{FLUID}*{BOUNDARY} {g.type} mlj {p['k']:.10g} {p['d_w0']:.10g} "
+                                     f"{p['D_w']:.10g}{extra}"))

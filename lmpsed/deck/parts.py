@@ -1,0 +1,60 @@
+"""A deck part: what one concern (fluid model, walls, grains, coupling, an experiment's instruments, outputs)
+adds to the LAMMPS deck. Lines carry an order key so that parts of different concerns interleave as LAMMPS needs
+them (e.g. the fluid's integrators before the coupling's, the pair sub-styles in a fixed sequence); the combiner
+(:func:`lmpsed.deck.make_deck`) sorts each list stably by it.
+
+Order keys used (lower first):
+
+- pair styles and their coefficients: 10 SPH base style, 20 hydrostatic split, 30 no-slip overlay, 40 density
+  diffusion, 50 artificial stress, 60 fluid-grain law, 70 granular contacts
+- groups: 10 fluid, 20 grains, 30 grain surfaces, 40 union groups
+- fixes: 10 SPH integrators, 15 grain-surface integrator, 20 vest sync, 25 split, 30 XSPH / shifting / Shepard,
+  40 gravity, 50 walls, 60 instruments, 90 enforce2d
+- outputs: 10 grain series, 20 instrument series, 30 fluid series, 35 wall energies, (thermo), 50 user series,
+  60 dumps
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Part:
+    groups: list[tuple[int, str]] = field(default_factory=list)
+    masses: list[str] = field(default_factory=list)
+    pair_styles: list[tuple[int, str]] = field(default_factory=list)   # sub-style with its global arguments
+    pair_coeffs: list[tuple[int, str]] = field(default_factory=list)   # "I J sub-style args"
+    neighbor: list[str] = field(default_factory=list)                  # neigh_modify exclusions
+    fixes: list[tuple[int, str]] = field(default_factory=list)
+    outputs: list[tuple[int, str]] = field(default_factory=list)
+    variables: list[tuple[int, str, str]] = field(default_factory=list)  # (order, series name, LAMMPS variable)
+    stages: dict[float, list[str]] = field(default_factory=dict)        # release time -> commands
+    files: dict[str, str] = field(default_factory=dict)                 # further input files
+
+
+def combine(parts: list[Part]) -> Part:
+    """One Part from several, each list sorted stably by its order key (parts in the given sequence)."""
+    out = Part()
+    for p in parts:
+        for name in ("groups", "masses", "pair_styles", "pair_coeffs", "neighbor", "fixes", "outputs", "variables"):
+            getattr(out, name).extend(getattr(p, name))
+        for t, cmds in p.stages.items():
+            out.stages.setdefault(t, []).extend(cmds)
+        out.files.update(p.files)
+    for name in ("groups", "pair_styles", "pair_coeffs", "fixes", "outputs", "variables"):
+        getattr(out, name).sort(key=lambda item: item[0])
+    return out
+
+
+def pair_style_lines(part: Part) -> tuple[str, list[str]]:
+    """The ``pair_style`` and ``pair_coeff`` lines: one style alone, or ``hybrid/overlay`` of all sub-styles."""
+    styles = []
+    for _, s in part.pair_styles:
+        if s not in styles:
+            styles.append(s)
+    if not styles:
+        raise ValueError("the case has neither fluid nor grains: nothing to simulate")
+    coeffs = [f"pair_coeff {c}" for _, c in part.pair_coeffs]
+    if len(styles) == 1:
+        return styles[0], [c.replace(f" {styles[0].split()[0]} ", " ", 1) for c in coeffs]
+    return "hybrid/overlay " + " ".join(styles), ["pair_coeff * * none"] + coeffs

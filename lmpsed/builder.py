@@ -82,6 +82,7 @@ class System:
     timeseries: dict = field(default_factory=dict)  # user time series: name -> LAMMPS equal-style expression
     instruments: dict = field(default_factory=dict)  # the experiment's instruments (its deck part reads them)
     timestep_limits: dict = field(default_factory=dict)  # extra time-step candidates (name -> s)
+    particle_walls: list = field(default_factory=list)   # boxes of fixed particles: {"name", "lo", "hi"}
 
     @property
     def ntypes(self) -> int:
@@ -102,7 +103,7 @@ class System:
         """Everything but the per-particle arrays, as JSON-ready data (:meth:`save`)."""
         out = {k: getattr(self, k) for k in ("dimension", "box_lo", "box_hi", "periodic", "derived", "surface_type",
                                              "name", "description", "experiment", "material", "timeseries",
-                                             "instruments", "timestep_limits")}
+                                             "instruments", "timestep_limits", "particle_walls")}
         for k in ("fluid", "coupling", "run"):
             v = getattr(self, k)
             out[k] = vars(v) if v is not None else None
@@ -274,12 +275,14 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
     derived.update(spacing=ds, smoothing_length=h, kernel_support=2.0 * h, particle_mass=m, tait_B=B,
                    rest_density=rho0, sound_speed=fluid.sound_speed, lammps_alpha=fluid.alpha * h / (2.0 * h))
     blocks = [b.model_dump() for b in fluid.blocks]
-    wall_boxes = [{"lo": w.region.lo, "hi": w.region.hi} for w in case.walls if w.kind == "particles"]
+    wall_boxes = [{"lo": w.region.lo, "hi": w.region.hi, "name": f"walls.{i}"} for i, w in enumerate(case.walls)
+                  if w.kind == "particles"]
     laws = []
     if case.tank is not None:
         tb, tw, laws = expand_tank(case)
         blocks += tb
-        wall_boxes += tw
+        wall_boxes += [{**w, "name": f"tank wall {k + 1}"} for k, w in enumerate(tw)]
+    system.particle_walls = [dict(w) for w in wall_boxes]
     xs, types, rhos = [], [], []
     surface_of_water = None
     for b in blocks:
@@ -336,16 +339,15 @@ def _check_grains_in_walls(case: Case, system: System) -> None:
     """Refuse a grain whose sphere reaches into a wall of fixed particles or through a force-law plane it
     collides with (``grains = true``)."""
     d = system.dimension
-    boxes = [(f"walls.{i}", w.region) for i, w in enumerate(case.walls) if w.kind == "particles"]
     for gs in system.grains:
         for x, r in zip(gs.centers, _radii(system, gs)):
             x = np.asarray(x[:d], float)
-            for name, reg in boxes:
-                lo, hi = np.asarray(reg.lo, float), np.asarray(reg.hi, float)
+            for box in system.particle_walls:
+                lo, hi = np.asarray(box["lo"], float), np.asarray(box["hi"], float)
                 nearest = np.clip(x, lo, hi)
                 if np.linalg.norm(x - nearest) < r * (1.0 - 1e-6):
                     raise ValueError(f"grains.{gs.index - 1}: the grain at {x.tolist()} (radius {r:g} m) reaches "
-                                     f"into the particle wall {name} [{reg.lo}, {reg.hi}]")
+                                     f"into the particle wall {box['name']} [{box['lo']}, {box['hi']}]")
             for w in system.walls:
                 reg = w.region
                 if w.grains and reg.style == "plane" and reg.side == "in":
@@ -495,7 +497,7 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     surface shells (:func:`surface_points`), where they fall inside a fluid block. On the lattice, the number
     of fluid particles removed from a grain's place is whatever lattice points lie inside r_s (4 or 32 where
     pi r^2 / ds^2 = 7.07 or 28.3, by the lattice's offset), and the water at rest keeps that hole: the
-    buoyancy came out as rho g (removed particles) ds^dim, 14% low or 13% high (measured, 2D). Body-fitted
+    upthrust came out as rho g (removed particles) ds^dim, 14% low or 13% high (measured, 2D). Body-fitted
     shells hold one particle per ds^dim of their annulus, so the hole the water leaves is the grain's
     volume to within the shells' rounding; the lattice's mismatch is moved beyond the kernel's reach. Only for
     grains whose ball of radius r_s + n ds lies inside one fluid block (a grain held above the surface or
@@ -636,7 +638,7 @@ def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> di
     pressure force (and continuity term) of the rows of boundary particles missing behind the plane, at ds/2, 3ds/2,
     ... (as many rows as reach into the kernel support 2h), each of the fluid particle mass, at rest at the
     hydrostatic pressure of their depth below the water surface (as the particle bottom's boundary particles start),
-    against the fluid particle's own Tait pressure (``fix wall/mlj law kpress``). In a still tank this
+    against the fluid particle's own Tait pressure (``fix wall/mlj law kpress``). In water at rest this
     is, layer by layer, the force that the fluid particles within 2h of the wall lack (measured on the 2D tank's
     hydrostatic lattice, ds = 0.005 m: the first layer 77 %, the second 23 % of the column weight), which no law
     acting on the first layer alone can supply. Each kind adds its own law as a barrier below the first layer, zero
@@ -707,5 +709,8 @@ def time_step(case: Case, system: System) -> dict:
         tc = float(physics.hertz_contact_time(gs.radius, gs.density, mat.impact_velocity, E, mat.poisson))
         system.derived["contact_time"] = tc
         cands["dem_contact_time t_c/20 (4.99)"] = tc / 20.0
+    if not cands:
+        raise ValueError("run.dt = 'auto': nothing limits the time step here (no fluid, no grain contact, no "
+                         "instrument); give run.dt in seconds")
     name = min(cands, key=cands.get)
     return {"dt": cands[name], "limit": name, "candidates": cands}

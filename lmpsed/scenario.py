@@ -134,12 +134,12 @@ class Fluid(Strict):
     # that raise the energy are scaled by one factor <= 1 so that their sum never does; "none": as published
     density_diffusion_limiter: Literal["none", "pair", "global"] = "none"
     # true: the SPH pairs act with p - p_H only, p_H the Tait-consistent hydrostatic pressure below the tank's
-    # water level; -grad p_H / rho is added as a body force and the grains get Archimedes' buoyancy of their
+    # water level; -grad p_H / rho is added as a body force and the grains get Archimedes' upthrust of their
     # submerged volume (pair sph/split, fix sph/hydrostatic). Tanks with a particle bottom only.
     hydrostatic_split: bool = False
     # Pa, with the split: the pressure the pairs keep where p_H exceeds 3/2 of it (near the surface they keep the
     # whole pressure, in between a smooth ramp; sph_common.h). Without it the water around a moving body sits at
-    # p' ~ 0 and nothing pushes it back onto the body: a void opens behind it (measured, docs/settling.md).
+    # p' ~ 0 and nothing pushes it back onto the body: a void opens behind it (measured behind a falling sphere).
     # 0 = the whole column split off.
     hydrostatic_split_background: Annotated[float, Field(ge=0)] = 0.0
     # particle shifting (Lind et al. 2012, fix sph/shift): coefficient A of D = A h U dt (h = smoothing_ratio ds,
@@ -259,7 +259,7 @@ class Coupling(Strict):
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h
     reference_force: Pos | Literal["hydrostatic", "dynamic", "pressure", "pressure_hydrostatic"] = "dynamic"   # pressure*: mlj/pressure (5.5)
-    reference_velocity: Pos | None = None     # m/s for "dynamic" (default: estimated settling velocity)
+    reference_velocity: Pos | None = None     # m/s for "dynamic" (default: the grain's unhindered terminal velocity)
     friction: NonNeg = 0.0                    # mu_v (4.133)
     friction_slope: NonNeg = 0.0              # eta (s/m)
     damping: NonNeg = 0.0                     # N s/m normal damping coefficient
@@ -300,7 +300,7 @@ class Output(Strict):
 
 class Analysis(BaseModel):
     """``kind`` names an experiment plug-in (:mod:`lmpsed.experiments`); any further key belongs to that
-    experiment and is validated by its ``Options`` model (its instruments, e.g. a load cell)."""
+    experiment and is validated by its ``Options`` model (e.g. its instruments)."""
     model_config = ConfigDict(extra="allow", validate_assignment=True)
     kind: str = "trajectory"
     reference: dict[str, float] = {}

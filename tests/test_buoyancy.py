@@ -127,8 +127,11 @@ def test_averaging_window_is_the_last_second_of_the_free_period():
     assert B.averaging_window(load_case(CASES / "C2d_rho2800_ds0.01.toml")) == (3.0, 4.0)
 
 
-def test_case_a_2d_ds001_within_one_percent(tmp_path):
-    """Default-suite run (about 3 s wall): calibrated psi_eq of the case file gives |error| <= 1 %."""
+def test_regression_guard_case_a_2d_ds001_calibrated_reading(tmp_path):
+    """REGRESSION GUARD, not a validation: the case file's psi_eq was calibrated (lmpsed calibrate) on this very
+    run's reading, so |error| <= 1 % only says that the run still gives what it gave when it was calibrated.
+    The physics checked here is the metric's definition (the exact submerged weight 12.494 N/m of (3.43) and
+    error = (F_lc - F_g*) / F_g*) and the load-cell series. Default-suite run, about 3 s wall."""
     out = tmp_path / "A2d"
     subprocess.run(lmpsed_cmd("run", CASES / "A2d_rho2800_ds0.01.toml", "--out", out, "--quiet"), check=True,
                    capture_output=True)
@@ -145,7 +148,8 @@ def test_case_a_2d_ds001_within_one_percent(tmp_path):
 
 
 def test_case_a_2d_ds001_heavy_sphere_reading_is_settled(tmp_path):
-    """The same configuration run for 20 s, the force averaged over [15, 20] s (about 8 s wall): the calibrated
+    """The same configuration run for 20 s, the force averaged over [15, 20] s (about 8 s wall): a reading 14 s
+    after the one psi_eq was calibrated on (so not calibrated on itself); the calibrated
     heavy-sphere reading holds once the corona has settled (measured -0.67 %, drift -0.6 % of F_g* across the
     window), unlike the light spheres' (docs/buoyancy.md, "Is the reading settled?")."""
     out = tmp_path / "A2d20"

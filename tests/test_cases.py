@@ -1,6 +1,7 @@
-"""Every committed case file loads (schema and ranges checked), builds its particles and gives a LAMMPS deck,
-and the settling files follow the issue's naming: cases/settling/<label>[_<variant>].toml with the thesis'
-labels and a case name that says the same (about 10 s for all files)."""
+"""Every committed case file loads (schema and ranges checked), builds its particles, gives a LAMMPS deck that
+LAMMPS sets up and runs for 0 steps (every stage's commands included, no atom lost, finite forces; about 90 s for
+all files, most of it the 200,000-particle AA3D decks), and the settling files follow the issue's naming:
+cases/settling/<label>[_<variant>].toml with the thesis' labels and a case name that says the same."""
 from pathlib import Path
 
 import pytest
@@ -22,6 +23,28 @@ def test_case_file_builds_a_deck(path: Path):
     deck = make_deck(system, None).text()
     assert "run" in deck and "pair_style" in deck
     assert len(system.x) > 0 and len(system.type) == len(system.x)
+
+
+@pytest.mark.parametrize("path", CASE_FILES, ids=lambda p: str(p.relative_to(ROOT / "cases")))
+def test_case_file_deck_runs_zero_steps_in_lammps(path: Path, tmp_path):
+    import numpy as np
+
+    from lmpsed.engine import Engine
+    from lmpsed.runner import prepare
+
+    case = load_case(path)
+    system, deck = prepare(case, tmp_path, source=str(path))
+    with Engine(log=tmp_path / "log.lammps", plugin=False) as eng:
+        eng.commands(deck.setup_in(tmp_path))
+        eng.command("run 0")
+        for stage in deck.stages:      # every stage's fixes (release, rigid bodies) set up
+            eng.commands(deck.stage_commands_in(stage, tmp_path))
+        eng.command("run 0 post no")
+        assert eng.natoms() == len(system.x)
+        f = np.ctypeslib.as_array(eng.lmp.gather_atoms("f", 1, 3)).reshape(-1, 3)
+        assert np.all(np.isfinite(f))
+        for name in deck.variables.values():
+            assert np.isfinite(eng.variable(name)), name
 
 
 @pytest.mark.parametrize("path", sorted((ROOT / "cases" / "settling").glob("*.toml")), ids=lambda p: p.stem)

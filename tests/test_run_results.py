@@ -1,0 +1,75 @@
+"""results.json is there from the start of a run ("running", brought up to date after every chunk), so a killed
+run leaves one; an exception in the analysis gives status "analysis_failed" with the message; the system a run
+saved (system.json, system.npz) is the one the builder made, and post-processing reads it instead of
+rebuilding."""
+import json
+import signal
+import subprocess
+import sys
+import time
+import types
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, lmpsed_cmd
+from lmpsed import experiments
+from lmpsed.builder import build_system, load_system
+from lmpsed.scenario import load_case
+
+DEMO = ROOT / "cases" / "demo" / "settling_2d.toml"
+
+
+def test_killed_run_leaves_results_json_with_status_running(tmp_path):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(lmpsed_cmd("run", DEMO, "--out", out, "--quiet", "--set", "run.time=30"),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        res, t0 = None, time.time()
+        while time.time() - t0 < 60:
+            f = out / "results.json"
+            if f.exists():
+                res = json.loads(f.read_text())
+                if res.get("steps", 0) > 0:
+                    break
+            time.sleep(0.2)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    assert res is not None and res["status"] == "running" and res["steps"] > 0
+    first = res["steps"]
+    time.sleep(0.1)
+    res = json.loads((out / "results.json").read_text())       # still a whole, valid file after the kill
+    assert res["status"] == "running" and res["steps"] >= first
+    assert res["simulated_time"] == pytest.approx(res["steps"] * res["dt"])
+    assert (out / "in.lmpsed").exists() and (out / "system.json").exists()
+
+
+def test_saved_system_is_the_built_one(tmp_path):
+    case = load_case(ROOT / "cases" / "buoyancy" / "B2d_rho2800_ds0.01.toml")
+    s = build_system(case)
+    s.save(tmp_path)
+    r = load_system(tmp_path)
+    for k in ("x", "type", "diameter", "mass", "rho"):
+        assert np.array_equal(getattr(r, k), getattr(s, k)), k
+    assert r.to_dict() == s.to_dict()
+    assert r.grains[1].centers.shape == (6, 3) and r.walls[0].region.style == "plane"
+    from lmpsed.deck import make_deck
+    assert make_deck(r, None).text() == make_deck(s, None).text()
+
+
+def test_analysis_exception_gives_analysis_failed(tmp_path, monkeypatch):
+    def metrics(case, system, series):
+        raise RuntimeError("no steady window in this test")
+
+    fake = types.SimpleNamespace(NAME="failing", metrics=metrics)
+    reg = dict(experiments.registry(), failing=fake)
+    monkeypatch.setattr(experiments, "registry", lambda: reg)
+    from lmpsed.runner import run_case
+
+    case = load_case(DEMO, ["analysis.kind=failing", "run.time=0.01"])
+    res = run_case(case, tmp_path, progress=False)
+    assert res["status"] == "analysis_failed"
+    assert res["analysis_error"] == "RuntimeError: no steady window in this test"
+    on_disk = json.loads((tmp_path / "results.json").read_text())
+    assert on_disk["status"] == "analysis_failed" and on_disk["steps"] == res["steps"] > 0

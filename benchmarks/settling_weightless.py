@@ -24,6 +24,7 @@ from lmpsed.builder import BOUNDARY, FLUID, build_system  # noqa: E402
 from lmpsed.deck import make_deck  # noqa: E402
 from lmpsed.engine import Engine, is_root  # noqa: E402
 from lmpsed.plugin import build  # noqa: E402
+from lmpsed.runner import run_chunks  # noqa: E402
 from lmpsed.scenario import load_case  # noqa: E402
 
 
@@ -59,20 +60,8 @@ def main(argv=None) -> int:
     zvar, wvar = deck.variables[f"grain1/position_{up}"], deck.variables[f"grain1/velocity_{up}"]
     rows = []
     with Engine(log=out / "log.lammps", plugin=False) as e:
-        e.commands(deck.setup_in(out))
-        e.command("run 0")
-        step = 0
-        chunk = max(1, int(round(case.run.output_interval / deck.dt)))
-        for st in deck.stages:
-            e.commands(deck.stage_commands_in(st, out))
-            if st.commands:
-                e.command("run 0 post no")
-            left = st.steps
-            while left > 0:
-                n = min(chunk, left)
-                e.command(f"run {n} pre no post no")
-                left -= n
-                step += n
+        for step in run_chunks(e, deck, out):
+            if step:
                 rows.append((step * deck.dt, e.variable(zvar), e.variable(wvar)))
     if is_root():
         (out / "trajectory.csv").write_text("t,z,w\n" + "".join(f"{t:.6g},{z:.8g},{w:.8g}\n" for t, z, w in rows))

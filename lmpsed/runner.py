@@ -124,17 +124,15 @@ def _initial_results(case: Case, system, source: str) -> dict:
     }
 
 
-def _run_stages(eng, deck, out: Path, series: dict, results: dict, t_wall0: float, progress: bool) -> int:
-    """The deck's set-up and stages in chunks of one output interval; a sample of every series after each chunk,
-    results.json updated after each, the HDF5 file every 20 samples. Returns the steps run."""
+def run_chunks(eng, deck, out: Path):
+    """Run the deck's set-up and stages in ``eng`` in chunks of one output interval; yield the step count after
+    the set-up (0) and after every chunk (a generator: the caller samples and checks in between)."""
     # the deck names its files relative to its folder; in-process they are made absolute
     eng.commands(deck.setup_in(out))
     eng.command("run 0")
-    _sample(eng, deck, series, 0)
+    yield 0
     chunk = max(1, int(round(deck.output_interval / deck.dt)))
-    total_steps = sum(s.steps for s in deck.stages)
     step = 0
-    t_run0 = last_print = time.perf_counter()
     for stage in deck.stages:
         eng.commands(deck.stage_commands_in(stage, out))
         if stage.commands:
@@ -145,21 +143,33 @@ def _run_stages(eng, deck, out: Path, series: dict, results: dict, t_wall0: floa
             eng.command(f"run {n} pre no post no")
             left -= n
             step += n
-            _sample(eng, deck, series, step)
-            bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
-            if bad:
-                raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
-            now = time.perf_counter()
-            _progress_fields(results, step, deck.dt, now - t_wall0)
-            _write_json(out, results)
-            if progress and now - last_print > 2.0:
-                rate = step / (now - t_run0)
-                eta = (total_steps - step) / rate if rate > 0 else float("nan")
-                root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
-                           f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
-                last_print = now
-            if len(series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
-                _write_h5(out / "timeseries.h5", series)
+            yield step
+
+
+def _run_stages(eng, deck, out: Path, series: dict, results: dict, t_wall0: float, progress: bool) -> int:
+    """:func:`run_chunks` with a sample of every series after each chunk, results.json updated after each, the
+    HDF5 file every 20 samples and a progress line every 2 s. Returns the steps run."""
+    total_steps = sum(s.steps for s in deck.stages)
+    step = 0
+    t_run0 = last_print = time.perf_counter()
+    for step in run_chunks(eng, deck, out):
+        _sample(eng, deck, series, step)
+        if step == 0:
+            continue
+        bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
+        if bad:
+            raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
+        now = time.perf_counter()
+        _progress_fields(results, step, deck.dt, now - t_wall0)
+        _write_json(out, results)
+        if progress and now - last_print > 2.0:
+            rate = step / (now - t_run0)
+            eta = (total_steps - step) / rate if rate > 0 else float("nan")
+            root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
+                       f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
+            last_print = now
+        if len(series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
+            _write_h5(out / "timeseries.h5", series)
     return step
 
 

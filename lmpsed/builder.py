@@ -296,6 +296,9 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
         surf = surface_of_water if surface_of_water is not None else wbox["hi"][up]
         xs.append(pts), types.append(np.full(len(pts), BOUNDARY))
         rhos.append(_hydrostatic(pts[:, up], surf, rho0, B, g))
+    if not any(np.count_nonzero(t == FLUID) for t in types):
+        raise ValueError("fluid: the case makes no water particle (no fluid.blocks, no [tank], or blocks thinner than "
+                         f"fluid.spacing = {ds:g} m); give water or remove the [fluid] table")
     derived["water_surface"] = surface_of_water
     system.fluid.water_level = surface_of_water
     system.x = np.concatenate(xs) if xs else np.zeros((0, 3))
@@ -681,9 +684,19 @@ def _check_inside(case: Case, system: System) -> None:
 
 
 def time_step(case: Case, system: System) -> dict:
-    """Time step (4.46) for the fluid combined with the grain contact limit; returns value and limiting term."""
+    """Time step (4.46) for the fluid combined with the grain contact limit; returns value and limiting term.
+    A given ``run.dt`` is refused when it resolves a Hertz contact (4.99) with fewer than 10 steps."""
     if case.run.dt != "auto":
-        return {"dt": float(case.run.dt), "limit": "given in the case file"}
+        dt = float(case.run.dt)
+        if system.grains and (any(w.grains for w in system.walls) or sum(len(g.centers) for g in system.grains) > 1):
+            gs = min(system.grains, key=lambda s: s.radius)
+            tc = float(physics.hertz_contact_time(gs.radius, gs.density, case.material.impact_velocity,
+                                                  system.derived["youngs_modulus"], case.material.poisson))
+            if dt > tc / 10.0:
+                raise ValueError(f"run.dt = {dt:.4g} s: a grain contact lasts t_c = {tc:.4g} s (4.99, grains.{gs.index - 1} "
+                                 f"at material.impact_velocity); allowed 0 < run.dt <= t_c/10 = {tc / 10.0:.4g} s "
+                                 f"('auto' takes t_c/20)")
+        return {"dt": dt, "limit": "given in the case file"}
     cands = {}
     if case.fluid is not None:
         h = system.derived["smoothing_length"]

@@ -136,10 +136,12 @@ def test_set_override_is_validated():
 
 
 def test_failing_run_keeps_files_and_lammps_message(tmp_path):
-    """A time step 100x too large blows the tank up: the run stops with LAMMPS' message, and the deck, log,
-    time series and a results.json with status 'failed' stay."""
+    """A time step 60x too large blows the tank up: the run stops with LAMMPS' message, and the deck, log,
+    time series and a results.json with status 'failed' stay. (Without the grain: with it, a time step longer
+    than t_c/10 of its contacts is refused before the run, tests/test_bad_input.py.)"""
     out = tmp_path / "fail"
-    proc = subprocess.run(lmpsed_cmd("run", DEMO, "--out", out, "--set", "run.dt=0.01", "--quiet"),
+    proc = subprocess.run(lmpsed_cmd("run", DEMO, "--out", out, "--set", "run.dt=0.01", "--set", "grains=[]",
+                                     "--set", "analysis.kind=trajectory", "--quiet"),
                           capture_output=True, text=True)
     assert proc.returncode == 1
     res = json.loads((out / "results.json").read_text())

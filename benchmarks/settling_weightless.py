@@ -60,7 +60,7 @@ def main(argv=None) -> int:
     zvar, wvar = deck.variables[f"grain1/position_{up}"], deck.variables[f"grain1/velocity_{up}"]
     rows = []
     with Engine(log=out / "log.lammps", plugin=False) as e:
-        for step in run_chunks(e, deck, out):
+        for step, _ in run_chunks(e, deck, out):
             if step:
                 rows.append((step * deck.dt, e.variable(zvar), e.variable(wvar)))
     if is_root():

@@ -85,11 +85,59 @@ def _cmd_deck(args) -> int:
     return 0
 
 
+def _under_mpirun(np_: int, argv: list[str]) -> int:
+    """Run ``lmpsed ARGV`` under ``mpirun -np N``; SIGTERM / SIGINT are passed on to it (the run then writes a
+    checkpoint and stops, exit 143 / 130)."""
+    import signal
+
+    from ._mpi import mpi_bin
+
+    cmd = [mpi_bin("mpirun"), "-np", str(np_), sys.executable, "-m", "lmpsed", *argv]
+    proc = subprocess.Popen(cmd, env=dict(os.environ, LMPSED_INNER="1"))
+
+    def forward(signum, frame):
+        proc.send_signal(signum)
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        return proc.wait()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def _outcome(call, out: Path) -> int:
+    """Run ``call()`` (run_case or resume_case) and print its outcome; the exit code."""
+    from .engine import root_print
+    from .runner import RunFailed, RunInterrupted
+
+    try:
+        res = call()
+    except RunFailed as exc:
+        root_print(f"lmpsed: run FAILED: {exc}\n  files written so far are in {out}")
+        return 1
+    except RunInterrupted as exc:
+        root_print(f"lmpsed: run interrupted: {exc}")
+        return 128 + int(exc.signum or 15)
+    except ValueError as exc:
+        root_print(f"lmpsed: {exc}")
+        return 2
+    root_print(f"lmpsed: done: {res['steps']} steps, {res['simulated_time']:.4g} s simulated in "
+               f"{res['wall_time_s']:.1f} s wall ({res['nprocs']} rank(s)); results in {out / 'results.json'}")
+    for k, v in res["metrics"].items():
+        root_print(f"  {k:40s} {v}")
+    return 0
+
+
 def _cmd_run(args) -> int:
+    if args.resume:
+        return _cmd_resume(argparse.Namespace(dir=args.resume, np=args.np, quiet=args.quiet))
+    if not args.case:
+        print("lmpsed: run needs a CASE file (or --resume DIR)", file=sys.stderr)
+        return 2
     case = _load(args)   # validate before anything starts, also before mpirun
     out = Path(args.out or f"runs/{case.case.name}")
     if args.np and args.np > 1 and os.environ.get("LMPSED_INNER") != "1":
-        from ._mpi import mpi_bin
         from .builder import build_system
 
         try:   # the geometry checks too, before mpirun starts
@@ -97,31 +145,30 @@ def _cmd_run(args) -> int:
         except ValueError as exc:
             print(f"lmpsed: {exc}", file=sys.stderr)
             return 2
-
-        cmd = [mpi_bin("mpirun"), "-np", str(args.np), sys.executable, "-m", "lmpsed", "run", str(args.case),
-               "--out", str(out)] + sum((["--set", s] for s in args.set), [])
-        if args.quiet:
-            cmd.append("--quiet")
-        env = dict(os.environ, LMPSED_INNER="1")
-        return subprocess.call(cmd, env=env)
+        return _under_mpirun(args.np, ["run", str(args.case), "--out", str(out)]
+                             + sum((["--set", s] for s in args.set), []) + (["--quiet"] if args.quiet else []))
     from .engine import root_print
-    from .runner import RunFailed, run_case
+    from .runner import run_case
 
     root_print(f"lmpsed: running {args.case} -> {out}")
-    try:
-        res = run_case(case, out, source=str(args.case), progress=not args.quiet)
-    except RunFailed as exc:
-        root_print(f"lmpsed: run FAILED: {exc}\n  files written so far are in {out}")
-        return 1
-    except ValueError as exc:
-        root_print(f"lmpsed: {exc}")
+    return _outcome(lambda: run_case(case, out, source=str(args.case), progress=not args.quiet), out)
+
+
+def _cmd_resume(args) -> int:
+    from . import checkpoint
+
+    out = Path(args.dir)
+    if checkpoint.latest(out) is None or not (out / "results.json").exists():
+        print(f"lmpsed: {out}: no run with a checkpoint to resume (needs results.json and checkpoint/)",
+              file=sys.stderr)
         return 2
-    m = res["metrics"]
-    root_print(f"lmpsed: done: {res['steps']} steps, {res['simulated_time']:.4g} s simulated in "
-               f"{res['wall_time_s']:.1f} s wall ({res['nprocs']} rank(s)); results in {out / 'results.json'}")
-    for k, v in m.items():
-        root_print(f"  {k:40s} {v}")
-    return 0
+    if args.np and args.np > 1 and os.environ.get("LMPSED_INNER") != "1":
+        return _under_mpirun(args.np, ["resume", str(out)] + (["--quiet"] if args.quiet else []))
+    from .engine import root_print
+    from .runner import resume_case
+
+    root_print(f"lmpsed: resuming {out} from step {checkpoint.read_state(checkpoint.latest(out))['step']}")
+    return _outcome(lambda: resume_case(out, progress=not args.quiet), out)
 
 
 def _cmd_calibrate(args) -> int:
@@ -178,14 +225,20 @@ def main(argv=None) -> int:
     for name, func, hlp in (("deck", _cmd_deck, "write the LAMMPS deck and data file only"),
                             ("run", _cmd_run, "run a case and write results.json, timeseries.h5, log")):
         s = sub.add_parser(name, help=hlp)
-        s.add_argument("case", help="case file (TOML)")
+        s.add_argument("case", nargs="?" if name == "run" else None, help="case file (TOML)")
         s.add_argument("--out", help="output folder (default runs/<case name>)")
         s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                        help="override a case value, e.g. --set fluid.alpha=0.005 (repeatable)")
         if name == "run":
             s.add_argument("--np", type=int, default=1, help="MPI ranks (runs under mpirun -np N)")
+            s.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its last checkpoint")
             s.add_argument("--quiet", action="store_true", help="no progress lines")
         s.set_defaults(func=func)
+    s = sub.add_parser("resume", help="continue a run from its last checkpoint (any number of ranks)")
+    s.add_argument("dir", help="the run folder (with results.json and checkpoint/)")
+    s.add_argument("--np", type=int, default=1, help="MPI ranks (runs under mpirun -np N)")
+    s.add_argument("--quiet", action="store_true", help="no progress lines")
+    s.set_defaults(func=_cmd_resume)
     s = sub.add_parser("calibrate", help="bracketing root search of one case parameter on short runs")
     s.add_argument("case", help="case file (TOML)")
     s.add_argument("--param", default="coupling.psi_eq", help="dotted case key (default coupling.psi_eq)")

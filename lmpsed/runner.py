@@ -21,8 +21,11 @@ from __future__ import annotations
 import json
 import math
 import platform
+import signal
 import sys
+import threading
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +33,8 @@ import numpy as np
 from . import __version__
 from .builder import _jsonable, build_system
 from .deck import make_deck
-from .engine import Engine, LammpsError, is_root, root_print
+from . import checkpoint
+from .engine import Engine, LammpsError, is_root, root_print, world
 from .scenario import Case
 
 
@@ -71,9 +75,18 @@ def prepare(case: Case, out: Path, source: str = "<case>", plugin: bool = True):
     return system, deck
 
 
+class RunInterrupted(RuntimeError):
+    """SIGTERM or SIGINT: the run wrote a checkpoint and ``"status": "interrupted"``; ``lmpsed resume DIR`` goes on."""
+
+    def __init__(self, message, results=None, signum=None):
+        super().__init__(message)
+        self.results, self.signum = results, signum
+
+
 def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool = True) -> dict:
     """Run ``case`` with output in ``out``; return the results dictionary (also written to results.json, with
-    ``"status": "running"`` from the start and brought up to date after every chunk)."""
+    ``"status": "running"`` from the start and brought up to date after every chunk). Checkpoints every
+    ``run.checkpoint_interval`` s of wall time and at the end of each stage (:mod:`lmpsed.checkpoint`)."""
     out = Path(out)
     if is_root():
         out.mkdir(parents=True, exist_ok=True)
@@ -82,24 +95,62 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
     results = _initial_results(case, system, source)
     series = {"time": [], "step": []}
     series.update({name: [] for name in deck.variables})
+    h5 = SeriesFile(out / "timeseries.h5", keep=0)
+    return _execute(case, system, deck, out, results, series, h5, t_wall0, progress, None)
+
+
+def resume_case(out: str | Path, progress: bool = True) -> dict:
+    """Continue the run in ``out`` from its last checkpoint (on any number of ranks): the time series are cut to
+    the checkpoint's samples and appended to, the dump and the log appended to; the end is the same results.json
+    as an uninterrupted run's (plus the record of the resumes)."""
+    from .builder import load_system
+    from .plugin import build
+    from .scenario import case_from_dict
+
+    out = Path(out)
+    ckpt = checkpoint.latest(out)
+    if ckpt is None:
+        raise ValueError(f"{out}: no checkpoint to resume from (no {checkpoint.NAME}/ with a restart file)")
+    state = checkpoint.read_state(ckpt)
+    results = json.loads((out / "results.json").read_text())
+    case = case_from_dict(results["parameters"], source=str(out / "results.json"))
+    system = load_system(out)
+    plugin_path = world().bcast(str(build()) if is_root() else None, root=0)
+    deck = make_deck(system, plugin_path, source=results.get("source", "<case>"), version=__version__)
+    h5 = SeriesFile(out / "timeseries.h5", keep=state["samples"])
+    series = world().bcast(h5.load() if is_root() else None, root=0)
+    checkpoint.truncate_dump(out / "dump.lammpstrj", state["step"])
+    results.update(status="running", nprocs=_nprocs())
+    results.setdefault("resumed", []).append({"from_step": state["step"], "nprocs": _nprocs(),
+                                              "wall_time_before_s": state["wall_time_s"]})
+    results.pop("error", None)
+    t_wall0 = time.perf_counter() - state["wall_time_s"]
+    return _execute(case, system, deck, out, results, series, h5, t_wall0, progress, dict(state, path=str(ckpt)))
+
+
+def _execute(case, system, deck, out, results, series, h5, t_wall0, progress, resume) -> dict:
+    """Run (or resume) the deck, then the analysis and the result files; see :func:`run_case`."""
     _write_json(out, results)
-    error, step = None, 0
-    eng = None
-    try:
-        eng = Engine(log=out / "log.lammps", plugin=False)
-        step = _run_stages(eng, deck, out, series, results, t_wall0, progress)
-        series.update(snapshot(eng, "final"))
-    except LammpsError as exc:
-        error = str(exc)
+    error, step, eng = None, (resume or {}).get("step", 0), None
+    with _signals() as stop:
         try:
+            eng = Engine(log=None if resume else out / "log.lammps", plugin=False)
+            run = _Chunks(eng, system, deck, out, series, results, h5, t_wall0, progress,
+                          case.run.checkpoint_interval, stop)
+            step = run.go(resume)
             series.update(snapshot(eng, "final"))
-        except Exception:
-            pass
-    finally:
-        if eng is not None:
-            eng.close()
+        except LammpsError as exc:
+            error = str(exc)
+            try:
+                series.update(snapshot(eng, "final"))
+            except Exception:
+                pass
+        finally:
+            if eng is not None:
+                eng.close()
     wall = time.perf_counter() - t_wall0
-    _write_h5(out / "timeseries.h5", series)
+    h5.append(series)
+    h5.write_final(series)
     _progress_fields(results, step, deck.dt, wall, system)
     _analyse(case, system, series, results, wall)
     if error:
@@ -108,6 +159,25 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
     if error:
         raise RunFailed(error, results)
     return results
+
+
+@contextmanager
+def _signals():
+    """SIGTERM and SIGINT set a flag that the run reads after each chunk (it then checkpoints and stops)."""
+    flag = {"signal": None}
+    if threading.current_thread() is not threading.main_thread():
+        yield flag
+        return
+
+    def handler(signum, frame):
+        flag["signal"] = signum
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGTERM, signal.SIGINT)}
+    try:
+        yield flag
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
 
 
 def _initial_results(case: Case, system, source: str) -> dict:
@@ -120,57 +190,107 @@ def _initial_results(case: Case, system, source: str) -> dict:
         "walls": [{"index": w.index, "kind": w.kind, "params": w.params} for w in system.walls],
         "instruments": _jsonable(system.instruments),
         "versions": versions(), "files": {"deck": "in.lmpsed", "data": "particles.data", "log": "log.lammps",
-                                          "timeseries": "timeseries.h5", "system": "system.json"},
+                                          "timeseries": "timeseries.h5", "system": "system.json",
+                                          "checkpoint": checkpoint.NAME},
     }
 
 
-def run_chunks(eng, deck, out: Path):
-    """Run the deck's set-up and stages in ``eng`` in chunks of one output interval; yield the step count after
-    the set-up (0) and after every chunk (a generator: the caller samples and checks in between)."""
-    # the deck names its files relative to its folder; in-process they are made absolute
-    eng.commands(deck.setup_in(out))
-    eng.command("run 0")
-    yield 0
+def run_chunks(eng, deck, out: Path, resume: dict | None = None):
+    """Run the deck's set-up and stages in ``eng`` in chunks of one output interval; yield ``(step, stage_done)``
+    after the set-up (step 0, fresh runs only) and after every chunk (a generator: the caller samples and checks
+    in between). With ``resume`` (a checkpoint's state and ``path``) the set-up reads the restart file, the stages
+    begun before it are set up again (:func:`lmpsed.checkpoint.resumed_commands`) and the run goes on from its step
+    with the same chunks as an uninterrupted run."""
+    out = Path(out)
     chunk = max(1, int(round(deck.output_interval / deck.dt)))
-    step = 0
+    step, pending = 0, False
+    if resume is None:
+        eng.commands(deck.setup_in(out))
+        eng.command("run 0")
+        yield 0, False
+    else:
+        eng.commands(checkpoint.resume_setup(deck.setup_in(out), resume["path"], out))
+        step, pending = resume["step"], True
+    start = 0
     for stage in deck.stages:
-        eng.commands(deck.stage_commands_in(stage, out))
-        if stage.commands:
+        end = start + stage.steps
+        cmds = deck.stage_commands_in(stage, out)
+        if resume is not None and start < resume["step"]:
+            cmds = checkpoint.resumed_commands(cmds, resume, out)
+        eng.commands(cmds)
+        pending = pending or bool(cmds)
+        if end > step and pending:
             eng.command("run 0 post no")
-        left = stage.steps
-        while left > 0:
-            n = min(chunk, left)
+            pending = False
+        while step < end:
+            n = min(chunk, end - step)
             eng.command(f"run {n} pre no post no")
-            left -= n
             step += n
-            yield step
+            yield step, step == end
+        start = end
 
 
-def _run_stages(eng, deck, out: Path, series: dict, results: dict, t_wall0: float, progress: bool) -> int:
-    """:func:`run_chunks` with a sample of every series after each chunk, results.json updated after each, the
-    HDF5 file every 20 samples and a progress line every 2 s. Returns the steps run."""
-    total_steps = sum(s.steps for s in deck.stages)
-    step = 0
-    t_run0 = last_print = time.perf_counter()
-    for step in run_chunks(eng, deck, out):
-        _sample(eng, deck, series, step)
-        if step == 0:
-            continue
-        bad = [k for k, v in series.items() if v and not math.isfinite(v[-1])]
-        if bad:
-            raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
-        now = time.perf_counter()
-        _progress_fields(results, step, deck.dt, now - t_wall0)
-        _write_json(out, results)
-        if progress and now - last_print > 2.0:
-            rate = step / (now - t_run0)
-            eta = (total_steps - step) / rate if rate > 0 else float("nan")
-            root_print(f"  t = {step * deck.dt:8.4f} / {total_steps * deck.dt:.4f} s  step {step:8d}  "
-                       f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
-            last_print = now
-        if len(series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
-            _write_h5(out / "timeseries.h5", series)
-    return step
+class _Chunks:
+    """The chunk loop of a run: a sample of every series after each chunk, results.json updated, the HDF5 file
+    appended to every 20 samples, a progress line every 2 s, checkpoints when due (wall-time interval, end of a
+    stage) and on SIGTERM / SIGINT (then :class:`RunInterrupted`)."""
+
+    def __init__(self, eng, system, deck, out, series, results, h5, t_wall0, progress, interval, stop):
+        self.__dict__.update(eng=eng, system=system, deck=deck, out=Path(out), series=series, results=results,
+                             h5=h5, t_wall0=t_wall0, progress=progress, stop=stop,
+                             interval=interval if interval > 0 else math.inf)
+
+    def go(self, resume) -> int:
+        total = sum(s.steps for s in self.deck.stages)
+        step, t_run0 = (resume or {}).get("step", 0), time.perf_counter()
+        step0, last_print = step, t_run0
+        last_ckpt = t_run0
+        for step, stage_done in run_chunks(self.eng, self.deck, self.out, resume):
+            _sample(self.eng, self.deck, self.series, step)
+            if step == 0:
+                continue
+            bad = [k for k, v in self.series.items() if v and not math.isfinite(v[-1])]
+            if bad:
+                raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
+            now = time.perf_counter()
+            _progress_fields(self.results, step, self.deck.dt, now - self.t_wall0)
+            _write_json(self.out, self.results)
+            if self.progress and now - last_print > 2.0:
+                rate = (step - step0) / (now - t_run0)
+                eta = (total - step) / rate if rate > 0 else float("nan")
+                root_print(f"  t = {step * self.deck.dt:8.4f} / {total * self.deck.dt:.4f} s  step {step:8d}  "
+                           f"{rate:8.0f} steps/s  ETA {eta:6.0f} s")
+                last_print = now
+            if len(self.series["time"]) % 20 == 0:    # every 20 samples (also across stage changes)
+                self.h5.append(self.series)
+            due = (stage_done and step < total) or checkpoint.due(last_ckpt, now, self.interval)
+            code = world().allreduce(int(due) | (2 if self.stop["signal"] is not None else 0), op=_bor())
+            if code:
+                self.checkpoint(step, now)
+                last_ckpt = time.perf_counter()
+            if code & 2:
+                self.interrupt(step)
+        return step
+
+    def checkpoint(self, step: int, now: float) -> None:
+        t0 = time.perf_counter()
+        self.h5.append(self.series)
+        state = {"step": step, "samples": len(self.series["time"]), "time": step * self.deck.dt,
+                 "wall_time_s": now - self.t_wall0, "nprocs": _nprocs(), "lmpsed": __version__}
+        checkpoint.write(self.eng, self.system, self.out, state)
+        cost = time.perf_counter() - t0
+        info = self.results.setdefault("checkpoints", {"count": 0, "wall_time_s": 0.0})
+        info.update(count=info["count"] + 1, wall_time_s=info["wall_time_s"] + cost, last_step=step)
+        _write_json(self.out, self.results)
+
+    def interrupt(self, step: int) -> None:
+        signum = world().bcast(self.stop["signal"], root=0) or signal.SIGTERM
+        name = signal.Signals(signum).name
+        self.results.update(status="interrupted", interrupted_by=name,
+                            resume_command=f"lmpsed resume {self.out.resolve()}")
+        _write_json(self.out, self.results)
+        raise RunInterrupted(f"{name} at step {step}: checkpoint written; continue with "
+                             f"`lmpsed resume {self.out.resolve()}`", self.results, signum)
 
 
 def _progress_fields(results: dict, step: int, dt: float, wall: float, system=None) -> None:
@@ -207,6 +327,12 @@ def _write_json(out: Path, results: dict) -> None:
     tmp.replace(out / "results.json")
 
 
+def _bor():
+    from mpi4py import MPI
+
+    return MPI.BOR
+
+
 def _nprocs():
     from .engine import nprocs
 
@@ -234,14 +360,67 @@ def _sample(eng: Engine, deck, series: dict, step: int) -> None:
         series[name].append(eng.variable(var))
 
 
-def _write_h5(path: Path, series: dict) -> None:
-    if not is_root():
-        return
-    import h5py
+class SeriesFile:
+    """``timeseries.h5``, appended to (never rewritten): one resizable dataset per time series, the ``final/...``
+    snapshot at the end. ``keep``: the samples to keep from an existing file (a resume cuts what came after its
+    checkpoint); 0 starts a new file. Writes on rank 0 only."""
 
-    tmp = path.with_suffix(".h5.tmp")
-    with h5py.File(tmp, "w") as f:
-        f.attrs["lmpsed_version"] = __version__
-        for name, values in series.items():
-            f.create_dataset(name, data=np.asarray(values, dtype=float))
-    tmp.replace(path)
+    def __init__(self, path: Path, keep: int = 0):
+        self.path, self.written = Path(path), keep
+        if not is_root():
+            return
+        import h5py
+
+        if keep == 0 or not self.path.exists():
+            with h5py.File(self.path, "w") as f:
+                f.attrs["lmpsed_version"] = __version__
+            self.written = 0
+            return
+        with h5py.File(self.path, "a") as f:
+            if "final" in f:
+                del f["final"]
+            for name in self._names(f):
+                f[name].resize((keep,))
+
+    @staticmethod
+    def _names(f) -> list[str]:
+        out = []
+        f.visititems(lambda k, v: out.append(k) if hasattr(v, "shape") and len(v.shape) == 1
+                     and not k.startswith("final/") else None)
+        return out
+
+    def load(self) -> dict:
+        import h5py
+
+        with h5py.File(self.path, "r") as f:
+            return {k: [float(x) for x in f[k][()]] for k in self._names(f)}
+
+    def append(self, series: dict) -> None:
+        n = len(series["time"])
+        if not is_root() or n <= self.written:
+            return
+        import h5py
+
+        with h5py.File(self.path, "a") as f:
+            for name, values in series.items():
+                if name.startswith("final/"):
+                    continue
+                new = np.asarray(values[self.written:n], dtype=float)
+                if name not in f:
+                    f.create_dataset(name, data=new, maxshape=(None,), chunks=True)
+                else:
+                    f[name].resize((n,))
+                    f[name][self.written:n] = new
+        self.written = n
+
+    def write_final(self, series: dict) -> None:
+        if not is_root():
+            return
+        import h5py
+
+        with h5py.File(self.path, "a") as f:
+            for name, values in series.items():
+                if name.startswith("final/"):
+                    if name in f:
+                        del f[name]
+                    f.create_dataset(name, data=np.asarray(values, dtype=float))

@@ -278,6 +278,8 @@ class Run(Strict):
     output_interval: Pos = 0.01                                # s between time-series samples
     dump_interval: NonNeg = 0.0                                # s between particle dumps (0 = none)
     thermo_interval: Pos = 0.1                                 # s between LAMMPS log lines
+    # wall-clock seconds between checkpoints (lmpsed.checkpoint; also one at the end of each stage); 0 = only those
+    checkpoint_interval: NonNeg = 600.0
 
 
 class Output(Strict):

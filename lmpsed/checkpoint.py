@@ -1,0 +1,172 @@
+"""Checkpoints of a run and its resume.
+
+A checkpoint is a folder ``RUN/checkpoint/`` with
+
+- ``restart.lmp``: LAMMPS' binary restart file (``write_restart``: atoms with every per-atom quantity of the atom
+  style, the box, the step and the simulated time, the granular contact history, and the state of every fix
+  that writes restart information, the plugin's included, src_plugins/*.md "Restart"),
+- ``state.json``: the step, the number of time-series samples written to ``timeseries.h5`` up to it, the stage
+  it falls in, the wall time so far, and the state of each rigid grain body (LAMMPS' ``fix rigid`` writes none:
+  centre of mass, its velocity and the angular momentum, measured from the body's atoms).
+
+It is written atomically: into ``checkpoint.new/``, then ``checkpoint/`` becomes ``checkpoint.old/``,
+``checkpoint.new/`` becomes ``checkpoint/``, and ``checkpoint.old/`` is removed; a run killed in between still
+has one complete checkpoint (:func:`latest` looks for ``checkpoint/``, then ``checkpoint.old/``).
+
+Resume (:func:`resume_setup`, :func:`resumed_commands`) executes the deck of the run as it was written, with
+``read_restart`` in place of the lines that create the box (units, dimension, boundary, atom_style, atom_modify,
+read_data), the log and the particle dump appended to, the commands of the stages already begun re-issued
+without their ``velocity`` lines (the atoms have their velocities), and each rigid body's ``infile`` holding its
+state at the checkpoint. LAMMPS reads a restart file on any number of ranks.
+"""
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from .engine import is_root, world
+
+NAME, NEW, OLD = "checkpoint", "checkpoint.new", "checkpoint.old"
+RESTART, STATE = "restart.lmp", "state.json"
+BOX_LINES = ("units", "dimension", "boundary", "atom_style", "atom_modify", "read_data")
+
+
+def latest(out) -> Path | None:
+    """The newest complete checkpoint folder of run folder ``out``, or None."""
+    for name in (NAME, OLD):
+        p = Path(out) / name
+        if (p / STATE).exists() and (p / RESTART).exists():
+            return p
+    return None
+
+
+def read_state(ckpt) -> dict:
+    return json.loads((Path(ckpt) / STATE).read_text())
+
+
+def write(eng, system, out, state: dict) -> Path:
+    """Write a checkpoint of the engine's current state into ``out`` (collective: call on every rank)."""
+    out = Path(out).resolve()
+    comm = world()
+    new = out / NEW
+    if is_root():
+        shutil.rmtree(new, ignore_errors=True)
+        new.mkdir(parents=True)
+    comm.Barrier()
+    eng.command(f"write_restart {new / RESTART}")
+    state = dict(state, rigid_bodies=rigid_bodies(eng, system))
+    if is_root():
+        (new / STATE).write_text(json.dumps(state, indent=1) + "\n")
+        cur, old = out / NAME, out / OLD
+        shutil.rmtree(old, ignore_errors=True)
+        if cur.exists():
+            cur.rename(old)
+        new.rename(cur)
+        shutil.rmtree(old, ignore_errors=True)
+    comm.Barrier()
+    return out / NAME
+
+
+def rigid_bodies(eng, system) -> dict:
+    """Centre of mass, its velocity and the angular momentum of every rigid grain body (boundary-particle
+    coupling) whose integrator exists; the angular velocity is the least-squares rigid rotation of the body's
+    atoms about the centre, omega = (sum |r|^2 1 - r r^T)^-1 sum r x (v - v_cm), the momentum I omega with the
+    grain's own moment of inertia (deck: (2/5) m r^2 for a sphere, (1/2) m r^2 for a disc). Collective."""
+    if not system.surface_type:
+        return {}
+    lmp = eng.lmp
+    n = eng.natoms()
+    ids = np.ctypeslib.as_array(lmp.gather_atoms("id", 0, 1)).copy()
+    x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(n, 3).copy()
+    v = np.ctypeslib.as_array(lmp.gather_atoms("v", 1, 3)).reshape(n, 3).copy()
+    fixes = {f"integrate_grain{g.index}" for g in system.grains}
+    have = {name for name in fixes if lmp.has_id("fix", name)}
+    out = {}
+    for g in system.grains:
+        fix = f"integrate_grain{g.index}"
+        if fix not in have:
+            continue
+        xcm = np.array([lmp.numpy.extract_fix(fix, 0, 2, 0, k) for k in range(3)], float)
+        vcm = np.array([lmp.numpy.extract_fix(fix, 0, 2, 0, 3 + k) for k in range(3)], float)
+        image = [int(round(lmp.numpy.extract_fix(fix, 0, 2, 0, 12 + k))) for k in range(3)]
+        sel = (ids >= g.surface[0]) & (ids <= g.surface[1])
+        r = x[sel] - xcm
+        u = v[sel] - vcm
+        if system.dimension == 2:
+            omega = np.array([0.0, 0.0, float(np.sum(r[:, 0] * u[:, 1] - r[:, 1] * u[:, 0]) /
+                                             np.sum(r[:, 0] ** 2 + r[:, 1] ** 2))])
+        else:
+            A = np.sum(np.einsum("ij,ij->i", r, r)) * np.eye(3) - r.T @ r
+            omega = np.linalg.solve(A, np.cross(r, u).sum(axis=0))
+        inertia = (0.5 if system.dimension == 2 else 0.4) * g.mass * g.radius ** 2
+        out[str(g.index)] = {"xcm": xcm.tolist(), "vcm": vcm.tolist(), "angmom": (inertia * omega).tolist(),
+                             "image": image, "inertia": inertia, "mass": g.mass}
+    return out
+
+
+def resume_setup(setup: str, ckpt, out) -> str:
+    """The deck's set-up lines (already with absolute paths) for a resume from ``ckpt``: ``read_restart`` instead
+    of the box lines, the log appended to ``out/log.lammps``, the dump appended to."""
+    lines = [f"log             {Path(out).resolve() / 'log.lammps'} append"]
+    for ln in setup.splitlines():
+        word = ln.split()[0] if ln.split() else ""
+        if word in BOX_LINES:
+            if word == "read_data":
+                lines.append(f"read_restart    {Path(ckpt).resolve() / RESTART}")
+            continue
+        lines.append(ln)
+        if word == "dump":
+            lines.append(f"dump_modify     {ln.split()[1]} append yes")
+    return "\n".join(lines)
+
+
+def resumed_commands(commands: list[str], state: dict, out) -> list[str]:
+    """A begun stage's commands for the resume: no ``velocity`` lines, and each rigid body's infile rewritten with
+    its state at the checkpoint (``rigid_grain<i>_resume.txt`` in ``out``)."""
+    cmds = []
+    for c in commands:
+        if c.startswith("velocity"):
+            continue
+        if " rigid single infile " in c:
+            index = c.split()[1].removeprefix("integrate_grain")
+            path = Path(out).resolve() / f"rigid_grain{index}_resume.txt"
+            if is_root():
+                path.write_text(_rigid_infile(state["rigid_bodies"][index]))
+            world().Barrier()
+            c = c.split(" infile ")[0] + f" infile {path}"
+        cmds.append(c)
+    return cmds
+
+
+def _rigid_infile(b: dict) -> str:
+    """fix rigid infile: ID mass xcm ycm zcm ixx iyy izz ixy ixz iyz vxcm vycm vzcm lx ly lz ix iy iz."""
+    vals = [b["mass"], *b["xcm"], b["inertia"], b["inertia"], b["inertia"], 0.0, 0.0, 0.0, *b["vcm"], *b["angmom"]]
+    return ("# lmpsed: grain rigid body at the checkpoint\n1\n1 " + " ".join(f"{v:.17g}" for v in vals)
+            + " " + " ".join(str(i) for i in b["image"]) + "\n")
+
+
+def truncate_dump(path, step: int) -> None:
+    """Cut a LAMMPS text dump before its first frame at ``step`` or later (those frames come again)."""
+    path = Path(path)
+    if not path.exists() or not is_root():
+        return
+    with open(path, "rb+") as f:
+        cut = None
+        while True:
+            pos = f.tell()
+            line = f.readline()
+            if not line:
+                break
+            if line.startswith(b"ITEM: TIMESTEP") and int(f.readline()) >= step:
+                cut = pos
+                break
+        if cut is not None:
+            f.truncate(cut)
+
+
+def due(last_wall: float, now: float, interval: float) -> bool:
+    return math.isfinite(interval) and now - last_wall >= interval

@@ -16,8 +16,12 @@ has one complete checkpoint (:func:`latest` looks for ``checkpoint/``, then ``ch
 Resume (:func:`resume_setup`, :func:`resumed_commands`) executes the deck of the run as it was written, with
 ``read_restart`` in place of the lines that create the box (units, dimension, boundary, atom_style, atom_modify,
 read_data), the log and the particle dump appended to, the commands of the stages already begun re-issued
-without their ``velocity`` lines (the atoms have their velocities), and each rigid body's ``infile`` holding its
-state at the checkpoint. LAMMPS reads a restart file on any number of ranks.
+without their ``velocity`` lines (the atoms have their velocities), each rigid body's ``infile`` holding its
+state at the checkpoint, and the ``balance`` after all of them (its init drops the restart data of fixes defined
+later). The restart file is written with ``noinit``, and the deck's ``fix restart/forces`` carries the last
+step's forces and density rates through it (src_plugins/fix_restart_forces.md; fix sph/xsph and sph/shift carry
+their own step-to-step state): the resumed run continues the uninterrupted one to round-off. LAMMPS reads a
+restart file on any number of ranks.
 """
 from __future__ import annotations
 
@@ -57,7 +61,9 @@ def write(eng, system, out, state: dict) -> Path:
         shutil.rmtree(new, ignore_errors=True)
         new.mkdir(parents=True)
     comm.Barrier()
-    eng.command(f"write_restart {new / RESTART}")
+    # noinit: no init and no migration of atoms before writing, so that the last step's forces that fix
+    # restart/forces writes belong to their atoms, and the run goes on exactly as without the checkpoint
+    eng.command(f"write_restart {new / RESTART} noinit")
     state = dict(state, rigid_bodies=rigid_bodies(eng, system))
     if is_root():
         (new / STATE).write_text(json.dumps(state, indent=1) + "\n")
@@ -108,20 +114,26 @@ def rigid_bodies(eng, system) -> dict:
     return out
 
 
-def resume_setup(setup: str, ckpt, out) -> str:
+def resume_setup(setup: str, ckpt, out) -> tuple[str, list[str]]:
     """The deck's set-up lines (already with absolute paths) for a resume from ``ckpt``: ``read_restart`` instead
-    of the box lines, the log appended to ``out/log.lammps``, the dump appended to."""
+    of the box lines, the log appended to ``out/log.lammps``, the dump appended to; and, apart, the ``balance``
+    lines, to be issued after every fix is defined (its init would otherwise drop the restart data of the fixes
+    defined after it)."""
     lines = [f"log             {Path(out).resolve() / 'log.lammps'} append"]
+    later = []
     for ln in setup.splitlines():
         word = ln.split()[0] if ln.split() else ""
         if word in BOX_LINES:
             if word == "read_data":
                 lines.append(f"read_restart    {Path(ckpt).resolve() / RESTART}")
             continue
+        if word == "balance":
+            later.append(ln)
+            continue
         lines.append(ln)
         if word == "dump":
             lines.append(f"dump_modify     {ln.split()[1]} append yes")
-    return "\n".join(lines)
+    return "\n".join(lines), later
 
 
 def resumed_commands(commands: list[str], state: dict, out) -> list[str]:

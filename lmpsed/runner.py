@@ -203,13 +203,14 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
     with the same chunks as an uninterrupted run."""
     out = Path(out)
     chunk = max(1, int(round(deck.output_interval / deck.dt)))
-    step, pending = 0, False
+    step, pending, later = 0, False, []
     if resume is None:
         eng.commands(deck.setup_in(out))
         eng.command("run 0")
         yield 0, False
     else:
-        eng.commands(checkpoint.resume_setup(deck.setup_in(out), resume["path"], out))
+        setup, later = checkpoint.resume_setup(deck.setup_in(out), resume["path"], out)
+        eng.commands(setup)
         step, pending = resume["step"], True
     start = 0
     for stage in deck.stages:
@@ -220,6 +221,8 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
         eng.commands(cmds)
         pending = pending or bool(cmds)
         if end > step and pending:
+            eng.commands(later)        # a resume's balance, after every fix (checkpoint.resume_setup)
+            later = []
             eng.command("run 0 post no")
             pending = False
         while step < end:

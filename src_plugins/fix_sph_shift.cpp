@@ -24,6 +24,12 @@
    Hook into fix sph as fix sph/xsph: dr is evaluated in post_force of
    step n from x^n (the state of that step's pair forces) and added to x
    in initial_integrate of step n+1. v, vest and rho are not changed.
+
+   Restart: dr^n of the owned atoms (and the statistics of the last
+   evaluation) are written; after read_restart the first set-up uses them
+   instead of evaluating dr again from the set-up's state (full-step
+   velocities instead of those of step n's forces), so that step n+1 moves
+   the atoms as without the restart.
 ------------------------------------------------------------------------- */
 
 #include "fix_sph_shift.h"
@@ -35,6 +41,7 @@
 #include "force.h"
 #include "group.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
@@ -57,7 +64,8 @@ static constexpr double ANTICLUMP_R = 0.2;   // Lind et al. (2012), after Monagh
 /* ---------------------------------------------------------------------- */
 
 FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), list(nullptr)
+    Fix(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), list(nullptr), valid(0), restore(0),
+    grow_registered(0)
 {
   if (atom->rho_flag != 1)
     error->all(FLERR, "Fix sph/shift requires atom attribute density, e.g. in atom_style sph");
@@ -94,10 +102,23 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   comm_forward = 1;
+  restart_global = 1;
+  restart_peratom = 1;
+  saved.width = 3;
+  // GROW only carries values read from a restart file to the first set-up, which drops it (a fix defined
+  // after the first run gets no restart data); registered here, where Atom finds this fix's index
+  atom->add_callback(Atom::RESTART);
+  atom->add_callback(Atom::GROW);
+  grow_registered = 1;
 }
 
 FixSPHShift::~FixSPHShift()
 {
+  if (modify->get_fix_by_id(id)) {
+    atom->delete_callback(id, Atom::RESTART);
+    if (grow_registered) atom->delete_callback(id, Atom::GROW);
+  }
+  saved.destroy(memory);
   memory->destroy(dr);
   memory->destroy(lambda);
   memory->destroy(gradc);
@@ -115,6 +136,7 @@ int FixSPHShift::setmask()
 
 void FixSPHShift::init()
 {
+  valid = 0;    // init() may be followed by atom migration (write_restart without noinit)
   dtv = update->dt;
   if (!force->pair) error->all(FLERR, "Fix sph/shift requires a pair style");
   if (cut > force->pair->cutforce + neighbor->skin)
@@ -135,6 +157,15 @@ void FixSPHShift::reset_dt()
 
 void FixSPHShift::setup(int vflag)
 {
+  valid = 1;
+  if (grow_registered) {    // the first set-up: values from a restart file are used now or never
+    atom->delete_callback(id, Atom::GROW);
+    grow_registered = 0;
+  }
+  if (restore) {
+    use_saved();
+    return;
+  }
   post_force(vflag);
 }
 
@@ -331,4 +362,87 @@ double FixSPHShift::compute_vector(int n)
 double FixSPHShift::memory_usage()
 {
   return 7.0 * nmax * sizeof(double);
+}
+
+/* ----------------------------------------------------------------------
+   restart: global {valid, last[4]}, per atom {4, dr}; after read_restart
+   the values follow their atoms (Atom::GROW) until the first set-up
+------------------------------------------------------------------------- */
+
+void FixSPHShift::use_saved()
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(dr);
+    memory->destroy(lambda);
+    memory->destroy(gradc);
+    memory->create(dr, nmax, 3, "sph/shift:dr");
+    memory->create(lambda, nmax, "sph/shift:lambda");
+    memory->create(gradc, nmax, 3, "sph/shift:gradc");
+  }
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) dr[i][k] = saved.a[i][k];
+  ready = 1;
+  restore = 0;
+  saved.destroy(memory);
+}
+
+void FixSPHShift::write_restart(FILE *fp)
+{
+  const double list[5] = {(valid && ready) ? 1.0 : 0.0, last[0], last[1], last[2], last[3]};
+  restart_common::write_global(comm, fp, list, 5);
+}
+
+void FixSPHShift::restart(char *buf)
+{
+  const auto *list = (const double *) buf;
+  if (static_cast<int>(list[0]) == 0) return;
+  for (int k = 0; k < 4; k++) last[k] = list[1 + k];
+  restore = 1;
+  saved.grow(memory, atom->nmax);
+}
+
+int FixSPHShift::pack_restart(int i, double *buf)
+{
+  const int ok = valid && ready && i < nmax;
+  for (int k = 0; k < 3; k++) buf[1 + k] = ok ? dr[i][k] : 0.0;
+  buf[0] = 4;
+  return 4;
+}
+
+void FixSPHShift::unpack_restart(int nlocal, int nth)
+{
+  if (!restore) return;
+  saved.grow(memory, nlocal + 1);
+  saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
+}
+
+int FixSPHShift::size_restart(int /*nlocal*/)
+{
+  return 4;
+}
+
+int FixSPHShift::maxsize_restart()
+{
+  return 4;
+}
+
+void FixSPHShift::grow_arrays(int n)
+{
+  if (restore) saved.grow(memory, n);
+}
+
+void FixSPHShift::copy_arrays(int i, int j, int /*delflag*/)
+{
+  if (restore) saved.copy(i, j);
+}
+
+int FixSPHShift::pack_exchange(int i, double *buf)
+{
+  return restore ? saved.pack(i, buf) : 0;
+}
+
+int FixSPHShift::unpack_exchange(int nlocal, double *buf)
+{
+  return restore ? saved.unpack(nlocal, buf) : 0;
 }

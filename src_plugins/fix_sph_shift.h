@@ -15,6 +15,7 @@ FixStyle(sph/shift,FixSPHShift);
 #define LMP_FIX_SPH_SHIFT_H
 
 #include "fix.h"
+#include "restart_common.h"
 
 namespace LAMMPS_NS {
 
@@ -34,6 +35,19 @@ class FixSPHShift : public Fix {
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
 
+  // restart: the shift of the last step (per atom) and its statistics, used instead of a new evaluation
+  // at the first set-up
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+
  protected:
   double coeff;       // A of D = A (H/2) U dt [-]
   double cut;         // kernel support radius H [m]
@@ -50,6 +64,11 @@ class FixSPHShift : public Fix {
   int ready;
   double last[4];     // largest |dr| [m], surface / near-surface / interior counts of the last evaluation
   class NeighList *list;
+  int valid;          // restart: dr belongs to the owned atoms in their order (no init() since the last evaluation)
+  int restore;        // restart: dr read from a restart file waits for the first set-up
+  int grow_registered;
+  restart_common::Saved saved;
+  void use_saved();
 };
 
 }    // namespace LAMMPS_NS

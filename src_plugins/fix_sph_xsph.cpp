@@ -18,6 +18,11 @@
    only add to x). v, vest, rho are not changed: momentum and continuity
    keep the uncorrected velocity, as in the thesis (4.32 enters 4.16
    only). epsilon 0 leaves LAMMPS' trajectory bit-for-bit unchanged.
+
+   Restart: Delta u^n of the owned atoms is written per atom; after
+   read_restart the first set-up uses it instead of evaluating it again
+   from the set-up's state (where fix sph has reset vest = v), so that
+   step n+1 moves the atoms as without the restart.
 ------------------------------------------------------------------------- */
 
 #include "fix_sph_xsph.h"
@@ -28,6 +33,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair.h"
@@ -46,7 +52,7 @@ using sph_common::lucy_w;
 /* ---------------------------------------------------------------------- */
 
 FixSPHXSPH::FixSPHXSPH(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dv(nullptr), list(nullptr)
+    Fix(lmp, narg, arg), dv(nullptr), list(nullptr), valid(0), restore(0), grow_registered(0)
 {
   if ((atom->rho_flag != 1) || (atom->vest_flag != 1))
     error->all(FLERR, "Fix sph/xsph requires atom attributes density and velocity estimates, "
@@ -64,10 +70,23 @@ FixSPHXSPH::FixSPHXSPH(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   comm_forward = 3;
+  restart_global = 1;
+  restart_peratom = 1;
+  saved.width = 3;
+  // GROW only carries values read from a restart file to the first set-up, which drops it (a fix defined
+  // after the first run gets no restart data); registered here, where Atom finds this fix's index
+  atom->add_callback(Atom::RESTART);
+  atom->add_callback(Atom::GROW);
+  grow_registered = 1;
 }
 
 FixSPHXSPH::~FixSPHXSPH()
 {
+  if (modify->get_fix_by_id(id)) {
+    atom->delete_callback(id, Atom::RESTART);
+    if (grow_registered) atom->delete_callback(id, Atom::GROW);
+  }
+  saved.destroy(memory);
   memory->destroy(dv);
 }
 
@@ -83,6 +102,7 @@ int FixSPHXSPH::setmask()
 
 void FixSPHXSPH::init()
 {
+  valid = 0;    // init() may be followed by atom migration (write_restart without noinit)
   dtv = update->dt;
   if (!force->pair) error->all(FLERR, "Fix sph/xsph requires a pair style");
   if (cut > force->pair->cutforce + neighbor->skin)
@@ -103,6 +123,15 @@ void FixSPHXSPH::reset_dt()
 
 void FixSPHXSPH::setup(int vflag)
 {
+  valid = 1;
+  if (grow_registered) {    // the first set-up: values from a restart file are used now or never
+    atom->delete_callback(id, Atom::GROW);
+    grow_registered = 0;
+  }
+  if (restore) {
+    use_saved();
+    return;
+  }
   // fix sph sets vest = v of owned atoms only in its setup_pre_force, after the ghosts were
   // sent: send vest once more so that the first correction sees the same velocities everywhere
   if (epsilon != 0.0) comm->forward_comm(this);
@@ -228,4 +257,81 @@ double FixSPHXSPH::compute_vector(int /*n*/)
 double FixSPHXSPH::memory_usage()
 {
   return 3.0 * nmax * sizeof(double);
+}
+
+/* ----------------------------------------------------------------------
+   restart: global {valid}, per atom {4, Delta u}; after read_restart the
+   values follow their atoms (Atom::GROW) until the first set-up
+------------------------------------------------------------------------- */
+
+void FixSPHXSPH::use_saved()
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(dv);
+    memory->create(dv, nmax, 3, "sph/xsph:dv");
+  }
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) dv[i][k] = saved.a[i][k];
+  ready = 1;
+  restore = 0;
+  saved.destroy(memory);
+}
+
+void FixSPHXSPH::write_restart(FILE *fp)
+{
+  const double flag = (valid && ready) ? 1.0 : 0.0;
+  restart_common::write_global(comm, fp, &flag, 1);
+}
+
+void FixSPHXSPH::restart(char *buf)
+{
+  if (static_cast<int>(((double *) buf)[0]) == 0) return;
+  restore = 1;
+  saved.grow(memory, atom->nmax);
+}
+
+int FixSPHXSPH::pack_restart(int i, double *buf)
+{
+  const int ok = valid && ready && i < nmax;
+  for (int k = 0; k < 3; k++) buf[1 + k] = ok ? dv[i][k] : 0.0;
+  buf[0] = 4;
+  return 4;
+}
+
+void FixSPHXSPH::unpack_restart(int nlocal, int nth)
+{
+  if (!restore) return;
+  saved.grow(memory, nlocal + 1);
+  saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
+}
+
+int FixSPHXSPH::size_restart(int /*nlocal*/)
+{
+  return 4;
+}
+
+int FixSPHXSPH::maxsize_restart()
+{
+  return 4;
+}
+
+void FixSPHXSPH::grow_arrays(int n)
+{
+  if (restore) saved.grow(memory, n);
+}
+
+void FixSPHXSPH::copy_arrays(int i, int j, int /*delflag*/)
+{
+  if (restore) saved.copy(i, j);
+}
+
+int FixSPHXSPH::pack_exchange(int i, double *buf)
+{
+  return restore ? saved.pack(i, buf) : 0;
+}
+
+int FixSPHXSPH::unpack_exchange(int nlocal, double *buf)
+{
+  return restore ? saved.unpack(nlocal, buf) : 0;
 }

@@ -14,6 +14,7 @@ FixStyle(sph/xsph,FixSPHXSPH);
 #define LMP_FIX_SPH_XSPH_H
 
 #include "fix.h"
+#include "restart_common.h"
 
 namespace LAMMPS_NS {
 
@@ -33,6 +34,18 @@ class FixSPHXSPH : public Fix {
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
 
+  // restart: Delta u of the last step (per atom), used instead of a new evaluation at the first set-up
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+
  protected:
   double epsilon;     // epsilon_X [-]
   double cut;         // kernel support radius h [m]
@@ -41,6 +54,11 @@ class FixSPHXSPH : public Fix {
   double **dv;        // XSPH correction Delta u of owned atoms [m/s]
   int ready;          // dv holds the correction for the current owned atoms
   class NeighList *list;
+  int valid;          // restart: dv belongs to the owned atoms in their order (no init() since the last evaluation)
+  int restore;        // restart: dv read from a restart file waits for the first set-up
+  int grow_registered;
+  restart_common::Saved saved;
+  void use_saved();
 };
 
 }    // namespace LAMMPS_NS

@@ -147,7 +147,8 @@ def make_deck(system: System, plugin_path: str | None = None, source: str = "<ca
 
 
 def _base_part(system: System) -> Part:
-    """Per-type masses of the SPH types, gravity on everything that moves, the 2D constraint."""
+    """Per-type masses of the SPH types, gravity on everything that moves, the forces kept for a resume, the 2D
+    constraint."""
     part = Part()
     fluid_mass = system.derived["particle_mass"] if system.fluid is not None else 1.0   # (no water: empty types)
     part.masses += [f"mass {FLUID} {fluid_mass:.12g}", f"mass {BOUNDARY} {fluid_mass:.12g}"]
@@ -156,6 +157,10 @@ def _base_part(system: System) -> Part:
     if gmag > 0:
         part.fixes.append((40, f"fix             gravity mobile gravity {gmag:.10g} vector "
                                f"{g_vec[0] / gmag:.10g} {g_vec[1] / gmag:.10g} {g_vec[2] / gmag:.10g}"))
+    # the last step's forces and density rates into restart files, back at a resume's set-up (after every force
+    # fix, before fix rigid of a stage): a resumed run continues the uninterrupted one to round-off
+    # (src_plugins/fix_restart_forces.md; nothing during a run, bitwise)
+    part.fixes.append((85, "fix             restart_forces all restart/forces"))
     if system.dimension == 2:
         part.fixes.append((90, "fix             plane all enforce2d"))
     return part

@@ -9,7 +9,8 @@ Order keys used (lower first):
   diffusion, 50 artificial stress, 60 fluid-grain law, 70 granular contacts
 - groups: 10 fluid, 20 grains, 30 grain surfaces, 40 union groups
 - fixes: 10 SPH integrators, 15 grain-surface integrator, 20 vest sync, 25 split, 30 XSPH / shifting / Shepard,
-  40 gravity, 50 walls, 60 instruments, 90 enforce2d
+  40 gravity, 50 walls, 60 instruments, 85 the forces kept for a resume (restart/forces: after every force fix),
+  90 enforce2d
 - outputs: 10 grain series, 20 instrument series, 30 fluid series, 35 wall energies, (thermo), 50 user series,
   60 dumps
 """

@@ -1,0 +1,253 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: fix restart/forces
+
+   A velocity-Verlet step n+1 starts from the forces and rates that step n
+   left in the atom arrays: f (and torque) for the first half-kick of
+   fix sph, nve/sphere and rigid, drho and desph for the first half-step
+   of fix sph and sph/stationary. None of them is in a restart file, so a
+   run resumed with read_restart re-evaluates them at its set-up, where
+   fix sph also resets vest = v: the resumed run then differs from the
+   uninterrupted one by more than round-off (docs: fix_restart_forces.md).
+
+   This fix writes them to the restart file (per atom: f, [torque],
+   [drho], [desph], as the atom style has them) and, when a fix of the
+   same ID and style is defined after read_restart, puts them back into
+   the atom arrays in its setup(), after every fix defined before it has
+   added its set-up forces. The values travel with their atoms (exchange,
+   sort, any number of ranks) until then. Nothing is done during a run.
+------------------------------------------------------------------------- */
+
+#include "fix_restart_forces.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "memory.h"
+#include "modify.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+FixRestartForces::FixRestartForces(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), valid(0), restore(0), grow_registered(0), restored(0), warned(0)
+{
+  if (narg != 3) error->all(FLERR, "Illegal fix restart/forces command: fix ID group restart/forces");
+  // the atom style fixes the layout (the arrays themselves may not be allocated yet); drho and desph come with
+  // the SPH package's styles (sph, hybrid ... sph), which set rho and esph
+  has_torque = atom->torque_flag ? 1 : 0;
+  has_drho = (atom->rho_flag && atom->esph_flag) ? 1 : 0;
+  has_desph = atom->esph_flag ? 1 : 0;
+  width = 3 + 3 * has_torque + has_drho + has_desph;
+  saved.width = width;
+  restart_global = 1;
+  restart_peratom = 1;
+  scalar_flag = 1;
+  global_freq = 1;
+  extscalar = 0;
+  // GROW only carries values read from a restart file to the first set-up, which drops it (a fix defined
+  // after the first run gets no restart data); registered here, where Atom finds this fix's index
+  atom->add_callback(Atom::RESTART);
+  atom->add_callback(Atom::GROW);
+  grow_registered = 1;
+}
+
+FixRestartForces::~FixRestartForces()
+{
+  if (modify->get_fix_by_id(id)) {
+    atom->delete_callback(id, Atom::RESTART);
+    if (grow_registered) atom->delete_callback(id, Atom::GROW);
+  }
+  saved.destroy(memory);
+}
+
+int FixRestartForces::setmask()
+{
+  return 0;    // set-up only (setup() is called for every fix)
+}
+
+/* ----------------------------------------------------------------------
+   init() may be followed by atom migration (write_restart without noinit),
+   which moves f etc. of the owned atoms out of step with the atoms
+------------------------------------------------------------------------- */
+
+void FixRestartForces::init()
+{
+  valid = 0;
+  check_order(restore);
+}
+
+/* ----------------------------------------------------------------------
+   the values put back must be the final ones of the set-up: every fix that
+   adds to f at set-up (POST_FORCE) must come before this one, every rigid
+   integrator (which sums f into its bodies at set-up) after it
+------------------------------------------------------------------------- */
+
+void FixRestartForces::check_order(int fatal)
+{
+  static const char *exempt[] = {"sph/xsph", "sph/shift", "enforce2d", "restart/forces"};
+  const auto &fixes = modify->get_fix_list();
+  int me = -1;
+  for (int i = 0; i < (int) fixes.size(); i++)
+    if (fixes[i] == this) me = i;
+  std::string problem;
+  for (int i = 0; i < (int) fixes.size() && problem.empty(); i++) {
+    Fix *other = fixes[i];
+    if (i < me && utils::strmatch(other->style, "^rigid"))
+      problem = fmt::format("fix {} ({}) sums the forces at set-up: define fix {} before it", other->id,
+                            other->style, id);
+    if (i > me && (modify->fmask[i] & POST_FORCE)) {
+      int skip = 0;
+      for (const char *s : exempt)
+        if (strcmp(other->style, s) == 0) skip = 1;
+      if (!skip)
+        problem = fmt::format("fix {} ({}) adds forces at set-up: define fix {} after it", other->id,
+                              other->style, id);
+    }
+  }
+  if (problem.empty()) return;
+  if (fatal) error->all(FLERR, "Fix restart/forces: {}", problem);
+  if (comm->me == 0 && !warned) error->warning(FLERR, "Fix restart/forces: {} (needed when resuming)", problem);
+  warned = 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixRestartForces::setup(int /*vflag*/)
+{
+  if (grow_registered) {    // the first set-up: values from a restart file are used now or never
+    atom->delete_callback(id, Atom::GROW);
+    grow_registered = 0;
+  }
+  if (restore) {
+    double **f = atom->f;
+    double **torque = atom->torque;
+    double *drho = atom->drho;
+    double *desph = atom->desph;
+    const int *mask = atom->mask;
+    const int nlocal = atom->nlocal;
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      const double *s = saved.a[i];
+      int k = 0;
+      f[i][0] = s[k++];
+      f[i][1] = s[k++];
+      f[i][2] = s[k++];
+      if (has_torque) {
+        torque[i][0] = s[k++];
+        torque[i][1] = s[k++];
+        torque[i][2] = s[k++];
+      }
+      if (has_drho) drho[i] = s[k++];
+      if (has_desph) desph[i] = s[k++];
+    }
+    restored = 1;
+    release();
+  }
+  valid = 1;
+}
+
+void FixRestartForces::release()
+{
+  restore = 0;
+  saved.destroy(memory);
+}
+
+double FixRestartForces::compute_scalar()
+{
+  return restored;
+}
+
+/* ----------------------------------------------------------------------
+   restart file: global {valid, width}, per atom {width + 1, values}
+------------------------------------------------------------------------- */
+
+void FixRestartForces::write_restart(FILE *fp)
+{
+  const double list[2] = {(double) valid, (double) width};
+  restart_common::write_global(comm, fp, list, 2);
+}
+
+void FixRestartForces::restart(char *buf)
+{
+  const auto *list = (const double *) buf;
+  const int flag = static_cast<int>(list[0]);
+  const int w = static_cast<int>(list[1]);
+  if (flag && w == width) {
+    restore = 1;
+    saved.grow(memory, atom->nmax);
+  } else if (comm->me == 0) {
+    if (!flag)
+      error->warning(FLERR, "Fix restart/forces {}: the restart file holds no valid forces (written before the "
+                     "first run or after an init, e.g. write_restart without noinit): they are re-evaluated", id);
+    else
+      error->warning(FLERR, "Fix restart/forces {}: the restart file holds {} values per atom, this atom style {}: "
+                     "forces are re-evaluated", id, w, width);
+  }
+}
+
+int FixRestartForces::pack_restart(int i, double *buf)
+{
+  int m = 1;
+  if (valid) {
+    buf[m++] = atom->f[i][0];
+    buf[m++] = atom->f[i][1];
+    buf[m++] = atom->f[i][2];
+    if (has_torque) {
+      buf[m++] = atom->torque[i][0];
+      buf[m++] = atom->torque[i][1];
+      buf[m++] = atom->torque[i][2];
+    }
+    if (has_drho) buf[m++] = atom->drho[i];
+    if (has_desph) buf[m++] = atom->desph[i];
+  } else {
+    while (m <= width) buf[m++] = 0.0;
+  }
+  buf[0] = m;
+  return m;
+}
+
+void FixRestartForces::unpack_restart(int nlocal, int nth)
+{
+  if (!restore) return;
+  saved.grow(memory, nlocal + 1);
+  saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
+}
+
+int FixRestartForces::size_restart(int /*nlocal*/)
+{
+  return width + 1;
+}
+
+int FixRestartForces::maxsize_restart()
+{
+  return width + 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixRestartForces::grow_arrays(int nmax)
+{
+  if (restore) saved.grow(memory, nmax);
+}
+
+void FixRestartForces::copy_arrays(int i, int j, int /*delflag*/)
+{
+  if (restore) saved.copy(i, j);
+}
+
+int FixRestartForces::pack_exchange(int i, double *buf)
+{
+  return restore ? saved.pack(i, buf) : 0;
+}
+
+int FixRestartForces::unpack_exchange(int nlocal, double *buf)
+{
+  return restore ? saved.unpack(nlocal, buf) : 0;
+}
+
+double FixRestartForces::memory_usage()
+{
+  return (double) saved.nmax * width * sizeof(double);
+}

@@ -1,0 +1,153 @@
+"""Checkpoints and resume (lmpsed.checkpoint): a run killed with SIGKILL after a checkpoint and resumed ends with
+the same results as the uninterrupted run, with a time series without gap or duplicate; also on another number of
+ranks and for a case with a grain released mid-run (a rigid body of boundary particles), particle shifting and the
+global density-diffusion limiter; SIGTERM writes a checkpoint and "status": "interrupted" within seconds.
+
+Tolerances. Continuing from a checkpoint is exact up to round-off: the first sample after it agrees with the
+uninterrupted run to 1e-9 relative (a lost piece of state, e.g. the SPH velocity estimate, shows at 1e-5 there).
+Later, round-off differences grow in these flows (free surface, a body entering the water) as they do between 1
+and 2 ranks; the end metrics are compared against that scatter, measured in the same test (the 1-rank and the
+2-rank uninterrupted runs), not against a band copied from one run."""
+import json
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import ROOT, lmpsed_cmd
+from lmpsed import checkpoint
+
+DEMO = ROOT / "cases" / "demo" / "settling_2d.toml"
+BP = ROOT / "cases" / "settling" / "A_bp.toml"
+DEMO_SETS = ["run.time=0.45", "grains.0.hold_until=0.2"]
+BP_SETS = ["run.time=0.2", "grains.0.hold_until=0.05", "fluid.shifting=2", "fluid.density_diffusion=0.1",
+           "fluid.density_diffusion_variant=fourtakas", "fluid.density_diffusion_limiter=global", "run.cfl=0.125"]
+
+
+def _sets(sets):
+    return sum((["--set", s] for s in sets), [])
+
+
+def _run(case, out, sets, np_=1, check=True):
+    p = subprocess.run(lmpsed_cmd("run", case, "--out", out, "--quiet", "--np", np_, *_sets(sets)),
+                       capture_output=True, text=True, timeout=600)
+    assert not check or p.returncode == 0, p.stdout + p.stderr
+    return p
+
+
+def _killed_after_checkpoint(case, out, sets, min_step=1):
+    """Start the run with frequent checkpoints, SIGKILL it once a checkpoint past ``min_step`` exists."""
+    proc = subprocess.Popen(lmpsed_cmd("run", case, "--out", out, "--quiet",
+                                       *_sets(sets + ["run.checkpoint_interval=0.3"])),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.time()
+        while time.time() - t0 < 300 and proc.poll() is None:
+            ck = checkpoint.latest(out)
+            if ck is not None and checkpoint.read_state(ck)["step"] >= min_step:
+                break
+            time.sleep(0.05)
+        assert proc.poll() is None, "the run ended before it could be killed"
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    res = json.loads((out / "results.json").read_text())
+    assert res["status"] == "running"          # killed: no end written
+    return checkpoint.read_state(checkpoint.latest(out))
+
+
+def _resume(out, np_=1):
+    p = subprocess.run(lmpsed_cmd("resume", out, "--quiet", "--np", np_), capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    return json.loads((out / "results.json").read_text())
+
+
+def _series(out):
+    with h5py.File(out / "timeseries.h5") as f:
+        d = {}
+        f.visititems(lambda k, v: d.__setitem__(k, v[()]) if hasattr(v, "shape") and not k.startswith("final")
+                     else None)
+    return d
+
+
+def _compare(full, full2, cut, state, keys):
+    """The resumed run against the uninterrupted one: same samples, exact continuation, end within scatter."""
+    a, b, c = _series(full), _series(full2), _series(cut)
+    assert np.array_equal(a["step"], c["step"]) and np.all(np.diff(c["step"]) > 0)   # no gap, no duplicate
+    k = state["samples"]
+    for name in a:
+        # the scale of a vector component is that of the vector (a horizontal force that is round-off by symmetry
+        # is compared against the vertical one)
+        family = [n for n in a if n.rsplit("_", 1)[0] == name.rsplit("_", 1)[0]]
+        scale = max(float(np.max(np.abs(a[n]))) for n in family) or 1.0
+        assert np.array_equal(a[name][:k], c[name][:k]), name                       # before: the same samples
+        assert abs(a[name][k] - c[name][k]) <= 1e-9 * scale, (name, a[name][k], c[name][k])   # exact restart
+    ra, rb, rc = (json.loads((d / "results.json").read_text()) for d in (full, full2, cut))
+    assert rc["status"] == "ok" and rc["steps"] == ra["steps"] and rc["resumed"][0]["from_step"] == state["step"]
+    for m in keys:
+        scatter = abs(ra["metrics"][m] - rb["metrics"][m])
+        assert abs(rc["metrics"][m] - ra["metrics"][m]) <= 3.0 * scatter + 1e-9 * abs(ra["metrics"][m]), \
+            (m, ra["metrics"][m], rb["metrics"][m], rc["metrics"][m])
+
+
+@pytest.mark.mpi
+def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
+    full, full2, cut = tmp_path / "full", tmp_path / "full2", tmp_path / "cut"
+    _run(DEMO, full, DEMO_SETS)
+    _run(DEMO, full2, DEMO_SETS, np_=2)
+    state = _killed_after_checkpoint(DEMO, cut, DEMO_SETS, min_step=2000)      # past the release at 0.2 s
+    _resume(cut)
+    _compare(full, full2, cut, state, ["grain1_final_vertical_position", "fluid_force_mean"])
+
+
+@pytest.mark.mpi
+def test_resume_on_two_ranks_with_rigid_grain_shifting_and_global_limiter(tmp_path):
+    full, full2, cut = tmp_path / "full", tmp_path / "full2", tmp_path / "cut"
+    _run(BP, full, BP_SETS)
+    _run(BP, full2, BP_SETS, np_=2)
+    state = _killed_after_checkpoint(BP, cut, BP_SETS, min_step=1000)          # the grain released at step 640
+    assert state["rigid_bodies"]["1"]["vcm"][1] < 0                            # falling
+    _resume(cut, np_=2)
+    _compare(full, full2, cut, state, ["grain1_final_vertical_position", "max_settling_velocity"])
+
+
+@pytest.mark.mpi
+def test_sigterm_writes_a_checkpoint_and_status_interrupted(tmp_path):
+    out = tmp_path / "term"
+    proc = subprocess.Popen(lmpsed_cmd("run", DEMO, "--out", out, "--quiet", "--np", 2, "--set", "run.time=30"),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while not (out / "results.json").exists() or json.loads((out / "results.json").read_text()).get("steps", 0) < 100:
+        assert time.time() - t0 < 120 and proc.poll() is None
+        time.sleep(0.1)
+    t_sig = time.time()
+    proc.send_signal(signal.SIGTERM)
+    text, _ = proc.communicate(timeout=60)
+    waited = time.time() - t_sig
+    res = json.loads((out / "results.json").read_text())
+    assert proc.returncode == 128 + signal.SIGTERM, text
+    assert res["status"] == "interrupted" and res["interrupted_by"] == "SIGTERM" and waited < 30.0
+    assert res["resume_command"] == f"lmpsed resume {out.resolve()}" and "lmpsed resume" in text
+    state = checkpoint.read_state(checkpoint.latest(out))
+    assert state["step"] == res["steps"] and len(_series(out)["time"]) == state["samples"]
+
+
+def test_latest_checkpoint_survives_a_crash_between_the_renames(tmp_path):
+    for name in (checkpoint.OLD, checkpoint.NEW):        # killed after checkpoint -> checkpoint.old
+        (tmp_path / name).mkdir()
+        (tmp_path / name / checkpoint.STATE).write_text('{"step": 1}')
+    assert checkpoint.latest(tmp_path) is None            # no restart file: not complete
+    (tmp_path / checkpoint.OLD / checkpoint.RESTART).write_bytes(b"x")
+    (tmp_path / checkpoint.NEW / checkpoint.RESTART).write_bytes(b"x")
+    assert checkpoint.latest(tmp_path) == tmp_path / checkpoint.OLD       # the new one may be half written
+    (tmp_path / checkpoint.OLD).rename(tmp_path / checkpoint.NAME)
+    assert checkpoint.latest(tmp_path) == tmp_path / checkpoint.NAME
+
+
+def test_resume_without_a_checkpoint_is_refused(tmp_path):
+    p = subprocess.run(lmpsed_cmd("resume", tmp_path), capture_output=True, text=True)
+    assert p.returncode == 2 and "no run with a checkpoint to resume" in p.stderr and "Traceback" not in p.stderr

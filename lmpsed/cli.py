@@ -1,4 +1,4 @@
-"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``, ``calibrate``, ``report``.
+"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``, ``check``, ``calibrate``, ``report``.
 
 ``lmpsed run CASE.toml [--out DIR] [--np N] [--set key=value ...]`` validates the case (before LAMMPS
 starts), writes the deck, runs it (in this process, or under ``mpirun -np N``) and writes the result files.
@@ -171,6 +171,24 @@ def _cmd_resume(args) -> int:
     return _outcome(lambda: resume_case(out, progress=not args.quiet), out)
 
 
+def _cmd_check(args) -> int:
+    """Pre-flight check (lmpsed.preflight): time step and its limits, counts, memory, a timed probe, warnings."""
+    from .builder import _jsonable, build_system
+    from .preflight import format_summary, probe, summary
+
+    case = _load(args)
+    try:
+        system = build_system(case)
+    except ValueError as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        return 2
+    d = summary(case, system)
+    if args.probe_steps > 0:
+        d["probe"] = probe(case, args.probe_steps)
+    print(json.dumps(_jsonable(d), indent=2) if args.json else format_summary(d))
+    return 1 if "error" in d.get("probe", {}) else 0
+
+
 def _cmd_calibrate(args) -> int:
     from .calibration import calibrate
 
@@ -239,6 +257,15 @@ def main(argv=None) -> int:
     s.add_argument("--np", type=int, default=1, help="MPI ranks (runs under mpirun -np N)")
     s.add_argument("--quiet", action="store_true", help="no progress lines")
     s.set_defaults(func=_cmd_resume)
+    s = sub.add_parser("check", help="pre-flight: time step and its limits, particle counts, memory, wall time, "
+                                     "warnings for settings measured to be unstable")
+    s.add_argument("case", help="case file (TOML)")
+    s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a case value, e.g. --set run.cfl=0.125 (repeatable)")
+    s.add_argument("--json", action="store_true", help="the summary as JSON")
+    s.add_argument("--probe-steps", type=int, default=20, metavar="N",
+                   help="time N steps in this process for the wall-time estimate (default 20; 0 = no probe)")
+    s.set_defaults(func=_cmd_check)
     s = sub.add_parser("calibrate", help="bracketing root search of one case parameter on short runs")
     s.add_argument("case", help="case file (TOML)")
     s.add_argument("--param", default="coupling.psi_eq", help="dotted case key (default coupling.psi_eq)")

@@ -93,6 +93,7 @@ def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool
     t_wall0 = time.perf_counter()
     system, deck = prepare(case, out, source)
     results = _initial_results(case, system, source)
+    _preflight(case, system, results)
     series = {"time": [], "step": []}
     series.update({name: [] for name in deck.variables})
     h5 = SeriesFile(out / "timeseries.h5", keep=0)
@@ -159,6 +160,20 @@ def _execute(case, system, deck, out, results, series, h5, t_wall0, progress, re
     if error:
         raise RunFailed(error, results)
     return results
+
+
+def _preflight(case: Case, system, results: dict) -> None:
+    """The summary ``lmpsed check`` prints (time step and its limits, counts, memory, measured warnings), printed at
+    the run's start and kept in results.json (``preflight``); never stops a run."""
+    from . import preflight
+
+    try:
+        pre = preflight.summary(case, system)
+    except Exception as exc:   # a summary must not keep a valid case from running
+        results["preflight"] = {"error": f"{type(exc).__name__}: {exc}"}
+        return
+    results["preflight"] = _jsonable(pre)
+    root_print(preflight.format_summary(pre))
 
 
 @contextmanager

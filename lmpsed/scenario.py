@@ -123,12 +123,13 @@ class Fluid(Strict):
     alpha: Annotated[float, Field(ge=0, le=1)] = 0.01                # artificial viscosity (4.25)
     viscosity: Literal["artificial", "morris"] = "artificial"
     dynamic_viscosity: Annotated[float, Field(ge=0)] = 1.0e-3          # Pa s, for "morris"
-    # enhancements of section 4.2.4 and the cure for pressure noise (plugin styles; 0 = off = plain LAMMPS)
+    # enhancements of section 4.2.4 and the cure for pressure noise (plugin styles; 0 = off = plain LAMMPS; the density
+    # diffusion is on by default: with run.cfl = 0.0625 the defaults that keep a plain 2D dam break running)
     xsph_epsilon: Annotated[float, Field(ge=0, le=1)] = 0.0             # XSPH (4.32), thesis: 0.5
     artificial_stress: Annotated[float, Field(ge=0, le=1)] = 0.0        # epsilon of (4.27-4.31), thesis: 0
     artificial_stress_exponent: Annotated[float, Field(gt=0, le=12)] = 4.0
-    density_diffusion: Annotated[float, Field(ge=0, le=1)] = 0.0        # delta-SPH coefficient, usual 0.1
-    density_diffusion_variant: Literal["antuono", "molteni", "fourtakas"] = "antuono"
+    density_diffusion: Annotated[float, Field(ge=0, le=1)] = 0.1        # delta-SPH coefficient, usual 0.1
+    density_diffusion_variant: Literal["antuono", "molteni", "fourtakas"] = "fourtakas"
     # keep the density diffusion from raising the Tait elastic energy (pair sph/delta keyword dissipative):
     # "pair": each pair's flux only from the denser to the lighter particle; "global" (fourtakas): the pairs
     # that raise the energy are scaled by one factor <= 1 so that their sum never does; "none": as published
@@ -274,7 +275,7 @@ class Coupling(Strict):
 class Run(Strict):
     time: Pos
     dt: Pos | Literal["auto"] = "auto"
-    cfl: Annotated[float, Field(ge=0.05, le=0.5)] = 0.25     # alpha_s of eq. 4.46 (0.125 .. 0.5)
+    cfl: Annotated[float, Field(ge=0.05, le=0.5)] = 0.0625   # alpha_s of eq. 4.46 (thesis 0.125 .. 0.5)
     output_interval: Pos = 0.01                                # s between time-series samples
     dump_interval: NonNeg = 0.0                                # s between particle dumps (0 = none)
     thermo_interval: Pos = 0.1                                 # s between LAMMPS log lines

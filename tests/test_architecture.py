@@ -8,7 +8,7 @@ import pytest
 from conftest import ROOT
 from lmpsed import experiments
 
-CORE = [ROOT / "lmpsed" / f for f in ("scenario.py", "builder.py", "runner.py", "analysis.py")] + sorted(
+CORE = [ROOT / "lmpsed" / f for f in ("scenario.py", "builder.py", "runner.py", "analysis.py", "checkpoint.py")] + sorted(
     (ROOT / "lmpsed" / "deck").glob("*.py"))
 # the registered experiments and the ones the next issues bring (open channel, bed load, scour)
 NAMES = sorted(set(experiments.names()) - {"trajectory"} | {"open_channel", "bed_load", "scour"})

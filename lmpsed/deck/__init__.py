@@ -125,7 +125,9 @@ def make_deck(system: System, plugin_path: str | None = None, source: str = "<ca
     pair_style, coeffs = pair_style_lines(part)
     variables = {name: var for _, name, var in part.variables}
     thermo_every = max(1, int(round(system.run.thermo_interval / dt)))
-    cols = ["step", "time", "atoms", "ke", "pe"] + [f"v_{v}" for v in list(variables.values())[:6]]
+    # the log shows the first six series defined before the thermo line (not the user's, defined after it)
+    early = [var for order, _, var in part.variables if order < 40]
+    cols = ["step", "time", "atoms", "ke", "pe"] + [f"v_{v}" for v in early[:6]]
     thermo = [f"thermo          {thermo_every}", f"thermo_style    custom {' '.join(cols)}"]
     outputs = [o for k, o in part.outputs if k < 40] + thermo + [o for k, o in part.outputs if k >= 40]
     der = system.derived

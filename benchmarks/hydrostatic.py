@@ -36,6 +36,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+from lmpsed.experiments.still_tank import fmt, table  # noqa: E402  (the plug-in's report table)
 LMPSED = str(Path(sys.executable).parent / "lmpsed")
 OUT = ROOT / "runs" / "hydrostatic"
 REPORT = ROOT / "runs" / "reports" / "hydrostatic.md"
@@ -130,36 +131,6 @@ def _keys(f):
     f.visit(lambda k: out.append(k) if isinstance(f[k], h5py.Dataset) else None)
     return out
 
-
-def fmt(v, spec=".3g"):
-    if v is None:
-        return "–"
-    if isinstance(v, bool):
-        return "yes" if v else "no"
-    if isinstance(v, (int, np.integer)):
-        return str(v)
-    if isinstance(v, float):
-        return format(v, spec)
-    return str(v)
-
-
-def table(results, names):
-    cols = [("pressure_error_max_pct", "p err max %"), ("pressure_error_bottom_pct", "p err bottom %"),
-            ("free_surface_deviation_m", "surface dev. m"), ("particles_outside_walls", "outside"),
-            ("pressure_noise_pa", "noise Pa"), ("energy_max_increase_j", "max dE/sample J"),
-            ("energy_increasing_samples", "rising samples"),
-            ("energy_max_increase_after_start_j", "max dE/sample after 1st J"),
-            ("energy_increasing_samples_after_start", "rising after 1st"), ("energy_change_j", "dE J")]
-    head = "| run | status | t (s) | " + " | ".join(c[1] for c in cols) + " | wall s |"
-    lines = [head, "|" + " --- |" * (len(cols) + 4)]
-    for n in names:
-        r = results[n]
-        m = r.get("metrics", {})
-        st = r.get("status")
-        t = r.get("simulated_time")
-        lines.append(f"| {n} | {st} | {fmt(t, '.3f')} | " + " | ".join(fmt(m.get(c[0])) for c in cols)
-                     + f" | {fmt(m.get('wall_time_s', r.get('wall_time_s')), '.0f')} |")
-    return "\n".join(lines)
 
 
 def main(argv=None):

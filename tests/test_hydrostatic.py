@@ -108,3 +108,24 @@ def test_kgrad_bottom_pressure_bounded(kgrad):
     assert m["pressure_error_bottom_pct"] > 0
     assert np.argmax(err) == 0
     assert np.all(np.abs(err[(z > 0.03) & (z < 0.07)]) < 2.0)
+
+
+def test_report_tabulates_the_still_tank_runs(tmp_path):
+    """``lmpsed report still_tank``: every still-tank run under the folder in one table, with its metrics as
+    results.json has them; runs of other experiments are left out."""
+    import json
+    import subprocess
+
+    from conftest import lmpsed_cmd
+
+    runs = tmp_path / "runs"
+    subprocess.run(lmpsed_cmd("run", ROOT / "cases" / "hydrostatic" / "tank_2d.toml", "--out", runs / "tank",
+                              "--quiet", "--set", "run.time=0.02"), check=True, capture_output=True)
+    (runs / "other").mkdir()
+    (runs / "other" / "results.json").write_text(json.dumps({"experiment": "settling", "status": "ok"}))
+    p = subprocess.run(lmpsed_cmd("report", "still_tank", "--runs", runs), capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    text = (runs / "still_tank.md").read_text()
+    m = json.loads((runs / "tank" / "results.json").read_text())["metrics"]
+    row = next(line for line in text.splitlines() if line.startswith("| tank |"))
+    assert "| ok |" in row and f"{m['pressure_error_max_pct']:.3g}" in row and "other" not in text

@@ -223,3 +223,60 @@ def metrics(case, system, series) -> tuple[dict, dict]:
                  "interpolation": "Lucy kernel (support 2h), first-order (MLS) corrected, fluid particles",
                  "line": f"vertical centre line, z = ds/2 .. H - h (h = {h:.4g} m)"}
     return metrics, reference
+
+
+# -- report ------------------------------------------------------------------------------------------
+COLUMNS = [("pressure_error_max_pct", "p err max %"), ("pressure_error_bottom_pct", "p err bottom %"),
+           ("free_surface_deviation_m", "surface dev. m"), ("particles_outside_walls", "outside"),
+           ("pressure_noise_pa", "noise Pa"), ("energy_max_increase_j", "max dE/sample J"),
+           ("energy_increasing_samples", "rising samples"),
+           ("energy_max_increase_after_start_j", "max dE/sample after 1st J"),
+           ("energy_increasing_samples_after_start", "rising after 1st"), ("energy_change_j", "dE J")]
+
+
+def fmt(v, spec=".3g") -> str:
+    if v is None:
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, (int, np.integer)):
+        return str(v)
+    if isinstance(v, float):
+        return format(v, spec)
+    return str(v)
+
+
+def table(results: dict, names) -> str:
+    """Markdown table of still-tank runs: run name -> its results.json (status, metrics)."""
+    head = "| run | status | t (s) | " + " | ".join(c[1] for c in COLUMNS) + " | wall s |"
+    lines = [head, "|" + " --- |" * (len(COLUMNS) + 4)]
+    for n in names:
+        r = results[n]
+        m = r.get("metrics", {})
+        lines.append(f"| {n} | {r.get('status')} | {fmt(r.get('simulated_time'), '.3f')} | "
+                     + " | ".join(fmt(m.get(c[0])) for c in COLUMNS)
+                     + f" | {fmt(m.get('wall_time_s', r.get('wall_time_s')), '.0f')} |")
+    return "\n".join(lines)
+
+
+def report(runs, out) -> list:
+    """``lmpsed report still_tank``: every run folder under ``runs`` (any depth) whose results.json is a still-tank
+    run, in one table against the criteria (pressure within 2 % of rho g H on the centre line, surface spread <= ds,
+    no particle outside the walls) -> ``out/still_tank.md``."""
+    import json
+    from pathlib import Path
+
+    results = {}
+    for f in sorted(Path(runs).rglob("results.json")):
+        r = json.loads(f.read_text())
+        if r.get("experiment", r.get("parameters", {}).get("analysis", {}).get("kind")) == NAME:
+            results[str(f.parent.relative_to(runs)) if f.parent != Path(runs) else f.parent.name] = r
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    text = ["# Still tank (Vetsch 2012, section 5.2.2)", "",
+            "Criteria: the pressure on the vertical centre line within 2 % of rho g H of rho g (H - z), up to h "
+            "below the surface; the free surface's spread <= ds; no particle outside the walls. Metrics of "
+            "lmpsed/experiments/still_tank.py.", "", table(results, list(results))]
+    path = out / "still_tank.md"
+    path.write_text("\n".join(text) + "\n")
+    return [path]

@@ -319,15 +319,19 @@ def _check_grain_overlaps(system: System, rel_tol: float = 1e-6) -> None:
         return
     pts = np.array([x for _, _, x, _ in c])
     rad = np.array([r for *_, r in c])
-    for i in range(len(c) - 1):
-        dist = np.linalg.norm(pts[i + 1:] - pts[i], axis=1)
-        gap = dist - (rad[i + 1:] + rad[i])
-        bad = np.flatnonzero(gap < -rel_tol * np.minimum(rad[i + 1:], rad[i]))
-        if len(bad):
-            j = i + 1 + int(bad[0])
-            raise ValueError(f"grains.{c[i][0] - 1}: grain {c[i][1]} at {pts[i].tolist()} overlaps grain {c[j][1]} "
-                             f"of grains.{c[j][0] - 1} at {pts[j].tolist()} by {-gap[bad[0]]:.4g} m (centre distance "
-                             f"must be >= the sum of the radii)")
+    from scipy.spatial import cKDTree    # the candidate pairs within 2 r_max: O(n log n), not all pairs
+
+    pairs = np.array(sorted(cKDTree(pts).query_pairs(2.0 * rad.max())), dtype=int).reshape(-1, 2)
+    if not len(pairs):
+        return
+    i, j = pairs[:, 0], pairs[:, 1]
+    gap = np.linalg.norm(pts[i] - pts[j], axis=1) - (rad[i] + rad[j])
+    bad = np.flatnonzero(gap < -rel_tol * np.minimum(rad[i], rad[j]))
+    if len(bad):
+        i, j, g = int(i[bad[0]]), int(j[bad[0]]), float(gap[bad[0]])
+        raise ValueError(f"grains.{c[i][0] - 1}: grain {c[i][1]} at {pts[i].tolist()} overlaps grain {c[j][1]} "
+                         f"of grains.{c[j][0] - 1} at {pts[j].tolist()} by {-g:.4g} m (centre distance "
+                         f"must be >= the sum of the radii)")
 
 
 def _radii(system: System, gs: GrainSpec) -> np.ndarray:

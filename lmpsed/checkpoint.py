@@ -89,12 +89,10 @@ def rigid_bodies(eng, system) -> dict:
     ids = np.ctypeslib.as_array(lmp.gather_atoms("id", 0, 1)).copy()
     x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(n, 3).copy()
     v = np.ctypeslib.as_array(lmp.gather_atoms("v", 1, 3)).reshape(n, 3).copy()
-    fixes = {f"integrate_grain{g.index}" for g in system.grains}
-    have = {name for name in fixes if lmp.has_id("fix", name)}
     out = {}
     for g in system.grains:
         fix = f"integrate_grain{g.index}"
-        if fix not in have:
+        if not lmp.has_id("fix", fix):
             continue
         xcm = np.array([lmp.numpy.extract_fix(fix, 0, 2, 0, k) for k in range(3)], float)
         vcm = np.array([lmp.numpy.extract_fix(fix, 0, 2, 0, 3 + k) for k in range(3)], float)

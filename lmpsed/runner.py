@@ -5,12 +5,13 @@ Everything a run writes lands in its output folder:
 - ``in.lmpsed`` and ``particles.data``: the generated deck (runs as it is with ``lmp`` under ``mpirun``)
 - ``log.lammps``: LAMMPS' own log
 - ``timeseries.h5``: every time series (``/time`` and one dataset per quantity, e.g.
-  ``/grain1/position_y``), written after every chunk so that a failed run keeps what it had
+  ``/grain1/position_y``), appended to every 20 samples and at every checkpoint, so that a failed run keeps what
+  it had
 - ``system.json``, ``system.npz``: the built system (the deck's intermediate representation), so that
   post-processing never rebuilds particles (:func:`lmpsed.builder.load_system`)
 - ``results.json``: status, metrics, reference values, parameters (the case and every derived number),
   versions, wall time, steps; written when the run starts (``"status": "running"``) and brought up to date
-  after every chunk, so that a killed run leaves one
+  after the chunks (at most once a second of wall time) and at every checkpoint, so that a killed run leaves one
 
 A failing run (LAMMPS error, lost atoms, NaN) stops with LAMMPS' message in ``results.json["error"]``
 (``"status": "failed"``) and raises :class:`RunFailed`; the files written so far stay. An exception in the
@@ -22,7 +23,6 @@ import json
 import math
 import platform
 import signal
-import sys
 import threading
 import time
 from contextlib import contextmanager
@@ -85,7 +85,7 @@ class RunInterrupted(RuntimeError):
 
 def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool = True) -> dict:
     """Run ``case`` with output in ``out``; return the results dictionary (also written to results.json, with
-    ``"status": "running"`` from the start and brought up to date after every chunk). Checkpoints every
+    ``"status": "running"`` from the start and brought up to date after the chunks, at most once a second). Checkpoints every
     ``run.checkpoint_interval`` s of wall time and at the end of each stage (:mod:`lmpsed.checkpoint`)."""
     out = Path(out)
     if is_root():
@@ -248,8 +248,12 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
         start = end
 
 
+JSON_EVERY_S = 1.0    # s of wall time: results.json brought up to date after a chunk at most this often
+
+
 class _Chunks:
-    """The chunk loop of a run: a sample of every series after each chunk, results.json updated, the HDF5 file
+    """The chunk loop of a run: a sample of every series after each chunk, results.json updated (at most once a
+    second, and at every checkpoint), the HDF5 file
     appended to every 20 samples, a progress line every 2 s, checkpoints when due (wall-time interval, end of a
     stage) and on SIGTERM / SIGINT (then :class:`RunInterrupted`)."""
 
@@ -261,7 +265,7 @@ class _Chunks:
     def go(self, resume) -> int:
         total = sum(s.steps for s in self.deck.stages)
         step, t_run0 = (resume or {}).get("step", 0), time.perf_counter()
-        step0, last_print = step, t_run0
+        step0, last_print, last_json = step, t_run0, -math.inf
         last_ckpt = t_run0
         for step, stage_done in run_chunks(self.eng, self.deck, self.out, resume):
             _sample(self.eng, self.deck, self.series, step)
@@ -272,7 +276,9 @@ class _Chunks:
                 raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
             now = time.perf_counter()
             _progress_fields(self.results, step, self.deck.dt, now - self.t_wall0)
-            _write_json(self.out, self.results)
+            if now - last_json >= JSON_EVERY_S:     # a write costs ~2 ms: short chunks of fast runs add up
+                _write_json(self.out, self.results)
+                last_json = now
             if self.progress and now - last_print > 2.0:
                 rate = (step - step0) / (now - t_run0)
                 eta = (total - step) / rate if rate > 0 else float("nan")

@@ -31,7 +31,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 FixRestartForces::FixRestartForces(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), valid(0), restore(0), grow_registered(0), restored(0), warned(0)
+    FixCarriedState(lmp, narg, arg), valid(0), grow_registered(0), restored(0), warned(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix restart/forces command: fix ID group restart/forces");
   // the atom style fixes the layout (the arrays themselves may not be allocated yet); drho and desph come with
@@ -208,44 +208,14 @@ int FixRestartForces::pack_restart(int i, double *buf)
   return m;
 }
 
-void FixRestartForces::unpack_restart(int nlocal, int nth)
-{
-  if (!restore) return;
-  saved.grow(memory, nlocal + 1);
-  saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
-}
 
-int FixRestartForces::size_restart(int /*nlocal*/)
-{
-  return width + 1;
-}
 
-int FixRestartForces::maxsize_restart()
-{
-  return width + 1;
-}
 
 /* ---------------------------------------------------------------------- */
 
-void FixRestartForces::grow_arrays(int nmax)
-{
-  if (restore) saved.grow(memory, nmax);
-}
 
-void FixRestartForces::copy_arrays(int i, int j, int /*delflag*/)
-{
-  if (restore) saved.copy(i, j);
-}
 
-int FixRestartForces::pack_exchange(int i, double *buf)
-{
-  return restore ? saved.pack(i, buf) : 0;
-}
 
-int FixRestartForces::unpack_exchange(int nlocal, double *buf)
-{
-  return restore ? saved.unpack(nlocal, buf) : 0;
-}
 
 double FixRestartForces::memory_usage()
 {

@@ -19,7 +19,7 @@ FixStyle(restart/forces,FixRestartForces);
 
 namespace LAMMPS_NS {
 
-class FixRestartForces : public Fix {
+class FixRestartForces : public FixCarriedState {
  public:
   FixRestartForces(class LAMMPS *, int, char **);
   ~FixRestartForces() override;
@@ -31,24 +31,15 @@ class FixRestartForces : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
   double memory_usage() override;
 
  protected:
   int has_torque, has_drho, has_desph;    // which of torque, drho, desph the atom style has
   int width;                              // values per atom: f (3) [+ torque (3)] [+ drho] [+ desph]
   int valid;                              // 1: the atoms' f etc. are the last evaluation's, in their order
-  int restore;                            // 1: values read from a restart file wait for the first set-up
   int grow_registered;
   int restored;                           // 1: the first set-up used restored values (the scalar)
   int warned;                             // the order warning was printed
-  restart_common::Saved saved;
   void check_order(int fatal);
   void release();
 };

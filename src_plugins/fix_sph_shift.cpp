@@ -64,7 +64,7 @@ static constexpr double ANTICLUMP_R = 0.2;   // Lind et al. (2012), after Monagh
 /* ---------------------------------------------------------------------- */
 
 FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), list(nullptr), valid(0), restore(0),
+    FixCarriedState(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), list(nullptr), valid(0),
     grow_registered(0)
 {
   if (atom->rho_flag != 1)
@@ -188,15 +188,7 @@ void FixSPHShift::unpack_forward_comm(int n, int first, double *buf)
 
 void FixSPHShift::post_force(int /*vflag*/)
 {
-  if (atom->nmax > nmax) {
-    nmax = atom->nmax;
-    memory->destroy(dr);
-    memory->destroy(lambda);
-    memory->destroy(gradc);
-    memory->create(dr, nmax, 3, "sph/shift:dr");
-    memory->create(lambda, nmax, "sph/shift:lambda");
-    memory->create(gradc, nmax, 3, "sph/shift:gradc");
-  }
+  grow_work();
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   if (nlocal > 0) memset(&dr[0][0], 0, sizeof(double) * 3 * nlocal);
@@ -369,17 +361,21 @@ double FixSPHShift::memory_usage()
    the values follow their atoms (Atom::GROW) until the first set-up
 ------------------------------------------------------------------------- */
 
+void FixSPHShift::grow_work()
+{
+  if (atom->nmax <= nmax) return;
+  nmax = atom->nmax;
+  memory->destroy(dr);
+  memory->destroy(lambda);
+  memory->destroy(gradc);
+  memory->create(dr, nmax, 3, "sph/shift:dr");
+  memory->create(lambda, nmax, "sph/shift:lambda");
+  memory->create(gradc, nmax, 3, "sph/shift:gradc");
+}
+
 void FixSPHShift::use_saved()
 {
-  if (atom->nmax > nmax) {
-    nmax = atom->nmax;
-    memory->destroy(dr);
-    memory->destroy(lambda);
-    memory->destroy(gradc);
-    memory->create(dr, nmax, 3, "sph/shift:dr");
-    memory->create(lambda, nmax, "sph/shift:lambda");
-    memory->create(gradc, nmax, 3, "sph/shift:gradc");
-  }
+  grow_work();
   for (int i = 0; i < atom->nlocal; i++)
     for (int k = 0; k < 3; k++) dr[i][k] = saved.a[i][k];
   ready = 1;
@@ -410,39 +406,9 @@ int FixSPHShift::pack_restart(int i, double *buf)
   return 4;
 }
 
-void FixSPHShift::unpack_restart(int nlocal, int nth)
-{
-  if (!restore) return;
-  saved.grow(memory, nlocal + 1);
-  saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
-}
 
-int FixSPHShift::size_restart(int /*nlocal*/)
-{
-  return 4;
-}
 
-int FixSPHShift::maxsize_restart()
-{
-  return 4;
-}
 
-void FixSPHShift::grow_arrays(int n)
-{
-  if (restore) saved.grow(memory, n);
-}
 
-void FixSPHShift::copy_arrays(int i, int j, int /*delflag*/)
-{
-  if (restore) saved.copy(i, j);
-}
 
-int FixSPHShift::pack_exchange(int i, double *buf)
-{
-  return restore ? saved.pack(i, buf) : 0;
-}
 
-int FixSPHShift::unpack_exchange(int nlocal, double *buf)
-{
-  return restore ? saved.unpack(nlocal, buf) : 0;
-}

@@ -19,7 +19,7 @@ FixStyle(sph/shift,FixSPHShift);
 
 namespace LAMMPS_NS {
 
-class FixSPHShift : public Fix {
+class FixSPHShift : public FixCarriedState {
  public:
   FixSPHShift(class LAMMPS *, int, char **);
   ~FixSPHShift() override;
@@ -40,13 +40,6 @@ class FixSPHShift : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
 
  protected:
   double coeff;       // A of D = A (H/2) U dt [-]
@@ -65,10 +58,9 @@ class FixSPHShift : public Fix {
   double last[4];     // largest |dr| [m], surface / near-surface / interior counts of the last evaluation
   class NeighList *list;
   int valid;          // restart: dr belongs to the owned atoms in their order (no init() since the last evaluation)
-  int restore;        // restart: dr read from a restart file waits for the first set-up
   int grow_registered;
-  restart_common::Saved saved;
   void use_saved();
+  void grow_work();    // dr, lambda, gradc for atom->nmax atoms
 };
 
 }    // namespace LAMMPS_NS

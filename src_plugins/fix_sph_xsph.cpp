@@ -52,7 +52,7 @@ using sph_common::lucy_w;
 /* ---------------------------------------------------------------------- */
 
 FixSPHXSPH::FixSPHXSPH(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), dv(nullptr), list(nullptr), valid(0), restore(0), grow_registered(0)
+    FixCarriedState(lmp, narg, arg), dv(nullptr), list(nullptr), valid(0), grow_registered(0)
 {
   if ((atom->rho_flag != 1) || (atom->vest_flag != 1))
     error->all(FLERR, "Fix sph/xsph requires atom attributes density and velocity estimates, "
@@ -299,39 +299,9 @@ int FixSPHXSPH::pack_restart(int i, double *buf)
   return 4;
 }
 
-void FixSPHXSPH::unpack_restart(int nlocal, int nth)
-{
-  if (!restore) return;
-  saved.grow(memory, nlocal + 1);
-  saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
-}
 
-int FixSPHXSPH::size_restart(int /*nlocal*/)
-{
-  return 4;
-}
 
-int FixSPHXSPH::maxsize_restart()
-{
-  return 4;
-}
 
-void FixSPHXSPH::grow_arrays(int n)
-{
-  if (restore) saved.grow(memory, n);
-}
 
-void FixSPHXSPH::copy_arrays(int i, int j, int /*delflag*/)
-{
-  if (restore) saved.copy(i, j);
-}
 
-int FixSPHXSPH::pack_exchange(int i, double *buf)
-{
-  return restore ? saved.pack(i, buf) : 0;
-}
 
-int FixSPHXSPH::unpack_exchange(int nlocal, double *buf)
-{
-  return restore ? saved.unpack(nlocal, buf) : 0;
-}

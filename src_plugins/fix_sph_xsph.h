@@ -18,7 +18,7 @@ FixStyle(sph/xsph,FixSPHXSPH);
 
 namespace LAMMPS_NS {
 
-class FixSPHXSPH : public Fix {
+class FixSPHXSPH : public FixCarriedState {
  public:
   FixSPHXSPH(class LAMMPS *, int, char **);
   ~FixSPHXSPH() override;
@@ -38,13 +38,6 @@ class FixSPHXSPH : public Fix {
   void write_restart(FILE *) override;
   void restart(char *) override;
   int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
 
  protected:
   double epsilon;     // epsilon_X [-]
@@ -55,9 +48,7 @@ class FixSPHXSPH : public Fix {
   int ready;          // dv holds the correction for the current owned atoms
   class NeighList *list;
   int valid;          // restart: dv belongs to the owned atoms in their order (no init() since the last evaluation)
-  int restore;        // restart: dv read from a restart file waits for the first set-up
   int grow_registered;
-  restart_common::Saved saved;
   void use_saved();
 };
 

@@ -25,6 +25,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "fix.h"
 #include "memory.h"
 
 #include <cstdio>
@@ -88,6 +89,38 @@ inline void write_global(Comm *comm, FILE *fp, const double *list, int n)
 }
 
 }    // namespace restart_common
+
+// Base of the fixes that carry per-atom state through a restart file (fix sph/xsph, sph/shift, restart/forces):
+// the values read back wait in `saved`, moving with their atoms, while `restore` is set; the callbacks LAMMPS
+// calls for that are here once. A derived fix sets saved.width in its constructor and writes pack_restart,
+// write_restart and restart (which sets restore) itself. Not a style.
+class FixCarriedState : public Fix {
+ public:
+  FixCarriedState(class LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {}
+  void unpack_restart(int nlocal, int nth) override
+  {
+    if (!restore) return;
+    saved.grow(memory, nlocal + 1);
+    saved.unpack(nlocal, restart_common::extra_values(atom, nlocal, nth));
+  }
+  int size_restart(int /*nlocal*/) override { return saved.width + 1; }
+  int maxsize_restart() override { return saved.width + 1; }
+  void grow_arrays(int n) override
+  {
+    if (restore) saved.grow(memory, n);
+  }
+  void copy_arrays(int i, int j, int /*delflag*/) override
+  {
+    if (restore) saved.copy(i, j);
+  }
+  int pack_exchange(int i, double *buf) override { return restore ? saved.pack(i, buf) : 0; }
+  int unpack_exchange(int nlocal, double *buf) override { return restore ? saved.unpack(nlocal, buf) : 0; }
+
+ protected:
+  int restore = 0;    // 1: values read from a restart file wait for the first set-up
+  restart_common::Saved saved;
+};
+
 }    // namespace LAMMPS_NS
 
 #endif

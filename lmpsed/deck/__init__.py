@@ -23,12 +23,11 @@ import numpy as np
 
 from ..builder import BOUNDARY, FLUID, System
 from .coupling import coupling_part
-from .fluid import diffusion_variant, single_pass_diffusion  # noqa: F401  (re-exported)
-from .grains import grains_part, granular_model  # noqa: F401
+from .fluid import fluid_part
+from .grains import grains_part
 from .outputs import outputs_part
 from .parts import Part, combine, pair_style_lines
-from .walls import region_command, walls_part  # noqa: F401
-from .fluid import fluid_part
+from .walls import walls_part
 
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "lammps_inputs"
 DATA_FILE = "particles.data"

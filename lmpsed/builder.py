@@ -67,10 +67,17 @@ class System:
     diameter: np.ndarray       # 0 for SPH particles
     mass: np.ndarray           # per particle (kg; 2D: kg per m of depth)
     rho: np.ndarray            # SPH density (grains: rest density, unused)
+    v: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))   # initial velocity (m/s); short = at rest
     grains: list = field(default_factory=list)
     walls: list = field(default_factory=list)
     derived: dict = field(default_factory=dict)
     surface_type: int = 0      # LAMMPS type of the grains' surface particles (0: MLJ coupling, none)
+    inflow_type: int = 0       # LAMMPS type of the inlet buffers' particles (0: no inflow), the last type
+    inflows: list = field(default_factory=list)    # inlet buffers: {index, plane, length, velocity, profile, ...}
+    outflows: list = field(default_factory=list)   # sinks: {index, region}
+    drive: dict | None = None                      # periodic flume's bulk-velocity controller
+    profiles: list = field(default_factory=list)   # probe lines: {name, start, end, points}
+    sections: list = field(default_factory=list)   # cross-sections: {name, x, width}
     # the resolved model settings (the deck reads these, never the case)
     name: str = ""
     description: str = ""
@@ -86,24 +93,27 @@ class System:
 
     @property
     def ntypes(self) -> int:
-        return max(FIRST_GRAIN - 1 + len(self.grains) + (1 if self.surface_type else 0), BOUNDARY)
+        return max(self.surface_type, self.inflow_type, FIRST_GRAIN - 1 + len(self.grains), BOUNDARY)
 
     @property
     def counts(self) -> dict:
-        grains = (self.type >= FIRST_GRAIN) & (self.type != self.surface_type)
+        grains = (self.type >= FIRST_GRAIN) & (self.type != self.surface_type) & (self.type != self.inflow_type)
         out = {"fluid": int(np.sum(self.type == FLUID)), "boundary": int(np.sum(self.type == BOUNDARY)),
                "grains": int(np.sum(grains)), "total": int(len(self.type))}
         if self.surface_type:
             out["grain_surface"] = int(np.sum(self.type == self.surface_type))
+        if self.inflow_type:
+            out["inflow_buffer"] = int(np.sum(self.type == self.inflow_type))
         return out
 
-    ARRAYS = ("x", "type", "diameter", "mass", "rho")
+    ARRAYS = ("x", "type", "diameter", "mass", "rho", "v")
 
     def to_dict(self) -> dict:
         """Everything but the per-particle arrays, as JSON-ready data (:meth:`save`)."""
         out = {k: getattr(self, k) for k in ("dimension", "box_lo", "box_hi", "periodic", "derived", "surface_type",
                                              "name", "description", "experiment", "material", "timeseries",
-                                             "instruments", "timestep_limits", "particle_walls")}
+                                             "instruments", "timestep_limits", "particle_walls", "inflow_type",
+                                             "inflows", "outflows", "drive", "profiles", "sections")}
         for k in ("fluid", "coupling", "run"):
             v = getattr(self, k)
             out[k] = vars(v) if v is not None else None
@@ -115,6 +125,7 @@ class System:
         """``system.json`` (all but the particle arrays) and ``system.npz`` (the arrays) in ``folder``."""
         folder = Path(folder)
         (folder / "system.json").write_text(json.dumps(self.to_dict(), indent=1) + "\n")
+        _pad_velocity(self)
         np.savez_compressed(folder / "system.npz", **{k: getattr(self, k) for k in self.ARRAYS})
 
 
@@ -123,12 +134,20 @@ def load_system(folder) -> System:
     folder = Path(folder)
     d = json.loads((folder / "system.json").read_text())
     with np.load(folder / "system.npz") as f:
-        arrays = {k: f[k] for k in System.ARRAYS}
+        arrays = {k: f[k] for k in System.ARRAYS if k in f}
     grains = [GrainSpec(**{**g, "centers": np.asarray(g["centers"], float),
                            "surface": tuple(g["surface"]) if g.get("surface") else None}) for g in d.pop("grains")]
     walls = [WallSpec(**{**w, "region": Region.model_validate(w["region"])}) for w in d.pop("walls")]
     ns = {k: SimpleNamespace(**d.pop(k)) if d.get(k) is not None else d.pop(k) for k in ("fluid", "coupling", "run")}
     return System(**d, **ns, **arrays, grains=grains, walls=walls)
+
+
+def _pad_velocity(system: System) -> None:
+    """The velocity array as long as the particle arrays (particles added after the water start at rest)."""
+    n, v = len(system.x), np.asarray(system.v, float).reshape(-1, 3)
+    if len(v) < n:
+        v = np.vstack([v, np.zeros((n - len(v), 3))])
+    system.v = v
 
 
 def _jsonable(obj):
@@ -235,12 +254,14 @@ def build_system(case: Case) -> System:
         system.material["youngs_modulus"] = derived["youngs_modulus"]
     for i, w in enumerate(laws, start=1):
         system.walls.append(WallSpec(i, w.kind, w.region, w.grains, _wall_params(case, system, w)))
+    _open_boundaries(case, system)
     _check_inside(case, system)
     _check_grain_overlaps(system)
     _check_grains_in_walls(case, system)
     experiments.hook(case.analysis.kind, "build", case, system)
     derived["timestep"] = time_step(case, system)
     derived["counts"] = system.counts
+    _pad_velocity(system)
     return system
 
 
@@ -267,7 +288,7 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
     """Water blocks and walls of fixed particles (the ``[tank]`` expanded); returns (blocks, force-law walls of
     the tank)."""
     d, up, fluid, derived = case.dimension, case.dimension - 1, case.fluid, system.derived
-    g = math.sqrt(sum(c * c for c in derived["gravity_vector"]))
+    g = vertical_gravity(case)
     ds, rho0 = fluid.spacing, fluid.rest_density
     B = physics.tait_coefficient(fluid.sound_speed, rho0)
     h = smoothing_length(case)
@@ -283,7 +304,7 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
         blocks += tb
         wall_boxes += [{**w, "name": f"tank wall {k + 1}"} for k, w in enumerate(tw)]
     system.particle_walls = [dict(w) for w in wall_boxes]
-    xs, types, rhos = [], [], []
+    xs, types, rhos, vs = [], [], [], []
     surface_of_water = None
     for b in blocks:
         pts = lattice(b["lo"], b["hi"], ds)
@@ -291,12 +312,18 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
         surface_of_water = surf if surface_of_water is None else max(surface_of_water, surf)
         rho = _hydrostatic(pts[:, up], surf, rho0, B, g) if b.get("hydrostatic", True) else np.full(len(pts), rho0)
         xs.append(pts), types.append(np.full(len(pts), FLUID)), rhos.append(rho)
+        vs.append(np.tile((list(b.get("velocity") or []) + [0.0] * 3)[:3], (len(pts), 1)))
+    for i, q in enumerate(case.inflow, start=1):
+        pts, rho, vel, spec = _inflow_buffer(case, q, i, B, g)
+        surface_of_water = max(surface_of_water if surface_of_water is not None else -math.inf, spec["surface"])
+        xs.append(pts), types.append(np.full(len(pts), -1)), rhos.append(rho), vs.append(vel)
+        system.inflows.append(spec)
     for wbox in wall_boxes:
         pts = lattice(wbox["lo"], wbox["hi"], ds)
         surf = surface_of_water if surface_of_water is not None else wbox["hi"][up]
         xs.append(pts), types.append(np.full(len(pts), BOUNDARY))
-        rhos.append(_hydrostatic(pts[:, up], surf, rho0, B, g))
-    if not any(np.count_nonzero(t == FLUID) for t in types):
+        rhos.append(_hydrostatic(pts[:, up], surf, rho0, B, g)), vs.append(np.zeros((len(pts), 3)))
+    if not any(np.count_nonzero((t == FLUID) | (t == -1)) for t in types):    # (-1: an inlet buffer's particles)
         raise ValueError("fluid: the case makes no water particle (no fluid.blocks, no [tank], or blocks thinner than "
                          f"fluid.spacing = {ds:g} m); give water or remove the [fluid] table")
     derived["water_surface"] = surface_of_water
@@ -306,7 +333,57 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
     system.rho = np.concatenate(rhos) if rhos else np.zeros(0)
     system.diameter = np.zeros(len(system.x))
     system.mass = np.full(len(system.x), m)
+    system.v = np.concatenate(vs) if vs else np.zeros((0, 3))
     return blocks, laws
+
+
+def vertical_gravity(case: Case) -> float:
+    """The gravity component along -up (m/s^2): g cos(slope) in a tilted flume, which sets the hydrostatic density
+    (4.39); the along-flow component drives the flow and does not compress the water."""
+    return max(0.0, -case.gravity_vector()[case.dimension - 1])
+
+
+def _inflow_buffer(case: Case, q, index: int, B: float, g: float):
+    """The particles of an inlet buffer (fix sph/inflow): the fluid lattice filling [lo, hi], at the hydrostatic
+    density of ``surface`` and moving at the inflow velocity (times the profile's factor at their height); the
+    buffer's length along x is its whole number of lattice columns, so that a particle entering at the upstream
+    face takes exactly the place the released one left."""
+    d, up, ds, rho0 = case.dimension, case.dimension - 1, case.fluid.spacing, case.fluid.rest_density
+    pts = lattice(q.lo, q.hi, ds)
+    ncol = int(round((q.hi[0] - q.lo[0]) / ds))
+    surf = q.surface if q.surface is not None else q.hi[up]
+    rho = _hydrostatic(pts[:, up], surf, rho0, B, g)
+    factor = np.ones(len(pts))
+    if q.profile:
+        zs, fs = zip(*q.profile)
+        factor = np.interp(pts[:, up], zs, fs)
+    vel = np.zeros((len(pts), 3))
+    vel[:, 0] = q.velocity * factor
+    spec = {"index": index, "lo": list(q.lo), "hi": list(q.hi), "plane": q.lo[0] + ncol * ds, "length": ncol * ds,
+            "velocity": q.velocity, "profile": [list(p) for p in q.profile] if q.profile else None, "surface": surf,
+            "rows": int(len(pts) // max(ncol, 1)), "count": int(len(pts))}
+    return pts, rho, vel, spec
+
+
+def _open_boundaries(case: Case, system: System) -> None:
+    """The inlet buffers' type (the last one: same mass and SPH coefficients as the fluid), the sinks, the drive,
+    the probe lines and the sections, as the deck needs them."""
+    if system.inflows:
+        system.inflow_type = system.ntypes + 1
+        system.type[system.type == -1] = system.inflow_type
+    system.outflows = [{"index": i, "region": o.region.model_dump(mode="json")}
+                       for i, o in enumerate(case.outflow, start=1)]
+    if case.drive is not None:
+        system.drive = case.drive.model_dump()
+        if case.drive.discharge is not None:
+            # a periodic flume's discharge Q = U_b V / L (V the water's volume, at rest density: N ds^d)
+            d = case.dimension
+            volume = float(np.count_nonzero(system.type == FLUID)) * case.fluid.spacing ** d
+            length = case.domain.hi[0] - case.domain.lo[0]
+            system.drive["bulk_velocity"] = case.drive.discharge * length / volume
+    system.profiles = [p.model_dump() for p in case.output.profiles]
+    ds = case.fluid.spacing if case.fluid is not None else 0.0
+    system.sections = [{**s.model_dump(), "width": s.width or 2.0 * ds} for s in case.output.sections]
 
 
 def _check_grain_overlaps(system: System, rel_tol: float = 1e-6) -> None:
@@ -445,7 +522,8 @@ def _remove_fluid_inside_grains(system: System) -> None:
     n = int(inside.sum())
     if n:
         keep = ~inside
-        for name in ("x", "type", "diameter", "mass", "rho"):
+        _pad_velocity(system)
+        for name in System.ARRAYS:
             setattr(system, name, getattr(system, name)[keep])
     system.derived["fluid_removed_inside_grains"] = n
 
@@ -514,7 +592,7 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     support = der["kernel_support"]
     n = int(math.ceil(support / ds - 1e-9))
     gap = body_fitted_gap(case)
-    g = float(np.linalg.norm(case.gravity_vector()))
+    g = vertical_gravity(case)
     up = d - 1
     remove = np.zeros(len(system.x), bool)
     new = []
@@ -533,7 +611,8 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
                if block.get("hydrostatic", True) else np.full(len(pts), case.fluid.rest_density))
         new.append((pts, rho))
     keep = ~remove
-    for name in ("x", "type", "diameter", "mass", "rho"):
+    _pad_velocity(system)
+    for name in System.ARRAYS:
         setattr(system, name, getattr(system, name)[keep])
     if new:
         xs = np.concatenate([p for p, _ in new])
@@ -552,7 +631,7 @@ def _add_grain_surfaces(case: Case, system: System) -> None:
     d, ds = case.dimension, case.fluid.spacing
     der = system.derived
     system.surface_type = FIRST_GRAIN + len(system.grains)
-    g = float(np.linalg.norm(case.gravity_vector()))
+    g = vertical_gravity(case)
     surface = der.get("water_surface")
     for gs in system.grains:
         shell = surface_points(gs.radius, ds, d, der["kernel_support"])
@@ -625,19 +704,22 @@ def _wall_params(case: Case, system: System, w: Wall) -> dict:
         return {}                         # a wall for the grains only (fix wall/gran/region)
     d, ds, rho_f = case.dimension, case.fluid.spacing, case.fluid.rest_density
     h = smoothing_length(case)
-    g = math.sqrt(sum(v * v for v in case.gravity_vector()))
+    g = vertical_gravity(case) or math.sqrt(sum(v * v for v in case.gravity_vector()))
     column = w.water_column or system.derived.get("water_surface") or h
     force = w.reference_force if w.reference_force != "water_column" else column * rho_f * g * ds ** (d - 1)
-    d_eq = w.psi_eq * h
+    friction = {"friction": w.friction, "friction_slope": w.friction_slope, "damping": w.damping}
     if w.support == "kernel":
-        return _kernel_wall_params(case, system, w, force)
+        return {**_kernel_wall_params(case, system, w, force), **friction}
     if w.kind == "mlj":
-        k = physics.mlj_stiffness(force, h, d_eq)
-        return {"k": float(k), "d_w0": h, "D_w": h, "reference_force": force, "d_weq": d_eq}
+        d_w0 = w.d_w0_over_h * h
+        d_eq = w.psi_eq * d_w0
+        k = physics.mlj_stiffness(force, d_w0, d_eq)
+        return {"k": float(k), "d_w0": d_w0, "D_w": d_w0, "reference_force": force, "d_weq": d_eq, **friction}
+    d_eq = w.psi_eq * h
     m_w = system.derived["particle_mass"]
     rho_w = physics.kernel_gradient_wall_density(force, d_eq, m_w, rho_f, h, case.fluid.sound_speed)
     return {"m_w": m_w, "rho_f": rho_f, "rho_w": float(rho_w), "h": h, "c_s": case.fluid.sound_speed,
-            "reference_force": force, "d_weq": d_eq}
+            "reference_force": force, "d_weq": d_eq, **friction}
 
 
 def _kernel_wall_params(case: Case, system: System, w: Wall, force: float) -> dict:
@@ -687,12 +769,20 @@ def _check_inside(case: Case, system: System) -> None:
                          f"[{system.box_lo}, {system.box_hi}], e.g. at {first.tolist()}; enlarge the domain")
 
 
+def _contacts_possible(system: System) -> bool:
+    """A grain that moves can touch a wall or another grain (fixed grains never collide with each other)."""
+    moving = [g for g in system.grains if not g.fixed]
+    if not moving:
+        return False
+    return any(w.grains for w in system.walls) or sum(len(g.centers) for g in system.grains) > 1
+
+
 def time_step(case: Case, system: System) -> dict:
     """Time step (4.46) for the fluid combined with the grain contact limit; returns value and limiting term.
     A given ``run.dt`` is refused when it resolves a Hertz contact (4.99) with fewer than 10 steps."""
     if case.run.dt != "auto":
         dt = float(case.run.dt)
-        if system.grains and (any(w.grains for w in system.walls) or sum(len(g.centers) for g in system.grains) > 1):
+        if _contacts_possible(system):
             gs = min(system.grains, key=lambda s: s.radius)
             tc = float(physics.hertz_contact_time(gs.radius, gs.density, case.material.impact_velocity,
                                                   system.derived["youngs_modulus"], case.material.poisson))
@@ -719,7 +809,7 @@ def time_step(case: Case, system: System) -> dict:
             period = 2.0 * math.pi * math.sqrt(system.derived["particle_mass"] / k_eff)
             cands[f"mlj_oscillation grain{gs.index} (T/20)"] = period / 20.0
     cands.update(system.timestep_limits)     # the experiment's instruments (e.g. a spring's period)
-    if system.grains and (any(w.grains for w in system.walls) or sum(len(g.centers) for g in system.grains) > 1):
+    if _contacts_possible(system):
         gs = min(system.grains, key=lambda s: s.radius)
         mat = case.material
         E = system.derived["youngs_modulus"]

@@ -86,9 +86,9 @@ def rigid_bodies(eng, system) -> dict:
         return {}
     lmp = eng.lmp
     n = eng.natoms()
-    ids = np.ctypeslib.as_array(lmp.gather_atoms("id", 0, 1)).copy()
-    x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(n, 3).copy()
-    v = np.ctypeslib.as_array(lmp.gather_atoms("v", 1, 3)).reshape(n, 3).copy()
+    ids = np.ctypeslib.as_array(lmp.gather_atoms_concat("id", 0, 1)).copy()
+    x = np.ctypeslib.as_array(lmp.gather_atoms_concat("x", 1, 3)).reshape(n, 3).copy()
+    v = np.ctypeslib.as_array(lmp.gather_atoms_concat("v", 1, 3)).reshape(n, 3).copy()
     out = {}
     for g in system.grains:
         fix = f"integrate_grain{g.index}"

@@ -115,6 +115,14 @@ class Engine:
     def variable(self, name: str) -> float:
         return float(self.lmp.extract_variable(name, None, 0))
 
+    def global_array(self, compute_id: str):
+        """A compute's global array (rows x columns) as a numpy copy; LAMMPS evaluates it if it is not current."""
+        import numpy as np
+        from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY
+
+        a = self.lmp.numpy.extract_compute(compute_id, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY)
+        return np.array(a, dtype=float, copy=True)
+
     def natoms(self) -> int:
         return int(self.lmp.get_natoms())
 

@@ -100,6 +100,8 @@ def _not_candidate(key: str, case, system) -> str:
     if key == "dem_contact_time":
         if not system.grains:
             return "no grains"
+        if all(g.fixed for g in system.grains):
+            return "no grain contact possible (every grain is fixed)"
         return "no grain contact possible (one grain, no wall that acts on grains)"
     return "not applicable"
 

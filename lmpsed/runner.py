@@ -271,7 +271,7 @@ class _Chunks:
             _sample(self.eng, self.deck, self.series, step)
             if step == 0:
                 continue
-            bad = [k for k, v in self.series.items() if v and not math.isfinite(v[-1])]
+            bad = [k for k, v in self.series.items() if len(v) and not np.all(np.isfinite(v[-1]))]
             if bad:
                 raise LammpsError(f"NaN or infinite value in {', '.join(bad)} at step {step}")
             now = time.perf_counter()
@@ -369,11 +369,15 @@ def snapshot(eng: Engine, name: str) -> dict:
     lmp = eng.lmp
     n = eng.natoms()
     out = {}
+    # concatenated (atom IDs need not be consecutive: open boundaries create and delete atoms), sorted by ID here
+    ids = np.ctypeslib.as_array(lmp.gather_atoms_concat("id", 0, 1)).copy()
+    order = np.argsort(ids, kind="stable")
     for field, kind, count in (("x", 1, 3), ("v", 1, 3), ("rho", 1, 1), ("type", 0, 1), ("rmass", 1, 1),
                                ("radius", 1, 1)):
-        data = lmp.gather_atoms(field, kind, count)
+        data = lmp.gather_atoms_concat(field, kind, count)
         arr = np.ctypeslib.as_array(data).reshape(n, count) if count > 1 else np.ctypeslib.as_array(data).copy()
-        out[f"{name}/{'mass' if field == 'rmass' else field}"] = np.array(arr, dtype=float)
+        out[f"{name}/{'mass' if field == 'rmass' else field}"] = np.array(arr, dtype=float)[order]
+    out[f"{name}/id"] = ids[order].astype(float)
     return out
 
 
@@ -382,6 +386,8 @@ def _sample(eng: Engine, deck, series: dict, step: int) -> None:
     series["step"].append(step)
     for name, var in deck.variables.items():
         series[name].append(eng.variable(var))
+    for name, cid in deck.arrays.items():      # a global array per sample (e.g. a probe line: points x columns)
+        series.setdefault(name, []).append(eng.global_array(cid))
 
 
 class SeriesFile:
@@ -404,20 +410,20 @@ class SeriesFile:
             if "final" in f:
                 del f["final"]
             for name in self._names(f):
-                f[name].resize((keep,))
+                f[name].resize(keep, axis=0)
 
     @staticmethod
     def _names(f) -> list[str]:
         out = []
-        f.visititems(lambda k, v: out.append(k) if hasattr(v, "shape") and len(v.shape) == 1
-                     and not k.startswith("final/") else None)
+        f.visititems(lambda k, v: out.append(k) if hasattr(v, "shape") and len(v.shape) >= 1
+                     and v.maxshape[0] is None and not k.startswith("final/") else None)
         return out
 
     def load(self) -> dict:
         import h5py
 
         with h5py.File(self.path, "r") as f:
-            return {k: [float(x) for x in f[k][()]] for k in self._names(f)}
+            return {k: [float(x) for x in f[k][()]] if f[k].ndim == 1 else list(f[k][()]) for k in self._names(f)}
 
     def append(self, series: dict) -> None:
         n = len(series["time"])
@@ -431,9 +437,9 @@ class SeriesFile:
                     continue
                 new = np.asarray(values[self.written:n], dtype=float)
                 if name not in f:
-                    f.create_dataset(name, data=new, maxshape=(None,), chunks=True)
+                    f.create_dataset(name, data=new, maxshape=(None,) + new.shape[1:], chunks=True)
                 else:
-                    f[name].resize((n,))
+                    f[name].resize(n, axis=0)
                     f[name][self.written:n] = new
         self.written = n
 

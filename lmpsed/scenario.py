@@ -6,7 +6,7 @@ hand, the deck generator computes them from these physical parameters):
 ``[case]``       name, description, dimension (2 or 3), reference (free text: where the setup comes from)
 ``[domain]``     lo, hi (m) of the simulation box; periodic (one bool per axis)
 ``[gravity]``    magnitude (m/s^2) and direction (unit vector, normalised here) or slope (tilt about the
-                 out-of-plane axis, so a channel slope is a tilted gravity: direction = (sin a, -cos a))
+                 out-of-plane axis, so a flume's slope is a tilted gravity: direction = (sin a, -cos a))
 ``[fluid]``      SPH water: rest_density, sound_speed, spacing (ds), smoothing_ratio (h/ds), alpha
                  (artificial viscosity), viscosity ("artificial" or "morris" with dynamic_viscosity), and
                  ``[[fluid.blocks]]`` of water (lo, hi, hydrostatic, surface)
@@ -15,12 +15,15 @@ hand, the deck generator computes them from these physical parameters):
 ``[[walls]]``    walls: ``kind = "particles"`` (layers of fixed fluid particles filling ``region``),
                  ``kind = "mlj"``/``"kgrad"`` (a force law on a LAMMPS region: plane, block, cylinder, prism,
                  union) with ``grains = true`` to let grains collide with it too, or ``kind = "solid"`` (grains only)
+``[[inflow]]``   inlet buffers (lo, hi, velocity along +x, profile, surface); ``[[outflow]]`` sinks (a block region)
+``[drive]``      periodic flume: a body force holding the bulk velocity (bulk_velocity, time_constant)
 ``[[grains]]``   DEM spheres: kind = "sphere" (center, radius) or "lattice" (region lo/hi, spacing, radius);
                  density, velocity, hold_until (s: fixed in place until then)
 ``[material]``   grain material (E, nu, friction, restitution); ``name = "granite"`` takes appendix A.1.5
 ``[coupling]``   fluid-grain MLJ law: d_w0_over_h, cutoff_over_h, psi_eq, reference_force, friction
 ``[run]``        time (s), dt ("auto" = eq. 4.46), cfl, output_interval (s), dump_interval (s)
-``[output]``     extra named time series (LAMMPS expressions), dump_every (steps), dump_quantities
+``[output]``     extra named time series (LAMMPS expressions), dump_every (steps), dump_quantities, profiles (Shepard
+                 lines), sections (flow depth and discharge)
 ``[analysis]``   the experiment (kind: a plug-in of :mod:`lmpsed.experiments`), reference values, averaging
                  window, and the experiment's own keys (its ``Options``, e.g. its instruments)
 
@@ -106,6 +109,7 @@ class FluidBlock(Strict):
     hi: Vec
     hydrostatic: bool = True
     surface: float | None = None   # free-surface height for the hydrostatic density (default: block top)
+    velocity: Vec | None = None    # m/s, the block's initial velocity (default at rest)
 
     @model_validator(mode="after")
     def _check(self):
@@ -149,6 +153,11 @@ class Fluid(Strict):
     # along it only); not in the thesis
     shifting: Annotated[float, Field(ge=0, le=10)] = 0.0
     shepard_every: Annotated[int, Field(ge=0)] = 0                      # steps between Shepard resets, 0 = off
+    # walls of fixed particles: "continuity" (their density from the continuity equation, fix sph/stationary),
+    # "extrapolate" (their pressure from the water's, Adami, Hu & Adams 2012, eq. 27: fix sph/moving extrapolate),
+    # "no_slip" (that, and the mirrored velocity 2 v_w - <v_f> in the viscous term, Adami et al. eq. 23: pair
+    # sph/noslip; without it a plain wall at rest lets the water slip, measured 0.66 ds in a 2D Poiseuille flow)
+    wall_model: Literal["continuity", "extrapolate", "no_slip"] = "continuity"
     blocks: list[FluidBlock] = []
 
 
@@ -179,6 +188,83 @@ class Wall(Strict):
     # the plane at the hydrostatic pressure of their depth, against the particle's own Tait pressure), plus the
     # kind's own law (mlj or kgrad) as a barrier below the first layer, zero from the first layer (ds/2) up
     support: Literal["law", "kernel"] = "law"
+    d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0   # mlj: zero-force distance d_w0 / h (section 5.4.2: 1)
+    # the wall's friction on the fluid (4.133): F_Rv = -mu_v |F_n| tanh(eta v_t) e_t, and a normal damping (4.49)
+    friction: Annotated[float, Field(ge=0, le=10)] = 0.0     # mu_v (-)
+    friction_slope: Annotated[float, Field(ge=0, le=1000)] = 0.0   # eta (s/m)
+    damping: NonNeg = 0.0                  # N s/m
+
+
+class Inflow(Strict):
+    """An inlet (``fix sph/inflow``): the box ``lo``..``hi`` is a buffer of water particles on the fluid lattice that
+    moves at ``velocity`` along +x (the flow axis), at the hydrostatic density of ``surface``; a buffer particle that
+    leaves the box downstream becomes fluid, and a new one enters at its upstream face in the same row (section
+    4.2.6.1, the buffer layers of DualSPHysics). The box must be at least the kernel support long."""
+    lo: Vec
+    hi: Vec
+    velocity: Pos                          # m/s along +x
+    # [[height, factor], ...]: the velocity times a piecewise-linear factor of the height (default uniform)
+    profile: list[Annotated[list[float], Field(min_length=2, max_length=2)]] | None = None
+    surface: float | None = None           # m, water level for the hydrostatic density (default: hi's height)
+
+    @model_validator(mode="after")
+    def _check(self):
+        for i, (a, b) in enumerate(zip(self.lo, self.hi)):
+            if not b > a:
+                raise ValueError(f"hi[{i}] = {b} must be greater than lo[{i}] = {a} (positive size)")
+        if self.profile is not None:
+            z = [p[0] for p in self.profile]
+            if len(z) < 2 or any(b <= a for a, b in zip(z, z[1:])):
+                raise ValueError("profile: at least 2 [height, factor] pairs with increasing heights")
+        return self
+
+
+class Outflow(Strict):
+    """A particle sink (``fix sph/outflow``): fluid particles that enter ``region`` (a block) are deleted and
+    counted (section 4.2.6.2). It must lie inside the domain: a particle lost anywhere else stops the run."""
+    region: Region
+
+    @model_validator(mode="after")
+    def _check(self):
+        if self.region.style != "block" or self.region.side != "in":
+            raise ValueError("outflow.region: a block with side = 'in'")
+        return self
+
+
+class Drive(Strict):
+    """A body force along +x that holds the water's bulk velocity (``fix flow/drive``, a PI controller with one time
+    constant) in a periodic flume; with gravity.slope the drive adds to the slope's share of gravity."""
+    bulk_velocity: Pos | None = None       # m/s, target of sum m v_x / sum m over the fluid
+    discharge: Pos | None = None           # m^2/s (2D; 3D m^3/s): the target is discharge * L / water volume
+    time_constant: Pos = 0.1               # s
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.bulk_velocity is None) == (self.discharge is None):
+            raise ValueError("give either bulk_velocity or discharge")
+        return self
+
+
+class Profile(Strict):
+    """A line of probe points (``compute sph/probe``): Shepard interpolation of velocity, density and pressure of the
+    water at ``points`` points from ``start`` to ``end``, sampled every run.output_interval into timeseries.h5
+    (``profiles/<name>``: samples x points x columns)."""
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_]+$")]
+    start: Vec
+    end: Vec
+    points: Annotated[int, Field(ge=2, le=10000)]
+    # "shepard": sum f V W / sum V W (the thesis, section 5.4.3); "linear": the first-order (moving least squares)
+    # fit, exact for a linear field also where the kernel is cut by a wall or the surface
+    interpolation: Literal["shepard", "linear"] = "shepard"
+
+
+class Section(Strict):
+    """A cross-section x = ``x`` of the flow: flow depth (water volume in the slab |x' - x| < width/2 per slab width,
+    per unit width in 3D) and discharge (sum of V_i u_i over the slab per slab width) as time series
+    ``sections/<name>/depth`` and ``sections/<name>/discharge`` (m, m^2/s)."""
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_]+$")]
+    x: float
+    width: Pos | None = None               # m (default: 2 fluid.spacing)
 
 
 class Grain(Strict):
@@ -290,6 +376,8 @@ class Output(Strict):
     timeseries: dict[str, str] = {}       # e.g. {"fluid/max_height" = "bound(fluid,ymax)"}
     dump_every: Annotated[int, Field(ge=0)] = 0                # steps between dumps (0 = none)
     dump_quantities: list[str] = ["id", "type", "x", "y", "z", "vx", "vy", "vz", "diameter"]
+    profiles: list[Profile] = []
+    sections: list[Section] = []
 
     @field_validator("timeseries")
     @classmethod
@@ -342,6 +430,9 @@ class Case(Strict):
     fluid: Fluid | None = None
     tank: Tank | None = None
     walls: list[Wall] = []
+    inflow: list[Inflow] = []
+    outflow: list[Outflow] = []
+    drive: Drive | None = None
     grains: list[Grain] = []
     material: Material = Material()
     coupling: Coupling = Coupling()
@@ -370,6 +461,9 @@ class Case(Strict):
         for i, b in enumerate(self.fluid.blocks if self.fluid else []):
             _dim_check(f"fluid.blocks.{i}.lo", b.lo, d)
             _dim_check(f"fluid.blocks.{i}.hi", b.hi, d)
+            if b.velocity is not None:
+                _dim_check(f"fluid.blocks.{i}.velocity", b.velocity, d)
+        _check_open_boundaries(self)
         for i, w in enumerate(self.walls):
             if w.kind == "particles" and w.region.style != "block":
                 raise ValueError(f"walls.{i}: kind = 'particles' needs region.style = 'block' "
@@ -390,6 +484,14 @@ class Case(Strict):
                 if g.radius is not None and g.radius < self.fluid.spacing:
                     raise ValueError(f"grains.{i}.radius = {g.radius} must be >= fluid.spacing = "
                                      f"{self.fluid.spacing} for coupling.method = 'boundary_particles'")
+        if self.fluid is not None and self.fluid.wall_model != "continuity":
+            if self.fluid.hydrostatic_split:
+                raise ValueError(f"fluid.wall_model = '{self.fluid.wall_model}' is not combined with "
+                                 "fluid.hydrostatic_split = true; use wall_model = 'continuity'")
+            if self.fluid.wall_model == "no_slip" and self.coupling.method == "boundary_particles" \
+                    and self.coupling.no_slip:
+                raise ValueError("fluid.wall_model = 'no_slip' and coupling.no_slip = true cannot be combined yet "
+                                 "(one no-slip overlay per run); set one of them")
         if (self.fluid is not None and self.fluid.density_diffusion_limiter == "global"
                 and self.fluid.density_diffusion_variant != "fourtakas"):
             raise ValueError("fluid.density_diffusion_limiter = 'global' needs fluid.density_diffusion_variant = "
@@ -447,6 +549,44 @@ class Case(Strict):
             vec[0] = g.magnitude * math.sin(a)
             vec[up] = -g.magnitude * math.cos(a)
         return (vec + [0.0, 0.0, 0.0])[:3]
+
+
+def _check_open_boundaries(case: "Case") -> None:
+    """Inflow, outflow, drive, profiles and sections: dimensions, a fluid, and a flow axis that fits them; a periodic
+    axis with water must hold a whole number of particle spacings (the seam)."""
+    d = case.dimension
+    if (case.inflow or case.outflow or case.drive or case.output.profiles or case.output.sections) and case.fluid is None:
+        raise ValueError("inflow, outflow, drive, output.profiles and output.sections need a [fluid] table")
+    periodic = case.domain.periodic or [False] * d
+    for i, q in enumerate(case.inflow):
+        _dim_check(f"inflow.{i}.lo", q.lo, d)
+        _dim_check(f"inflow.{i}.hi", q.hi, d)
+        support = 2.0 * case.fluid.smoothing_ratio * case.fluid.spacing
+        if q.hi[0] - q.lo[0] < support - 1e-12:
+            raise ValueError(f"inflow.{i}: the buffer is {q.hi[0] - q.lo[0]:g} m long; allowed >= the kernel support "
+                             f"2 h = {support:g} m (the water downstream must not see its upstream face)")
+        if periodic[0]:
+            raise ValueError(f"inflow.{i}: the flow axis x is periodic (domain.periodic[0] = true); an inlet needs an "
+                             "open x axis")
+    for i, o in enumerate(case.outflow):
+        for name in ("lo", "hi"):
+            _dim_check(f"outflow.{i}.region.{name}", getattr(o.region, name), d)
+        if periodic[0]:
+            raise ValueError(f"outflow.{i}: the flow axis x is periodic (domain.periodic[0] = true); a sink needs an "
+                             "open x axis")
+    if case.drive is not None and not periodic[0]:
+        raise ValueError("drive: needs a periodic flow axis (domain.periodic[0] = true)")
+    for i, p in enumerate(case.output.profiles):
+        _dim_check(f"output.profiles.{i}.start", p.start, d)
+        _dim_check(f"output.profiles.{i}.end", p.end, d)
+    if case.fluid is not None:
+        ds = case.fluid.spacing
+        for k, per in enumerate(periodic):
+            n = (case.domain.hi[k] - case.domain.lo[k]) / ds
+            if per and abs(n - round(n)) > 1e-6:
+                raise ValueError(f"domain: the periodic axis {'xyz'[k]} is {case.domain.hi[k] - case.domain.lo[k]:g} m "
+                                 f"= {n:.6g} fluid.spacing; allowed: a whole number of fluid.spacing = {ds:g} m (the "
+                                 "lattice must continue across the seam)")
 
 
 def _check_water_disjoint(case: "Case") -> None:

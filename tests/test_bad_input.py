@@ -49,7 +49,7 @@ SCHEMA = [
     ("load cell on a missing grain", lambda d: d["analysis"].update(kind="buoyancy", load_cell={"grain": 4}),
      "analysis.load_cell.grain = 4: the case has 1 grain entries"),
     ("load cell without its table", _set(["analysis", "kind"], "buoyancy"), "analysis.load_cell: Field required"),
-    ("fluid block velocity (not implemented)", _add_block([0.0, 0.31], [0.05, 0.33]) , None),
+    ("fluid block velocity of the wrong dimension", _add_block([0.0, 0.31], [0.05, 0.33]) , None),
     ("wall layers (not implemented)", lambda d: d.setdefault("walls", []).append(
         {"kind": "particles", "layers": 2, "region": {"style": "block", "lo": [0.2, 0.0], "hi": [0.22, 0.3]}}),
      "`walls.0.layers`: unknown key"),
@@ -73,8 +73,8 @@ SCHEMA = [
     ("tilted and sloped gravity", lambda d: d["gravity"].update(direction=[0.0, -1.0], slope=0.01),
      "give either direction or slope"),
 ]
-SCHEMA[14] = ("fluid block velocity (not implemented)", lambda d: (d.pop("tank"), d["fluid"].update(
-    blocks=[{"lo": [0.0, 0.0], "hi": [0.1, 0.1], "velocity": [0.4, 0.0]}])), "`fluid.blocks.0.velocity`: unknown key")
+SCHEMA[14] = ("fluid block velocity of the wrong dimension", lambda d: (d.pop("tank"), d["fluid"].update(
+    blocks=[{"lo": [0.0, 0.0], "hi": [0.1, 0.1], "velocity": [0.4]}])), "fluid.blocks.0.velocity must have 2 components")
 
 # geometry the schema accepts but the builder refuses
 GEOMETRY = [
@@ -90,6 +90,45 @@ GEOMETRY = [
                                                "spacing": 0.02, "radius": 0.015, "density": 2800.0,
                                                "fixed": True}), "overlaps grain 1 of grains.1"),
 ]
+
+
+# open boundaries, drive and profiles, on the channel case A
+CHANNEL = tomllib.loads((ROOT / "cases" / "channel" / "A.toml").read_text())
+CHANNEL_BAD = [
+    ("inflow buffer shorter than the kernel support", _set(["inflow", 0, "lo"], [-0.02, 0.02]),
+     "inflow.0: the buffer is 0.02 m long; allowed >= the kernel support 2 h = 0.03 m"),
+    ("inflow without a velocity", lambda d: d["inflow"][0].pop("velocity"), "`inflow.0.velocity`: missing required"),
+    ("inflow velocity negative", _set(["inflow", 0, "velocity"], -0.4), "`inflow.0.velocity`: Input should be greater"),
+    ("inflow profile not increasing", _set(["inflow", 0, "profile"], [[0.05, 1.0], [0.03, 1.0]]),
+     "profile: at least 2 [height, factor] pairs with increasing heights"),
+    ("inflow on a periodic axis", _set(["domain", "periodic"], [True, False]), "inflow.0: the flow axis x is periodic"),
+    ("outflow not a block", _set(["outflow", 0, "region"], {"style": "plane", "point": [1.5, 0.0],
+                                                            "normal": [1.0, 0.0]}), "outflow.region: a block"),
+    ("drive without a periodic axis", _set(["drive"], {"bulk_velocity": 0.4}), "drive: needs a periodic flow axis"),
+    ("drive with both targets", lambda d: (d.pop("inflow"), d.pop("outflow"), d["domain"].update(
+        periodic=[True, False], lo=[0.0, -0.05], hi=[1.5, 0.25]), d.update(drive={"bulk_velocity": 0.4,
+                                                                                 "discharge": 0.036})),
+     "give either bulk_velocity or discharge"),
+    ("periodic length not a whole number of ds", lambda d: (d.pop("inflow"), d.pop("outflow"), d["domain"].update(
+        periodic=[True, False], lo=[0.0, -0.05], hi=[1.505, 0.25])),
+     "allowed: a whole number of fluid.spacing = 0.01 m"),
+    ("profile of the wrong dimension", _set(["output", "profiles", 0, "start"], [1.2]),
+     "output.profiles.0.start must have 2 components"),
+    ("profile with one point", _set(["output", "profiles", 0, "points"], 1), "`output.profiles.0.points`"),
+    ("channel analysis without its profile", _set(["analysis", "profile"], "elsewhere"),
+     "analysis.profile = 'elsewhere': no such output.profiles entry"),
+    ("wall friction negative", _set(["walls", 0, "friction"], -0.1), "`walls.0.friction`"),
+    ("wall model unknown", _set(["fluid", "wall_model"], "sticky"), "`fluid.wall_model`"),
+]
+
+
+@pytest.mark.parametrize("change, expect", [c[1:] for c in CHANNEL_BAD], ids=[c[0] for c in CHANNEL_BAD])
+def test_open_boundaries_refused_naming_the_field(change, expect):
+    data = copy.deepcopy(CHANNEL)
+    change(data)
+    with pytest.raises(CaseError) as exc:
+        case_from_dict(data, source="channel")
+    assert expect in str(exc.value), str(exc.value)
 
 
 @pytest.mark.parametrize("change, expect", [c[1:] for c in SCHEMA], ids=[c[0] for c in SCHEMA])

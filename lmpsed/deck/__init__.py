@@ -25,6 +25,7 @@ from ..builder import BOUNDARY, FLUID, System
 from .coupling import coupling_part
 from .fluid import fluid_part
 from .grains import grains_part
+from .openbc import openbc_part
 from .outputs import outputs_part
 from .parts import Part, combine, pair_style_lines
 from .walls import walls_part
@@ -49,6 +50,7 @@ class Deck:
     data: str                    # contents of the data file
     variables: dict[str, str]    # time-series name -> LAMMPS equal-style variable name
     files: dict[str, str] = field(default_factory=dict)   # further input files (name -> contents)
+    arrays: dict[str, str] = field(default_factory=dict)  # array series name -> compute ID (a global array)
     output_interval: float = 0.01   # s between time-series samples (the runner's chunk)
 
     def text(self) -> str:
@@ -104,6 +106,10 @@ def data_file(system: System) -> str:
     dens = system.mass / vol
     rows = [f"{i + 1} {t} {x[0]:.12g} {x[1]:.12g} {x[2]:.12g} {dia:.10g} {de:.12g} {r:.12g} 0 1"
             for i, (t, x, dia, de, r) in enumerate(zip(system.type, system.x, system.diameter, dens, system.rho))]
+    v = np.asarray(system.v, float).reshape(-1, 3)
+    if len(v) and np.any(v):    # hybrid sphere sph: id vx vy vz wx wy wz (fix sph sets vest = v at set-up)
+        rows += ["", "Velocities", ""] + [f"{i + 1} {u[0]:.12g} {u[1]:.12g} {u[2]:.12g} 0 0 0"
+                                          for i, u in enumerate(v)]
     return "\n".join(lines + rows) + "\n"
 
 
@@ -120,7 +126,7 @@ def make_deck(system: System, plugin_path: str | None = None, source: str = "<ca
     dt = system.derived["timestep"]["dt"]
     instruments = experiments.hook(system.experiment, "deck_part", system, default=Part())
     part = combine([_base_part(system), fluid_part(system), grains_part(system, dt), coupling_part(system),
-                    walls_part(system), instruments, outputs_part(system, dt)])
+                    walls_part(system), openbc_part(system), instruments, outputs_part(system, dt)])
     pair_style, coeffs = pair_style_lines(part)
     variables = {name: var for _, name, var in part.variables}
     thermo_every = max(1, int(round(system.run.thermo_interval / dt)))
@@ -144,7 +150,7 @@ def make_deck(system: System, plugin_path: str | None = None, source: str = "<ca
         dt=f"{dt:.10g}", fixes="\n".join(f for _, f in part.fixes), output="\n".join(outputs),
     )
     return Deck(setup, stages(system, part.stages, dt), dt, data_file(system), variables, part.files,
-                system.run.output_interval)
+                dict(part.arrays), system.run.output_interval)
 
 
 def _base_part(system: System) -> Part:
@@ -153,6 +159,8 @@ def _base_part(system: System) -> Part:
     part = Part()
     fluid_mass = system.derived["particle_mass"] if system.fluid is not None else 1.0   # (no water: empty types)
     part.masses += [f"mass {FLUID} {fluid_mass:.12g}", f"mass {BOUNDARY} {fluid_mass:.12g}"]
+    if system.inflow_type:      # the inlet buffers' particles: the fluid's mass
+        part.masses.append(f"mass {system.inflow_type} {fluid_mass:.12g}")
     g_vec = system.derived["gravity_vector"]
     gmag = math.sqrt(sum(c * c for c in g_vec))
     if gmag > 0:

@@ -8,11 +8,15 @@ from .parts import Part
 
 
 def diffusion_variant(system: System) -> str:
-    """The density-diffusion variant's pair_style arguments (sph/delta, sph/taitwater/delta)."""
+    """The density-diffusion variant's pair_style arguments (sph/delta, sph/taitwater/delta). Fourtakas' hydrostatic
+    correction takes gravity's vertical component only: the water is hydrostatic along the vertical, and along a
+    tilted flume's bed (or a body force along a periodic axis) its pressure does not grow."""
     f = system.fluid
     variant = f.density_diffusion_variant
     if variant == "fourtakas":
-        g = system.derived["gravity_vector"]
+        g = [0.0, 0.0, 0.0]
+        up = system.dimension - 1
+        g[up] = system.derived["gravity_vector"][up]
         variant += f" {g[0]:.10g} {g[1]:.10g} {g[2]:.10g} {f.rest_density:.10g}"
     return variant
 
@@ -26,10 +30,13 @@ def single_pass_diffusion(system: System) -> bool:
 
 
 def sph_pairs(system: System) -> list[str]:
-    """The SPH type pairs: fluid and wall particles, and the grain surface particles with both (S S sets the type's
-    rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded)."""
-    S = system.surface_type
-    return [f"{FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY}"] + ([f"{FLUID}*{BOUNDARY} {S}", f"{S} {S}"] if S else [])
+    """The SPH type pairs: fluid and wall particles, the grain surface particles with both (S S sets the type's
+    rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded) and the inlet buffers' type."""
+    S, T = system.surface_type, system.inflow_type
+    pairs = [f"{FLUID}*{BOUNDARY} {FLUID}*{BOUNDARY}"] + ([f"{FLUID}*{BOUNDARY} {S}", f"{S} {S}"] if S else [])
+    if T:   # the inlet buffers' particles: the fluid's coefficients (T T sets the type's rho0, c, B; T-T excluded)
+        pairs += [f"{FLUID}*{BOUNDARY} {T}"] + ([f"{S} {T}"] if S else []) + [f"{T} {T}"]
+    return pairs
 
 
 def viscous_model(system: System) -> tuple[str, str]:
@@ -91,6 +98,10 @@ def _pairs(system: System, part: Part) -> None:
             part.pair_styles.append((40, f"sph/delta {variant}"))
             part.pair_coeffs.append((40, f"{FLUID} {FLUID} sph/delta {f.density_diffusion:.10g} {support} "
                                          f"{f.sound_speed:.10g}"))
+    if getattr(f, "wall_model", "continuity") == "no_slip":    # the walls' mirrored velocity in the viscous term
+        model, coef = viscous_model(system)
+        part.pair_styles.append((30, f"sph/noslip integrate_boundary {model}"))
+        part.pair_coeffs.append((30, f"{FLUID} {BOUNDARY} sph/noslip {coef} {support}"))
     split = split_args(system)
     if split:   # the pairs without the hydrostatic pressure (pair sph/split)
         part.pair_styles.append((20, f"sph/split {split}"))
@@ -102,11 +113,23 @@ def _pairs(system: System, part: Part) -> None:
                                      f"{support} {f.spacing:.10g}"))
 
 
+def _boundary_fix(system: System) -> str:
+    """The walls of fixed particles (fluid.wall_model): continuity density, or the pressure extrapolated from the
+    water (Adami et al. 2012) with or without the mirrored no-slip velocity (pair sph/noslip, :func:`_pairs`)."""
+    f, der = system.fluid, system.derived
+    model = getattr(f, "wall_model", "continuity")
+    if model == "continuity":
+        return "fix             integrate_boundary boundary sph/stationary"
+    g = der["gravity_vector"]
+    return (f"fix             integrate_boundary boundary sph/moving extrapolate fluid {f.rest_density:.10g} "
+            f"{f.sound_speed:.10g} {der['kernel_support']:.10g} {g[0]:.10g} {g[1]:.10g} {g[2]:.10g}"
+            + (" noslip viscous" if model == "no_slip" else ""))
+
+
 def _fixes(system: System, part: Part) -> None:
     f, der = system.fluid, system.derived
     support = f"{der['kernel_support']:.10g}"
-    part.fixes += [(10, "fix             integrate_fluid fluid sph"),
-                   (10, "fix             integrate_boundary boundary sph/stationary"),
+    part.fixes += [(10, "fix             integrate_fluid fluid sph"), (10, _boundary_fix(system)),
                    (20, "fix             vestsync all sph/vestsync")]
     split = split_args(system)
     if split:   # the hydrostatic pressure the pairs leave out: -grad p_H / rho, and the grains' share of it

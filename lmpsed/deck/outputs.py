@@ -10,6 +10,8 @@ def outputs_part(system: System, dt: float) -> Part:
     part = Part()
     if system.fluid is not None:
         _fluid_series(system, part)
+        _sections(system, part)
+        _profiles(system, part)
     for i, (name, expr) in enumerate(system.timeseries.items(), start=1):
         part.outputs.append((50, f"variable        user{i} equal {expr}"))
         part.variables.append((50, name, f"user{i}"))
@@ -46,3 +48,43 @@ def _fluid_series(system: System, part: Part) -> None:
         part.outputs.append((30, line))
         if var:
             part.variables.append((30, *var))
+
+
+def _sections(system: System, part: Part) -> None:
+    """Flow depth and discharge through each cross-section x = x_s: over the fluid in the slab |x - x_s| < w/2,
+    depth = sum V_i / (w W) and discharge = sum V_i u_i / (w W), V_i = m_i / rho_i the particle's volume, W the
+    transverse box width (3D; 2D: per unit width, W = 1)."""
+    if not system.sections:
+        return
+    d = system.dimension
+    width = 1.0 if d == 2 else system.box_hi[1] - system.box_lo[1]
+    part.outputs += [(36, "variable        vol_atom atom mass/c_rho_sph"),
+                     (36, "variable        qx_atom atom mass/c_rho_sph*vx")]
+    for k, sec in enumerate(system.sections, start=1):
+        lo, hi = sec["x"] - 0.5 * sec["width"], sec["x"] + 0.5 * sec["width"]
+        scale = 1.0 / (sec["width"] * width)
+        part.outputs += [
+            (36, f"region          section{k} block {lo:.10g} {hi:.10g} INF INF INF INF units box"),
+            (36, f"compute         section{k} fluid reduce/region section{k} sum v_vol_atom v_qx_atom"),
+            (36, f"variable        section{k}_depth equal c_section{k}[1]*{scale:.10g}"),
+            (36, f"variable        section{k}_q equal c_section{k}[2]*{scale:.10g}")]
+        part.variables += [(36, f"sections/{sec['name']}/depth", f"section{k}_depth"),
+                           (36, f"sections/{sec['name']}/discharge", f"section{k}_q")]
+
+
+def _profiles(system: System, part: Part) -> None:
+    """Probe lines (``compute sph/probe``, Shepard interpolation): one global array per line, sampled by the runner
+    every output interval into ``profiles/<name>`` (columns: x y z vx vy vz rho p kernel_sum count)."""
+    der, f = system.derived, system.fluid
+    for k, pr in enumerate(system.profiles, start=1):
+        a = (list(pr["start"]) + [0.0])[:3]
+        b = (list(pr["end"]) + [0.0])[:3]
+        part.outputs.append((36, f"compute         profile{k} fluid sph/probe {der['kernel_support']:.10g} "
+                                 f"{f.rest_density:.10g} {f.sound_speed:.10g} points line "
+                                 f"{' '.join(f'{c:.10g}' for c in a)} {' '.join(f'{c:.10g}' for c in b)} "
+                                 f"{pr['points']}" + (" correct linear" if pr.get("interpolation") == "linear"
+                                                      else "")))
+        part.arrays.append((f"profiles/{pr['name']}", f"profile{k}"))
+
+
+PROFILE_COLUMNS = ("x", "y", "z", "vx", "vy", "vz", "rho", "p", "kernel_sum", "count")

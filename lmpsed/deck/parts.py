@@ -29,6 +29,7 @@ class Part:
     fixes: list[tuple[int, str]] = field(default_factory=list)
     outputs: list[tuple[int, str]] = field(default_factory=list)
     variables: list[tuple[int, str, str]] = field(default_factory=list)  # (order, series name, LAMMPS variable)
+    arrays: list[tuple[str, str]] = field(default_factory=list)          # (series name, compute with a global array)
     stages: dict[float, list[str]] = field(default_factory=dict)        # release time -> commands
     files: dict[str, str] = field(default_factory=dict)                 # further input files
 
@@ -37,7 +38,8 @@ def combine(parts: list[Part]) -> Part:
     """One Part from several, each list sorted stably by its order key (parts in the given sequence)."""
     out = Part()
     for p in parts:
-        for name in ("groups", "masses", "pair_styles", "pair_coeffs", "neighbor", "fixes", "outputs", "variables"):
+        for name in ("groups", "masses", "pair_styles", "pair_coeffs", "neighbor", "fixes", "outputs", "variables",
+                     "arrays"):
             getattr(out, name).extend(getattr(p, name))
         for t, cmds in p.stages.items():
             out.stages.setdefault(t, []).extend(cmds)

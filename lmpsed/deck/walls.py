@@ -74,6 +74,15 @@ def _fluid_wall(index: int, kind: str, p: dict) -> list[str]:
         law = f"law mlj {p['k']:.10g} {p['d_w0']:.10g} {p['D_w']:.10g}"
     else:
         law = f"law kgrad {p['m_w']:.10g} {p['rho_f']:.10g} {p['rho_w']:.10g} {p['h']:.10g} {p['c_s']:.10g}"
+    extra = ""      # friction (4.133) on the normal force of the law that carries the water, and a damping (4.49)
+    if p.get("friction", 0.0) > 0:
+        extra += f" friction {p['friction']:.10g} {p['friction_slope']:.10g}"
+    if p.get("damping", 0.0) > 0:
+        extra += f" damping {p['damping']:.10g}"
+    if rows:
+        rows += extra
+    else:
+        law += extra
     out = [f"fix             fluidwall{index} fluid wall/mlj wall{index} {law}",
            f"fix_modify      fluidwall{index} energy yes"]
     if rows:

@@ -1,0 +1,125 @@
+"""Open-channel flow (thesis section 5.4; lmpsed.experiments.channel): the a-priori estimates of the thesis, the flow
+depth's definition, and short runs against exact solutions: plane Poiseuille flow between no-slip particle walls,
+a uniform stream through an open box (inlet buffer + particle sink: exact balance, velocity at mid-length, 1 vs 2
+ranks), and the periodic flume (constant particle count, the drive at its target)."""
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, lmpsed_cmd
+from lmpsed.experiments import channel
+from lmpsed.experiments.channel import cases
+from lmpsed.experiments.still_tank import lucy_kernel
+from lmpsed.runner import run_case
+from lmpsed.scenario import load_case
+
+CASES = ROOT / "cases" / "channel"
+
+
+def test_thesis_a_priori_friction_coefficients():
+    # section 5.4.2: mu_v from (4.138) with u_w = u(d_weq) of (5.8), eta = 0.1: 0.154 (A) and 0.235 (AA)
+    assert cases.estimated_friction(0.01) == pytest.approx(0.154, abs=5e-4)
+    assert cases.estimated_friction(0.005) == pytest.approx(0.235, abs=5e-4)
+
+
+def test_case_files_are_the_generators():
+    # the committed case files are what write_case_files() writes (edit the generator, not the files)
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in cases.write_case_files(tmp):
+            assert (CASES / path.name).read_text() == path.read_text(), path.name
+
+
+def test_weir_and_ramp_geometry():
+    # the weir's upstream face rises at 45 degrees from (foot, 0) to the crest h_w, its crest ends at 1.5 m; the
+    # ramp's face falls 1:5 from the inflow plane at the ramp height to the bed at 0.1 m
+    data = cases.case_dict("A", "calibrated")
+    ramp, weir = data["walls"][1]["region"], data["walls"][2]["region"]
+
+    def left_x(r, y):    # x of a prism's left and right faces at height y
+        f = (y - r["lo"][1]) / (r["hi"][1] - r["lo"][1])
+        return r["lo"][0] + r["tilt"][0] * f, r["hi"][0] + r["tilt"][0] * f
+
+    h_w = 0.0275
+    foot, _ = left_x(weir, 0.0)
+    crest_lo, crest_hi = left_x(weir, h_w)
+    assert crest_lo - foot == pytest.approx(h_w) and crest_hi == pytest.approx(1.5)
+    assert left_x(ramp, 0.02)[1] == pytest.approx(0.0) and left_x(ramp, 0.0)[1] == pytest.approx(0.1)
+
+
+def test_surface_depth_of_a_lattice():
+    # the kernel sum of a 2D lattice of water (ds, H = 3 ds) below a free surface at z_s: its half is at z_s to
+    # within ds/4 (the top particle at z_s - ds/2)
+    ds, H, zs = 0.01, 0.03, 0.0905
+    xs, zz = np.meshgrid(np.arange(-0.2, 0.2, ds) + ds / 2, np.arange(0.0, zs - 1e-9, ds)[:9] + ds / 2)
+    zs = zz.max() + ds / 2
+    pts = np.stack([xs.ravel(), zz.ravel()], 1)
+    z = np.arange(0.0025, 0.1225, 0.005)
+    s = [np.sum(ds * ds * lucy_kernel(np.hypot(pts[:, 0], pts[:, 1] - q), H, 2)) for q in z]
+    arr = np.zeros((1, len(z), len(channel.PROFILE_COLUMNS)))
+    arr[0, :, channel.PROFILE_COLUMNS.index("kernel_sum")] = s
+    assert channel.surface_depth(arr, z) == pytest.approx(zs, abs=ds / 4)
+
+
+def _run(name, tmp_path, sets=(), np_=None):
+    out = tmp_path / name
+    if np_:
+        cmd = lmpsed_cmd("run", CASES / f"{name}.toml", "--out", out, "--np", np_, *sum((["--set", s] for s in sets), []))
+        subprocess.run(cmd, check=True, capture_output=True, text=True, timeout=600)
+        return json.loads((out / "results.json").read_text())
+    case = load_case(CASES / f"{name}.toml", list(sets))
+    return run_case(case, out, source=name, progress=False)
+
+
+def test_poiseuille_profile_within_one_percent(tmp_path):
+    # exact: u = a y (H - y) / (2 nu); 20 particles across, no-slip particle walls (Adami et al. 2012), Morris
+    # viscosity; the time-averaged probe profile over [0.4, 0.6] s, points from ds/2 to H - ds/2
+    r = _run("poiseuille_2d", tmp_path)
+    m = r["metrics"]
+    assert r["status"] == "ok", r.get("analysis_error")
+    assert m["profile_points_used"] >= 20
+    assert m["profile_max_error_pct"] <= 1.0, m["profile_max_error_pct"]
+    assert m["mass_balance_error"] == 0.0
+    q_exact = 0.2 * 0.02 ** 3 / (12 * 1e-3)     # a H^3 / (12 nu)
+    assert m["discharge"] == pytest.approx(q_exact, rel=0.02)
+
+
+def test_uniform_stream_balance_and_velocity(tmp_path):
+    r = _run("stream_2d", tmp_path)
+    m = r["metrics"]
+    assert r["status"] == "ok", r.get("analysis_error")
+    # exact counting: every particle that entered and every one deleted is accounted for
+    assert m["particles_in"] > 0 and m["particles_out"] > 0
+    assert m["mass_balance_error"] == 0.0
+    # the inflow count: u t / ds columns of 10 rows (within one column)
+    assert abs(m["particles_in"] - 0.5 * 1.2 / 0.01 * 10) <= 10
+    # uniform: the velocity at mid-length within 1 % of the inflow's
+    assert m["mean_velocity"] == pytest.approx(0.5, rel=0.01)
+    assert m["profile_max_error_pct"] <= 1.0
+    assert m["discharge_in"] == pytest.approx(0.05, rel=0.01)
+    assert m["discharge_out"] == pytest.approx(0.05, rel=0.01)
+
+
+@pytest.mark.mpi
+def test_stream_one_vs_two_ranks(tmp_path):
+    sets = ["run.time=0.3", "analysis.window=[0.1,0.3]"]
+    one = _run("stream_2d", tmp_path / "np1", sets, np_=1)["metrics"]
+    two = _run("stream_2d", tmp_path / "np2", sets, np_=2)["metrics"]
+    for k in ("particles_in", "particles_out", "fluid_particles_change"):
+        assert one[k] == two[k], k
+    for k in ("mean_velocity", "discharge", "flow_depth"):
+        assert two[k] == pytest.approx(one[k], rel=1e-6), k
+
+
+def test_periodic_flume_conserves_and_drives(tmp_path):
+    # a short piece of periodic_A: the particle count never changes, the drive holds the bulk velocity
+    r = _run("periodic_A", tmp_path, ["run.time=0.6", "analysis.window=[0.3,0.6]"])
+    m = r["metrics"]
+    assert r["status"] == "ok", r.get("analysis_error")
+    assert m["mass_balance_error"] == 0.0
+    assert abs(m["drive_error_pct"]) <= 2.0, m["drive_error_pct"]

@@ -62,8 +62,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-// per new atom: released ID, x (3), v (3), rho, esph, cv, rmass, image, buffer type
-constexpr int WIDTH = 13;
+// per new atom: released ID, x (3), v (3), rho, esph, cv, rmass, image, buffer type, buffer mask
+constexpr int WIDTH = 14;
 
 int parse_axis(const char *s)
 {
@@ -325,9 +325,12 @@ void FixSPHInflow::pre_exchange()
     mine.push_back(atom->rmass[i]);
     mine.push_back((double) image[i]);
     mine.push_back((double) type[i]);
+    mine.push_back((double) mask[i]);     // the new atom takes the buffer atom's groups
     if (!atom->mass) mloc += atom->rmass[i];
     type[i] = fluid_type;
-    mask[i] = (mask[i] | releasebits) & ~groupbit;
+    // a released atom belongs to the release groups only (and all): none of the buffer's groups stays with it, so
+    // that the deck's group commands of a resume (by type) find the same atoms
+    mask[i] = 1 | releasebits;
   }
 
   // gather the new atoms on all ranks
@@ -376,7 +379,7 @@ void FixSPHInflow::pre_exchange()
     atom->avec->create_atom((int) s[12], coord);
     const int n = atom->nlocal - 1;
     atom->tag[n] = maxtag_all + 1 + k;
-    atom->mask[n] = 1 | groupbit;
+    atom->mask[n] = (int) s[13];
     atom->image[n] = img;
     for (int d = 0; d < 3; d++) {
       atom->v[n][d] = atom->vest[n][d] = s[4 + d];

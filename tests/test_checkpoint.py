@@ -23,6 +23,8 @@ from lmpsed import checkpoint
 DEMO = ROOT / "cases" / "demo" / "settling_2d.toml"
 BP = ROOT / "cases" / "settling" / "A_bp.toml"
 DEMO_SETS = ["run.time=0.45", "grains.0.hold_until=0.2"]
+STREAM = ROOT / "cases" / "channel" / "stream_2d.toml"
+STREAM_SETS = ["run.time=0.6", "analysis.window=[0.3,0.6]"]
 BP_SETS = ["run.time=0.2", "grains.0.hold_until=0.05", "fluid.shifting=2", "fluid.density_diffusion=0.1",
            "fluid.density_diffusion_variant=fourtakas", "fluid.density_diffusion_limiter=global", "run.cfl=0.125"]
 
@@ -85,7 +87,8 @@ def _compare(full, full2, cut, state, keys):
         family = [n for n in a if n.rsplit("_", 1)[0] == name.rsplit("_", 1)[0]]
         scale = max(float(np.max(np.abs(a[n]))) for n in family) or 1.0
         assert np.array_equal(a[name][:k], c[name][:k]), name                       # before: the same samples
-        assert abs(a[name][k] - c[name][k]) <= 1e-9 * scale, (name, a[name][k], c[name][k])   # exact restart
+        diff = float(np.max(np.abs(a[name][k] - c[name][k])))                       # (array series: the largest)
+        assert diff <= 1e-9 * scale, (name, a[name][k], c[name][k])                 # exact restart
     ra, rb, rc = (json.loads((d / "results.json").read_text()) for d in (full, full2, cut))
     assert rc["status"] == "ok" and rc["steps"] == ra["steps"] and rc["resumed"][0]["from_step"] == state["step"]
     for m in keys:
@@ -102,6 +105,18 @@ def test_killed_run_resumes_to_the_uninterrupted_result(tmp_path):
     state = _killed_after_checkpoint(DEMO, cut, DEMO_SETS, min_step=2000)      # past the release at 0.2 s
     _resume(cut)
     _compare(full, full2, cut, state, ["grain1_final_vertical_position", "fluid_force_mean"])
+
+
+@pytest.mark.mpi
+def test_open_boundary_run_resumes(tmp_path):
+    # inlet buffer and sink (fix sph/inflow, sph/outflow: their counters through the restart file, the buffer's
+    # atoms by type), a probe line (array series cut and appended to)
+    full, full2, cut = tmp_path / "full", tmp_path / "full2", tmp_path / "cut"
+    _run(STREAM, full, STREAM_SETS)
+    _run(STREAM, full2, STREAM_SETS, np_=2)
+    state = _killed_after_checkpoint(STREAM, cut, STREAM_SETS, min_step=800)
+    _resume(cut)
+    _compare(full, full2, cut, state, ["mean_velocity", "particles_in", "particles_out", "profile_rms_error_pct"])
 
 
 @pytest.mark.mpi

@@ -195,6 +195,7 @@ def balance_metrics(case, series, w) -> dict:
     n_out = sum(float(series[k][-1]) for k in series if k.startswith("outflow/") and k.endswith("/deleted"))
     count = np.asarray(series["fluid/count"], float)
     m["particles_in"], m["particles_out"] = int(n_in), int(n_out)
+    m["mean_fluid_particles"] = float(np.mean(count))     # for particle-steps per second
     m["fluid_particles_change"] = int(count[-1] - count[0])
     m["mass_balance_error"] = (abs(n_in - n_out - (count[-1] - count[0])) / n_in) if n_in > 0 else None
     if not ins and not outs:     # a closed (periodic) run: the count itself must not change

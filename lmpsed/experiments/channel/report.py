@@ -46,7 +46,7 @@ def table(rows: list[dict]) -> str:
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         m, p = r.get("metrics", {}), parameters(r)
-        n = (r.get("particles") or r.get("derived", {}).get("counts") or {}).get("total")
+        n = m.get("mean_fluid_particles") or (r.get("particles") or r.get("derived", {}).get("counts") or {}).get("total")
         sps = r.get("steps_per_second")
         cells = [Path(r["_dir"]).name, fmt(p["ds"]), fmt(p["weir_height"]), fmt(p["mu_v"]), fmt(p["alpha"]),
                  fmt(r.get("simulated_time"), ".4g"), r.get("status", "-"), fmt(m.get("profile_rms_error_pct")),

@@ -246,13 +246,21 @@ class Drive(Strict):
 
 
 class Profile(Strict):
-    """A line of probe points (``compute sph/probe``): Shepard interpolation of velocity, density and pressure of the
-    water at ``points`` points from ``start`` to ``end``, sampled every run.output_interval into timeseries.h5
+    """Probe points (``compute sph/probe``): Shepard interpolation of velocity, density and pressure of the water at
+    ``points`` points on the line from ``start`` to ``end``, or on the grid of ``grid`` = [nx, ny(, nz)] points with
+    the corners ``start`` and ``end`` (x fastest), sampled every run.output_interval into timeseries.h5
     (``profiles/<name>``: samples x points x columns)."""
     name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_]+$")]
     start: Vec
     end: Vec
-    points: Annotated[int, Field(ge=2, le=10000)]
+    points: Annotated[int, Field(ge=2, le=10000)] | None = None
+    grid: list[Annotated[int, Field(ge=1, le=10000)]] | None = None
+
+    @model_validator(mode="after")
+    def _check(self):
+        if (self.points is None) == (self.grid is None):
+            raise ValueError("give either points (a line) or grid (a grid of points)")
+        return self
     # "shepard": sum f V W / sum V W (the thesis, section 5.4.3); "linear": the first-order (moving least squares)
     # fit, exact for a linear field also where the kernel is cut by a wall or the surface
     interpolation: Literal["shepard", "linear"] = "shepard"
@@ -579,6 +587,8 @@ def _check_open_boundaries(case: "Case") -> None:
     for i, p in enumerate(case.output.profiles):
         _dim_check(f"output.profiles.{i}.start", p.start, d)
         _dim_check(f"output.profiles.{i}.end", p.end, d)
+        if p.grid is not None:
+            _dim_check(f"output.profiles.{i}.grid", p.grid, d)
     if case.fluid is not None:
         ds = case.fluid.spacing
         for k, per in enumerate(periodic):

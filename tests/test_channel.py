@@ -123,3 +123,20 @@ def test_periodic_flume_conserves_and_drives(tmp_path):
     assert r["status"] == "ok", r.get("analysis_error")
     assert m["mass_balance_error"] == 0.0
     assert abs(m["drive_error_pct"]) <= 2.0, m["drive_error_pct"]
+
+
+def test_grid_profile_of_a_stream(tmp_path):
+    # a 5 x 4 grid of probe points (x fastest) over the stream: one array per sample in timeseries.h5, the uniform
+    # velocity within 1 % at every point
+    import h5py
+
+    grid = "output.profiles=[{name='g', start=[0.1, 0.0125], end=[0.3, 0.0875], grid=[5, 4]}]"
+    r = _run("stream_2d", tmp_path, [grid, "analysis.profile=g", "run.time=0.4", "analysis.window=[0.2,0.4]"])
+    assert r["status"] == "ok", r.get("analysis_error")
+    with h5py.File(tmp_path / "stream_2d" / "timeseries.h5") as f:
+        a = f["profiles/g"][()]
+        t = f["time"][()]
+    assert a.shape == (len(t), 20, len(channel.PROFILE_COLUMNS))
+    np.testing.assert_allclose(a[0, :5, 0], np.linspace(0.1, 0.3, 5))       # x fastest
+    np.testing.assert_allclose(a[0, ::5, 1], np.linspace(0.0125, 0.0875, 4))
+    np.testing.assert_allclose(a[t > 0.2, :, 3], 0.5, rtol=0.01)

@@ -73,17 +73,21 @@ def _sections(system: System, part: Part) -> None:
 
 
 def _profiles(system: System, part: Part) -> None:
-    """Probe lines (``compute sph/probe``, Shepard interpolation): one global array per line, sampled by the runner
-    every output interval into ``profiles/<name>`` (columns: x y z vx vy vz rho p kernel_sum count)."""
+    """Probe lines and grids (``compute sph/probe``, Shepard or linear interpolation): one global array each, sampled
+    by the runner every output interval into ``profiles/<name>`` (columns: x y z vx vy vz rho p kernel_sum count)."""
     der, f = system.derived, system.fluid
     for k, pr in enumerate(system.profiles, start=1):
         a = (list(pr["start"]) + [0.0])[:3]
         b = (list(pr["end"]) + [0.0])[:3]
+        if pr.get("grid"):
+            spec = "grid " + " ".join(str(n) for n in (list(pr["grid"]) + [1])[:3])
+        else:
+            spec = f"line {pr['points']}"
+        kind, count = spec.split(" ", 1)
         part.outputs.append((36, f"compute         profile{k} fluid sph/probe {der['kernel_support']:.10g} "
-                                 f"{f.rest_density:.10g} {f.sound_speed:.10g} points line "
+                                 f"{f.rest_density:.10g} {f.sound_speed:.10g} points {kind} "
                                  f"{' '.join(f'{c:.10g}' for c in a)} {' '.join(f'{c:.10g}' for c in b)} "
-                                 f"{pr['points']}" + (" correct linear" if pr.get("interpolation") == "linear"
-                                                      else "")))
+                                 f"{count}" + (" correct linear" if pr.get("interpolation") == "linear" else "")))
         part.arrays.append((f"profiles/{pr['name']}", f"profile{k}"))
 
 

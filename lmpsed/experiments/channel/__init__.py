@@ -18,6 +18,9 @@ as the thesis; for a shorter run its last third):
   its value in the water (:func:`surface_depth`); ``mean_velocity`` = the section's discharge / ``flow_depth``;
   ``discharge_in``, ``discharge_out`` (the inlet's released and the sinks' deleted mass per rho0 and time over the
   window, m^2/s in 2D);
+- signed errors for ``lmpsed calibrate`` (a root search): ``profile_mean_error_pct`` (the mean of (u - u_ref) /
+  u_m), ``profile_lower_error_pct`` (the same over the lower half of the range: the bed friction's share, Fig.
+  5-19), ``flow_depth_error_pct`` ((h - h_f) / h_f: the weir's);
 - ``mass_balance_error`` = |N_in - N_out - (N(t_end) - N(0))| / N_in over the whole run (exact counting: 0);
 - ``steady``: the window cut into five blocks, each block's mean depth and discharge within 2 % of the window's
   mean; ``drive_error_pct`` (periodic flume): the bulk velocity's mean over the window against the target.
@@ -133,8 +136,12 @@ def profile_metrics(case, system, series, w, opts) -> tuple[dict, dict]:
     if not np.any(use):
         raise ValueError(f"no probe point between {lo:.4g} and {hi:.4g} m above the bed with water")
     err = (u[use] - u_ref[use]) / scale
+    lower = z[use] <= 0.5 * (lo + hi)
     m = {"profile_rms_error_pct": float(100.0 * math.sqrt(np.mean(err ** 2))),
          "profile_max_error_pct": float(100.0 * np.max(np.abs(err))),
+         # signed, for a root search (lmpsed calibrate): the mean error, and that of the lower half of the range
+         "profile_mean_error_pct": float(100.0 * np.mean(err)),
+         "profile_lower_error_pct": float(100.0 * np.mean(err[lower])) if np.any(lower) else None,
          "profile_points_used": int(use.sum()), "profile_range_m": [float(lo), float(hi)],
          "profile_z": z.tolist(), "profile_u": [None if not math.isfinite(v) else float(v) for v in u],
          "profile_u_reference": u_ref.tolist(), "profile_samples": int(len(arr)), "profile_depth": depth}
@@ -234,6 +241,7 @@ def metrics(case, system, series) -> tuple[dict, dict]:
     # the mean velocity above the bed level: the section's discharge over the depth there (the water below the bed
     # level of a grain bed, in its pores, is counted in the discharge; it moves slowly)
     m["mean_velocity"] = q / depth if depth and q is not None else None
+    m["flow_depth_error_pct"] = 100.0 * (depth / opts["flow_depth"] - 1.0) if depth and math.isfinite(depth) else None
     m.update(balance_metrics(case, series, w))
     m.update(steady_metrics(series, w, opts))
     if system.drive is not None:

@@ -29,6 +29,7 @@ from ... import physics
 FLOW_DEPTH, SLOPE, GRAIN, MEAN_VELOCITY, LENGTH, SOUND_SPEED = 0.09, 0.0035, 0.03, 0.4, 1.5, 13.0
 RAMP_HEIGHT, RAMP_RUN, CREST, STATION = 0.02, 0.1, 0.02, 1.2
 ETA = 0.1
+WEIR_DEPTH = 10.0
 # section 5.4: (h_w, mu_v, alpha) calibrated by the thesis and its a-priori estimates
 THESIS = {("A", "calibrated"): (0.0275, 0.16, 0.005), ("AA", "calibrated"): (0.025, 0.21, 0.03),
           ("A", "estimated"): (0.03, 0.154, 0.01), ("AA", "estimated"): (0.03, 0.235, 0.01)}
@@ -51,13 +52,17 @@ def _walls(ds: float, weir: float, mu_v: float) -> list[dict]:
     ramp_tilt = -RAMP_RUN / RAMP_HEIGHT * (RAMP_HEIGHT - lo_y)     # 1:5 face through (0, h_r) and (RAMP_RUN, 0)
     ramp_hi_x = RAMP_RUN - ramp_tilt * (0.0 - lo_y) / (RAMP_HEIGHT - lo_y)
     foot = LENGTH - CREST - weir             # the 45 degree face from (foot, 0) to (foot + h_w, h_w)
-    weir_tilt = weir - lo_y
+    # the weir's parallelogram reaches WEIR_DEPTH below the bed, so that its crest height alone (walls.2.region.hi.1,
+    # e.g. for lmpsed calibrate) moves the crest up or down with the face still at 45 degrees to 1e-3 and the crest's
+    # downstream end at x = 1.5 m
+    weir_lo_y = -WEIR_DEPTH
+    weir_tilt = weir - weir_lo_y
     return [
         {**bottom, "region": {"style": "plane", "point": [0.0, 0.0], "normal": [0.0, 1.0]}},
         {**bottom, "region": {"style": "prism", "lo": [ramp_hi_x - 0.5, lo_y], "hi": [ramp_hi_x, RAMP_HEIGHT],
                               "tilt": [ramp_tilt, 0.0, 0.0], "side": "out"}},
-        {**law, "region": {"style": "prism", "lo": [foot + lo_y, lo_y], "hi": [foot + lo_y + CREST, weir],
-                           "tilt": [weir_tilt, 0.0, 0.0], "side": "out"}},
+        {**law, "region": {"style": "prism", "lo": [foot + weir_lo_y, weir_lo_y],
+                           "hi": [foot + weir_lo_y + CREST, weir], "tilt": [weir_tilt, 0.0, 0.0], "side": "out"}},
     ]
 
 

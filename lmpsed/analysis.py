@@ -27,3 +27,29 @@ def trajectory_metrics(case, system, series) -> dict:
             out[f"grain{g.index}_initial_vertical_position"] = float(series[key][0])
             out[f"grain{g.index}_final_vertical_velocity"] = float(series[f"grain{g.index}/velocity_{up}"][-1])
     return out
+
+
+def reanalyse(run_dir, write: bool = False) -> tuple[dict, dict]:
+    """The metrics of a finished run computed again from its files (results.json's parameters, the saved system,
+    timeseries.h5), e.g. after its experiment's analysis changed; with ``write`` results.json gets them (and a
+    ``reanalysed`` note). Nothing is rebuilt or run."""
+    import json
+    from pathlib import Path
+
+    import numpy as np
+
+    from .builder import _jsonable, load_system
+    from .runner import read_final, read_series
+    from .scenario import case_from_dict
+
+    run_dir = Path(run_dir)
+    res = json.loads((run_dir / "results.json").read_text())
+    case = case_from_dict(res["parameters"], source=str(run_dir / "results.json"))
+    series = {k: np.asarray(v) for k, v in read_series(run_dir / "timeseries.h5").items()}
+    series.update(read_final(run_dir / "timeseries.h5"))
+    metrics, reference = analyse_case(case, load_system(run_dir), series)
+    if write:
+        metrics["wall_time_s"] = res.get("metrics", {}).get("wall_time_s", res.get("wall_time_s"))
+        res.update(metrics=metrics, reference=reference, reanalysed=True)
+        (run_dir / "results.json").write_text(json.dumps(_jsonable(res), indent=2) + "\n")
+    return metrics, reference

@@ -153,7 +153,7 @@ def _execute(case, system, deck, out, results, series, h5, t_wall0, progress, re
     h5.append(series)
     h5.write_final(series)
     _progress_fields(results, step, deck.dt, wall, system)
-    _analyse(case, system, series, results, wall)
+    h5.write_arrays(_analyse(case, system, series, results, wall))
     if error:
         results["status"], results["error"] = "failed", error
     _write_json(out, results)
@@ -324,14 +324,18 @@ def _progress_fields(results: dict, step: int, dt: float, wall: float, system=No
         results["particles"] = system.counts
 
 
-def _analyse(case: Case, system, series: dict, results: dict, wall: float) -> None:
+def _analyse(case: Case, system, series: dict, results: dict, wall: float) -> dict:
     """The metrics of the run; an exception in the analysis gives ``status = "analysis_failed"`` with its message
-    (the run's own files stay as they are)."""
+    (the run's own files stay as they are). Returns the experiment's arrays for timeseries.h5 (its
+    ``final_arrays`` hook, e.g. time-averaged profiles with their window)."""
+    from . import experiments
     from .analysis import analyse_case
 
     arrays = {k: np.asarray(v) for k, v in series.items()}   # time series and the "final/..." snapshot
+    extra = {}
     try:
         metrics, reference = analyse_case(case, system, arrays)
+        extra = experiments.hook(case.analysis.kind, "final_arrays", case, system, arrays, default={})
         results["status"] = "ok"
     except Exception as exc:  # the analysis must never hide the run's own outcome
         metrics, reference = {}, {}
@@ -340,6 +344,7 @@ def _analyse(case: Case, system, series: dict, results: dict, wall: float) -> No
     results["metrics"] = metrics
     results["metrics"]["wall_time_s"] = wall
     results["reference"] = reference
+    return extra
 
 
 def _write_json(out: Path, results: dict) -> None:
@@ -390,6 +395,27 @@ def _sample(eng: Engine, deck, series: dict, step: int) -> None:
         series.setdefault(name, []).append(eng.global_array(cid))
 
 
+def read_series(path) -> dict:
+    """Every time series of a run's ``timeseries.h5`` (read only): name -> list of samples (floats, or arrays for
+    array series such as probe profiles); the ``final/...`` snapshot is not included."""
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        return {k: [float(x) for x in f[k][()]] if f[k].ndim == 1 else list(f[k][()])
+                for k in SeriesFile._names(f)}
+
+
+def read_final(path) -> dict:
+    """The ``final/...`` per-particle snapshot of a run's ``timeseries.h5`` (empty if the run did not end)."""
+    import h5py
+
+    out = {}
+    with h5py.File(path, "r") as f:
+        if "final" in f:
+            f["final"].visititems(lambda k, v: out.__setitem__(f"final/{k}", v[()]) if hasattr(v, "shape") else None)
+    return out
+
+
 class SeriesFile:
     """``timeseries.h5``, appended to (never rewritten): one resizable dataset per time series, the ``final/...``
     snapshot at the end. ``keep``: the samples to keep from an existing file (a resume cuts what came after its
@@ -420,10 +446,7 @@ class SeriesFile:
         return out
 
     def load(self) -> dict:
-        import h5py
-
-        with h5py.File(self.path, "r") as f:
-            return {k: [float(x) for x in f[k][()]] if f[k].ndim == 1 else list(f[k][()]) for k in self._names(f)}
+        return read_series(self.path)
 
     def append(self, series: dict) -> None:
         n = len(series["time"])
@@ -442,6 +465,20 @@ class SeriesFile:
                     f[name].resize(n, axis=0)
                     f[name][self.written:n] = new
         self.written = n
+
+    def write_arrays(self, arrays: dict) -> None:
+        """Arrays under their names (replaced if present), each given as ``(array, attrs)``."""
+        if not is_root() or not arrays:
+            return
+        import h5py
+
+        with h5py.File(self.path, "a") as f:
+            for name, (values, attrs) in arrays.items():
+                if name in f:
+                    del f[name]
+                ds = f.create_dataset(name, data=np.asarray(values, dtype=float))
+                for k, v in attrs.items():
+                    ds.attrs[k] = v
 
     def write_final(self, series: dict) -> None:
         if not is_root():

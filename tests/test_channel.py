@@ -136,6 +136,11 @@ def test_grid_profile_of_a_stream(tmp_path):
     with h5py.File(tmp_path / "stream_2d" / "timeseries.h5") as f:
         a = f["profiles/g"][()]
         t = f["time"][()]
+        mean = f["final/profiles/g/mean"]           # the time average over the window, with the window
+        np.testing.assert_allclose(mean.attrs["window"], [0.2, 0.4])
+        sel = (t >= 0.2 - 1e-12) & (t <= 0.4 + 1e-12)
+        assert mean.attrs["samples"] == sel.sum()
+        np.testing.assert_allclose(mean[()], a[sel].mean(axis=0), rtol=1e-12)
     assert a.shape == (len(t), 20, len(channel.PROFILE_COLUMNS))
     np.testing.assert_allclose(a[0, :5, 0], np.linspace(0.1, 0.3, 5))       # x fastest
     np.testing.assert_allclose(a[0, ::5, 1], np.linspace(0.0125, 0.0875, 4))

@@ -12,6 +12,8 @@ the case's ``[analysis] kind`` and calls whichever of these module-level hooks t
                           neighbour exclusions)
 ``metrics(case, system, series)`` -> (metrics, reference): its metrics of a finished run (the generic
                           trajectory metrics are always computed as well)
+``final_arrays(case, system, series)`` -> {name: (array, attrs)}: arrays the run's timeseries.h5 keeps under
+                          ``name`` (e.g. time-averaged profiles with their averaging window as attributes)
 ``report(runs, out)``     ``lmpsed report NAME``: a Markdown table and pictures from its runs -> list of paths
 
 Adding an experiment is one module here plus one case file (docs/experiments.md). Plug-ins outside lmpsed register

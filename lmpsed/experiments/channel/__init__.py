@@ -257,6 +257,21 @@ def metrics(case, system, series) -> tuple[dict, dict]:
     return m, ref
 
 
+def final_arrays(case, system, series) -> dict:
+    """Every probe profile's time average over the window, ``final/profiles/<name>/mean`` (points x columns of
+    PROFILE_COLUMNS), with the window and the number of samples as attributes."""
+    w = window(case, series)
+    sel = _in_window(series, w)
+    out = {}
+    for p in case.output.profiles:
+        key = f"profiles/{p.name}"
+        if key in series and np.any(sel):
+            arr = np.asarray(series[key])[sel]
+            out[f"final/{key}/mean"] = (arr.mean(axis=0), {"window": list(w), "samples": int(len(arr)),
+                                                           "columns": ",".join(PROFILE_COLUMNS)})
+    return out
+
+
 def report(runs, out) -> list:
     """``lmpsed report channel``: every channel run under ``runs`` (results.json with experiment = channel) in one
     table, and its time-averaged profile against the reference (channel_report.md, channel_report.png)."""

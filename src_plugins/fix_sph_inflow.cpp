@@ -42,6 +42,7 @@
 #include "modify.h"
 #include "update.h"
 
+#include "atom_vec_calls.h"
 #include "restart_common.h"
 
 #include <algorithm>
@@ -49,14 +50,6 @@
 #include <cstring>
 #include <numeric>
 
-namespace LAMMPS_NS {
-// the exported, non-overridden members of AtomVec used here (see the head of the file)
-class AtomVec {
- public:
-  void create_atom(int, double *);
-  void copy(int, int, int);
-};
-}    // namespace LAMMPS_NS
 
 using namespace LAMMPS_NS;
 using namespace FixConst;

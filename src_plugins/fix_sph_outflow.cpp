@@ -25,19 +25,12 @@
 #include "region.h"
 #include "update.h"
 
+#include "atom_vec_calls.h"
 #include "restart_common.h"
 
 #include <cstring>
 #include <vector>
 
-namespace LAMMPS_NS {
-// the exported, non-overridden members of AtomVec used here (see fix_sph_inflow.cpp)
-class AtomVec {
- public:
-  void create_atom(int, double *);
-  void copy(int, int, int);
-};
-}    // namespace LAMMPS_NS
 
 using namespace LAMMPS_NS;
 using namespace FixConst;

@@ -150,11 +150,9 @@ def test_linear_field_3d_periodic_lattice():
     np.testing.assert_array_equal(a[:, 9], ref[:, 6])
 
 
-def test_outside_and_surface():
-    """Water y < 0.1 in a box open at the top: S_p ~ 1/2 at the surface, 0 (count 0, columns 4-8 = 0) more
-    than H above it."""
-    with Engine() as e:
-        e.commands(f"""
+def water_below_surface(e, velocity, computes):
+    """2D water lattice y < 0.1 (DS) in a box open at the top (0.3 m high), the given velocity and probe lines."""
+    e.commands(f"""
 dimension 2
 units si
 atom_style sph
@@ -167,10 +165,18 @@ region water block 0 0.2 0 0.1 INF INF units box
 create_atoms 1 region water
 mass 1 {RHO0 * DS**2}
 set group all sph/rho {RHO0}
-velocity all set 0.5 0 0 units box
-compute pr all sph/probe {H} {RHO0} {C0} points line 0.1 0.05 0 0.1 0.2 0 16
+{velocity}
+{computes}
 run 0
 """)
+
+
+def test_outside_and_surface():
+    """Water y < 0.1 in a box open at the top: S_p ~ 1/2 at the surface, 0 (count 0, columns 4-8 = 0) more
+    than H above it."""
+    with Engine() as e:
+        water_below_surface(e, "velocity all set 0.5 0 0 units box",
+                            f"compute pr all sph/probe {H} {RHO0} {C0} points line 0.1 0.05 0 0.1 0.2 0 16")
         a = probe_array(e)
     y = a[:, 1]
     np.testing.assert_allclose(y, np.linspace(0.05, 0.2, 16), atol=1e-15)
@@ -193,25 +199,10 @@ def test_linear_correction_exact_at_a_free_surface():
     beyond it while particles are within H, where Shepard's mean is biased towards the water below (one-sided
     kernel); constants stay exact."""
     with Engine() as e:
-        e.commands(f"""
-dimension 2
-units si
-atom_style sph
-atom_modify map array
-boundary p f p
-region box block 0 0.2 0 0.3 {-DS / 2} {DS / 2}
-create_box 1 box
-lattice sq {DS} origin 0.5 0.5 0.0
-region water block 0 0.2 0 0.1 INF INF units box
-create_atoms 1 region water
-mass 1 {RHO0 * DS**2}
-set group all sph/rho {RHO0}
-variable vx atom {A}+{B}*y
-velocity all set v_vx 0.1 0 units box
-compute lin all sph/probe {H} {RHO0} {C0} points line 0.1 0.05 0 0.1 0.2 0 16 correct linear
-compute shep all sph/probe {H} {RHO0} {C0} points line 0.1 0.05 0 0.1 0.2 0 16
-run 0
-""")
+        water_below_surface(e, f"variable vx atom {A}+{B}*y\nvelocity all set v_vx 0.1 0 units box",
+                            f"compute lin all sph/probe {H} {RHO0} {C0} points line 0.1 0.05 0 0.1 0.2 0 16 "
+                            "correct linear\n"
+                            f"compute shep all sph/probe {H} {RHO0} {C0} points line 0.1 0.05 0 0.1 0.2 0 16")
         lin, shep = probe_array(e, "lin"), probe_array(e, "shep")
     y = lin[:, 1]
     exact = A + B * y

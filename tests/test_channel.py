@@ -145,3 +145,18 @@ def test_grid_profile_of_a_stream(tmp_path):
     np.testing.assert_allclose(a[0, :5, 0], np.linspace(0.1, 0.3, 5))       # x fastest
     np.testing.assert_allclose(a[0, ::5, 1], np.linspace(0.0125, 0.0875, 4))
     np.testing.assert_allclose(a[t > 0.2, :, 3], 0.5, rtol=0.01)
+
+
+def test_tilted_flume_hydrostatic_density_uses_the_normal_gravity():
+    # periodic_A: gravity tilted by atan(S_b); the water's initial density is Tait-hydrostatic under g cos(slope)
+    # (the along-bed component drives the flow and does not compress the water): distinguishable from |g| since
+    # the two differ by 6e-6, the density by ~3e-8 relative
+    from lmpsed.builder import build_system
+
+    system = build_system(load_case(CASES / "periodic_A.toml"))
+    water = system.type == 1
+    z, rho = system.x[water, 1], system.rho[water]
+    rho0, B = 998.21, 13.0 ** 2 * 998.21 / 7.0
+    for g, close in ((9.81 * math.cos(math.atan(0.0035)), True), (9.81, False)):
+        expect = rho0 * (1.0 + rho0 * g * (0.12 - z) / B) ** (1.0 / 7.0)
+        assert np.allclose(rho, expect, rtol=1e-12, atol=0) == close

@@ -22,8 +22,10 @@ as the thesis; for a shorter run its last third):
   u_m), ``profile_lower_error_pct`` (the same over the lower half of the range: the bed friction's share, Fig.
   5-19), ``flow_depth_error_pct`` ((h - h_f) / h_f: the weir's);
 - ``mass_balance_error`` = |N_in - N_out - (N(t_end) - N(0))| / N_in over the whole run (exact counting: 0);
-- ``steady``: the window cut into five blocks, each block's mean depth and discharge within 2 % of the window's
-  mean; ``drive_error_pct`` (periodic flume): the bulk velocity's mean over the window against the target.
+- ``steady``: the means of the section's depth and discharge over the window's second half within 2 % of those over
+  its first half, and the discharge out within 2 % of the discharge in (``*_half_change_pct``,
+  ``throughflow_imbalance_pct``; the deviation of five block means, ``*_block_deviation_pct``, is reported beside:
+  the station's oscillations); ``drive_error_pct`` (periodic flume): the bulk velocity's mean over the window against the target.
 """
 from __future__ import annotations
 
@@ -210,22 +212,33 @@ def balance_metrics(case, series, w) -> dict:
     return m
 
 
-def steady_metrics(series, w, opts) -> dict:
-    """Five blocks of the window: each block's mean depth and discharge within 2 % of the window mean."""
+def steady_metrics(series, w, opts, balance=None) -> dict:
+    """Steady over the window: the means of the section's depth and discharge over the window's second half differ
+    from those over its first half by at most 2 %, and with open boundaries the discharge out is within 2 % of the
+    discharge in. Also reported: the largest deviation of five block means from the window mean (the station's
+    oscillations: +-1-2.5 % at ds = 0.01 m; a least-squares drift over the window follows them, by up to 6 %)."""
     out = {}
     ok = True
+    sel = _in_window(series, w)
+    t = np.asarray(series["time"], float)[sel]
     for q in ("depth", "discharge"):
         key = f"sections/{opts['section']}/{q}"
         if key not in series:
             continue
-        v = np.asarray(series[key], float)[_in_window(series, w)]
-        if len(v) < STEADY_BLOCKS:
+        v = np.asarray(series[key], float)[sel]
+        if len(v) < STEADY_BLOCKS or not v.mean():
             ok = False
             continue
         blocks = np.array([b.mean() for b in np.array_split(v, STEADY_BLOCKS)])
-        dev = float(np.max(np.abs(blocks / v.mean() - 1.0))) if v.mean() else float("inf")
-        out[f"{q}_block_deviation_pct"] = 100.0 * dev
-        ok = ok and dev <= STEADY_TOL
+        out[f"{q}_block_deviation_pct"] = 100.0 * float(np.max(np.abs(blocks / v.mean() - 1.0)))
+        half = t >= 0.5 * (t[0] + t[-1])
+        change = float(v[half].mean() / v[~half].mean() - 1.0)
+        out[f"{q}_half_change_pct"] = 100.0 * change
+        ok = ok and abs(change) <= STEADY_TOL
+    if balance and balance.get("discharge_in") and balance.get("discharge_out") is not None:
+        imb = balance["discharge_out"] / balance["discharge_in"] - 1.0
+        out["throughflow_imbalance_pct"] = 100.0 * imb
+        ok = ok and abs(imb) <= STEADY_TOL
     out["steady"] = bool(ok and out)
     return out
 
@@ -242,8 +255,9 @@ def metrics(case, system, series) -> tuple[dict, dict]:
     # level of a grain bed, in its pores, is counted in the discharge; it moves slowly)
     m["mean_velocity"] = q / depth if depth and q is not None else None
     m["flow_depth_error_pct"] = 100.0 * (depth / opts["flow_depth"] - 1.0) if depth and math.isfinite(depth) else None
-    m.update(balance_metrics(case, series, w))
-    m.update(steady_metrics(series, w, opts))
+    bal = balance_metrics(case, series, w)
+    m.update(bal)
+    m.update(steady_metrics(series, w, opts, bal))
     if system.drive is not None:
         u = _mean(series, "drive/bulk_velocity", w)
         target = system.drive["bulk_velocity"]

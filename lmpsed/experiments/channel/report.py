@@ -9,13 +9,15 @@ from pathlib import Path
 
 def collect(runs) -> list[dict]:
     out = []
-    for f in sorted(Path(runs).rglob("results.json")):
+    runs = Path(runs)
+    for f in sorted(runs.rglob("results.json")):
         try:
             r = json.loads(f.read_text())
         except (OSError, json.JSONDecodeError):
             continue
         if r.get("experiment") == "channel":
             r["_dir"] = str(f.parent)
+            r["_label"] = str(f.parent.relative_to(runs)) if f.parent != Path(runs) else f.parent.name
             out.append(r)
     return out
 
@@ -48,7 +50,7 @@ def table(rows: list[dict]) -> str:
         m, p = r.get("metrics", {}), parameters(r)
         n = m.get("mean_fluid_particles") or (r.get("particles") or r.get("derived", {}).get("counts") or {}).get("total")
         sps = r.get("steps_per_second")
-        cells = [Path(r["_dir"]).name, fmt(p["ds"]), fmt(p["weir_height"]), fmt(p["mu_v"]), fmt(p["alpha"]),
+        cells = [r["_label"], fmt(p["ds"]), fmt(p["weir_height"]), fmt(p["mu_v"]), fmt(p["alpha"]),
                  fmt(r.get("simulated_time"), ".4g"), r.get("status", "-"), fmt(m.get("profile_rms_error_pct")),
                  fmt(m.get("profile_max_error_pct")), fmt(m.get("flow_depth")), fmt(m.get("mean_velocity")),
                  fmt(m.get("discharge_in")), fmt(m.get("discharge_out")), fmt(m.get("mass_balance_error")),
@@ -79,7 +81,7 @@ def figure(rows: list[dict], path: Path) -> Path | None:
             ax.plot(*zip(*[(b, a) for a, b in used]), "o", mfc="none", label="lmpsed (used)")
         if other:
             ax.plot(*zip(*[(b, a) for a, b in other]), "x", color="0.6", label="not used")
-        ax.set_title(f"{Path(r['_dir']).name}\nRMS {fmt(m.get('profile_rms_error_pct'))} %", fontsize=9)
+        ax.set_title(f"{r['_label']}\nRMS {fmt(m.get('profile_rms_error_pct'))} %", fontsize=9)
         ax.set_xlabel("u (m/s)")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("z above the bed (m)")

@@ -415,7 +415,9 @@ def format_summary(d: dict) -> str:
     if ts["given"] and ts["smallest_limit"]:
         lines.append(f"    (the smallest limit, which 'auto' would take: {ts['smallest_limit']})")
     lines.append(f"particles  fluid {c['fluid']:,}, boundary {c['boundary']:,}, grains {c['grains']:,}, "
-                 f"grain surface {c['grain_surface']:,}; total {c['total']:,}")
+                 f"grain surface {c['grain_surface']:,}; total {c['total']:,}"
+                 + (f"; inlet buffers {c['inflow_buffer']:,} (water enters through them: the counts grow, the "
+                    "memory and wall-time estimates are for the start)" if c.get("inflow_buffer") else ""))
     lines.append(f"run        {d['run_time']:g} s = {d['steps']:,} steps")
     lines.append(f"memory     ~{_fmt_bytes(m['bytes_total'])}: {m['atoms_allocated']:,} atom slots x "
                  f"{m['bytes_per_atom']} B + {m['neighbour_pairs']:,} neighbour pairs x {PAIR_BYTES} B"

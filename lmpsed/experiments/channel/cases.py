@@ -33,6 +33,11 @@ WEIR_DEPTH = 10.0
 # section 5.4: (h_w, mu_v, alpha) calibrated by the thesis and its a-priori estimates
 THESIS = {("A", "calibrated"): (0.0275, 0.16, 0.005), ("AA", "calibrated"): (0.025, 0.21, 0.03),
           ("A", "estimated"): (0.03, 0.154, 0.01), ("AA", "estimated"): (0.03, 0.235, 0.01)}
+# lmpsed's own calibration (docs/channel.md): case A's weir crest by `lmpsed calibrate` on profile_mean_error_pct = 0
+# from the thesis' values (4 trials: 0.0275 -> +5.2 %, 0.0325 -> -2.3 %, 0.03098 -> -0.7 %, 0.03059 -> -0.4 %),
+# rounded to 0.031 m; the bed friction left at the thesis' mu_v (0.16 -> 0.22 moved the lower profile by 0.06 %,
+# less than the run-to-run scatter)
+RECALIBRATED = {("A", "recalibrated"): (0.031, 0.16, 0.005)}
 SPACING = {"A": 0.01, "AA": 0.005}
 
 
@@ -69,16 +74,17 @@ def _walls(ds: float, weir: float, mu_v: float) -> list[dict]:
 def case_dict(resolution: str, variant: str) -> dict:
     """Case A or AA (``resolution``) with the thesis' ``variant`` = "calibrated" or "estimated" parameters."""
     ds = SPACING[resolution]
-    weir, mu_v, alpha = THESIS[(resolution, variant)]
+    weir, mu_v, alpha = {**THESIS, **RECALIBRATED}[(resolution, variant)]
     support = 3.0 * ds
     columns = int(math.ceil(support / ds - 1e-9)) + 1
-    name = f"{resolution}" if variant == "calibrated" else f"{resolution}_estimated"
+    name = f"{resolution}" if variant == "calibrated" else f"{resolution}_{variant}"
     mu_est = estimated_friction(ds)
     return {
         "case": {"name": f"channel_{name}", "dimension": 2,
                  "description": f"open-channel flow, thesis 5.4 case {resolution} ({variant} parameters)",
-                 "reference": f"Vetsch (2012) section 5.4; {variant}: h_w = {weir} m, mu_v = {mu_v}, alpha = {alpha}"
-                              f" (a-priori mu_v from (4.138): {mu_est:.3f})"},
+                 "reference": f"Vetsch (2012) section 5.4; {variant}"
+                              f"{' by lmpsed' if variant == 'recalibrated' else ' (thesis)'}: h_w = {weir} m, "
+                              f"mu_v = {mu_v}, alpha = {alpha} (a-priori mu_v from (4.138): {mu_est:.3f})"},
         "domain": {"lo": [-columns * ds - 0.02, -0.05], "hi": [LENGTH + 0.12, 0.25]},
         "gravity": {"magnitude": 9.81, "slope": math.atan(SLOPE)},
         "fluid": {"rest_density": 998.21, "sound_speed": SOUND_SPEED, "spacing": ds, "smoothing_ratio": 1.5,
@@ -109,7 +115,7 @@ def write_case_files(folder: str | Path) -> list[Path]:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     out = []
-    for (res, variant) in THESIS:
+    for (res, variant) in {**THESIS, **RECALIBRATED}:
         data = case_dict(res, variant)
         path = folder / f"{data['case']['name'].removeprefix('channel_')}.toml"
         path.write_text(to_toml(data, HEADER.format(**data["case"])))

@@ -125,7 +125,6 @@ class System:
         """``system.json`` (all but the particle arrays) and ``system.npz`` (the arrays) in ``folder``."""
         folder = Path(folder)
         (folder / "system.json").write_text(json.dumps(self.to_dict(), indent=1) + "\n")
-        _pad_velocity(self)
         np.savez_compressed(folder / "system.npz", **{k: getattr(self, k) for k in self.ARRAYS})
 
 

@@ -91,4 +91,5 @@ def _profiles(system: System, part: Part) -> None:
         part.arrays.append((f"profiles/{pr['name']}", f"profile{k}"))
 
 
+# the columns of compute sph/probe's global array (src_plugins/compute_sph_probe.md)
 PROFILE_COLUMNS = ("x", "y", "z", "vx", "vy", "vz", "rho", "p", "kernel_sum", "count")

@@ -36,9 +36,9 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from ... import physics
+from ...deck.outputs import PROFILE_COLUMNS     # the columns of compute sph/probe's array
 
 NAME = "channel"
-PROFILE_COLUMNS = ("x", "y", "z", "vx", "vy", "vz", "rho", "p", "kernel_sum", "count")
 STEADY_BLOCKS, STEADY_TOL = 5, 0.02
 
 

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/buoyancy_runs.py [--runs runs/buoyancy] [--what rule bc] [--np 1]
 
 * ``rule``: every case-A configuration with the transferred rule psi_eq(ds, dim) (median of the calibrated
-  values over the densities, ``lmpsed.experiments.buoyancy.report.transferred_rule``) into RUNS/rule/<name>; writes
+  values over the densities, ``lmpsed.experiments.buoyancy.tables.transferred_rule``) into RUNS/rule/<name>; writes
   RUNS/rule.json and RUNS/speed_caseA_2d.json with the total wall time of all case-A 2D runs (issue 6: < 10 min
   on 2 cores).
 * ``bc``: cases B and C with the rule's psi_eq for their (ds, dim) (section 5.2.3: the case-A values are used)

@@ -51,3 +51,16 @@ def test_plugins_only_define_known_hooks():
         assert any(hasattr(mod, h) for h in hooks - {"NAME"}) or name == "trajectory"
         for h in ("check", "build", "deck_part", "metrics", "report"):
             assert not hasattr(mod, h) or callable(getattr(mod, h)), f"{name}.{h} is not a function"
+
+
+def test_hooks_survive_importing_the_plugins_submodules():
+    # a plug-in package's submodule named like a hook (report.py) replaces the hook function on its first import:
+    # `lmpsed report X` then works once per process; import every submodule, the hooks must still be functions
+    import importlib
+    import pkgutil
+
+    for name, mod in experiments.registry().items():
+        for sub in pkgutil.iter_modules(getattr(mod, "__path__", [])):
+            importlib.import_module(f"{mod.__name__}.{sub.name}")
+        for h in ("check", "build", "deck_part", "metrics", "report", "final_arrays"):
+            assert not hasattr(mod, h) or callable(getattr(mod, h)), f"{name}.{h} is not a function"

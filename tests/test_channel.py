@@ -88,7 +88,7 @@ def test_poiseuille_profile_within_one_percent(tmp_path):
     q_exact = 0.2 * 0.02 ** 3 / (12 * 1e-3)     # a H^3 / (12 nu)
     assert m["discharge"] == pytest.approx(q_exact, rel=0.02)
     # lmpsed report channel: the run's row and its profile figure
-    from lmpsed.experiments.channel.report import write_report
+    from lmpsed.experiments.channel.tables import write_report
 
     md, png = write_report(tmp_path, tmp_path / "report")
     assert "| poiseuille_2d | 0.001 |" in md.read_text() and png.stat().st_size > 0

@@ -278,7 +278,7 @@ viscosity does not change the static equilibrium force.
 def update_case_files(runs: Path, folder: Path = CASE_DIR, overrides: dict | None = None) -> dict:
     """Write the case files with the calibrated psi_eq of ``runs/calibrate/<name>`` (where |error| <= 1 %) and,
     for cases B and C, the transferred rule of their (dim, ds) (section 5.2.3: the case-A values are used)."""
-    from .report import transferred_rule
+    from .tables import transferred_rule
 
     psi, notes = {}, {}
     rule = transferred_rule(Path(runs))
@@ -451,6 +451,6 @@ def thesis_table(name: str) -> list[dict]:
 
 def report(runs, out) -> list:
     """``lmpsed report buoyancy`` (:mod:`.report`)."""
-    from .report import build as _build
+    from .tables import build as _build
 
     return _build(Path(runs), Path(out))

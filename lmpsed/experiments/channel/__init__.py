@@ -289,6 +289,6 @@ def final_arrays(case, system, series) -> dict:
 def report(runs, out) -> list:
     """``lmpsed report channel``: every channel run under ``runs`` (results.json with experiment = channel) in one
     table, and its time-averaged profile against the reference (channel_report.md, channel_report.png)."""
-    from .report import write_report
+    from .tables import write_report
 
     return write_report(runs, out)

@@ -600,10 +600,11 @@ def _check_open_boundaries(case: "Case") -> None:
 
 
 def _check_water_disjoint(case: "Case") -> None:
-    """Refuse water boxes that overlap (coincident particles): the fluid blocks among themselves, with the
-    tank's water and with the walls of fixed particles."""
+    """Refuse water boxes that overlap (coincident particles): the fluid blocks and inlet buffers among themselves,
+    with the tank's water and with the walls of fixed particles."""
     d = case.dimension
     boxes = [(f"fluid.blocks.{i}", b.lo, b.hi) for i, b in enumerate(case.fluid.blocks if case.fluid else [])]
+    boxes += [(f"inflow.{i}", q.lo, q.hi) for i, q in enumerate(case.inflow)]
     if case.tank is not None:
         size = [case.tank.length] + ([case.tank.width] if d == 3 else []) + [case.tank.depth]
         boxes.append(("tank (its water)", [0.0] * d, size))

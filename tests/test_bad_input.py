@@ -97,6 +97,8 @@ CHANNEL = tomllib.loads((ROOT / "cases" / "channel" / "A.toml").read_text())
 CHANNEL_BAD = [
     ("inflow buffer shorter than the kernel support", _set(["inflow", 0, "lo"], [-0.02, 0.02]),
      "inflow.0: the buffer is 0.02 m long; allowed >= the kernel support 2 h = 0.03 m"),
+    ("inflow buffer overlapping a water block", _set(["fluid", "blocks"], [{"lo": [-0.01, 0.02], "hi": [0.3, 0.11]}]),
+     "fluid.blocks.0 [[-0.01, 0.02], [0.3, 0.11]] overlaps inflow.0"),
     ("inflow without a velocity", lambda d: d["inflow"][0].pop("velocity"), "`inflow.0.velocity`: missing required"),
     ("inflow velocity negative", _set(["inflow", 0, "velocity"], -0.4), "`inflow.0.velocity`: Input should be greater"),
     ("inflow profile not increasing", _set(["inflow", 0, "profile"], [[0.05, 1.0], [0.03, 1.0]]),

@@ -19,7 +19,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-from lmpsed.experiments.settling import read_dump_frame, wake_rings  # noqa: E402
+from lmpsed.dumps import read_dump_frame  # noqa: E402
+from lmpsed.experiments.settling import wake_rings  # noqa: E402
 
 
 def main(argv=None):

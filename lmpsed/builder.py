@@ -279,7 +279,7 @@ def _settings(case: Case, system: System) -> None:
     r, o = case.run, case.output
     system.run = SimpleNamespace(time=r.time, thermo_interval=r.thermo_interval, output_interval=r.output_interval,
                                  dump_interval=r.dump_interval, dump_every=o.dump_every,
-                                 dump_quantities=list(o.dump_quantities))
+                                 dump_quantities=list(o.dump_quantities), vtk=o.vtk)
     system.timeseries = dict(o.timeseries)
 
 

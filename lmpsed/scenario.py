@@ -383,7 +383,9 @@ class Output(Strict):
     MDAnalysis and OVITO)."""
     timeseries: dict[str, str] = {}       # e.g. {"fluid/max_height" = "bound(fluid,ymax)"}
     dump_every: Annotated[int, Field(ge=0)] = 0                # steps between dumps (0 = none)
-    dump_quantities: list[str] = ["id", "type", "x", "y", "z", "vx", "vy", "vz", "diameter"]
+    # LAMMPS dump custom attributes, and "rho" = the SPH density (compute sph/rho/atom; the pressure follows from it)
+    dump_quantities: list[str] = ["id", "type", "x", "y", "z", "vx", "vy", "vz", "diameter", "rho"]
+    vtk: bool = False    # also write the dumps as ParaView files (vtk/particles.pvd, lmpsed.export) when the run ends
     profiles: list[Profile] = []
     sections: list[Section] = []
 

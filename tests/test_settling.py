@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, lmpsed_cmd
-from lmpsed.experiments.settling import read_dump_frame, steady_window, wake_rings
+from lmpsed.dumps import read_dump_frame
+from lmpsed.experiments.settling import steady_window, wake_rings
 
 CASE = ROOT / "cases" / "settling" / "A.toml"
 SHORT = ["--set", "grains.0.hold_until=0.5", "--set", "run.time=1.4", "--quiet"]

@@ -20,8 +20,15 @@ def outputs_part(system: System, dt: float) -> Part:
     if run.dump_interval > 0:
         every = max(1, int(round(run.dump_interval / dt)))
     if every > 0:
+        quantities = list(run.dump_quantities)
+        if "rho" in quantities:   # the SPH density is no dump attribute: a per-atom compute (lmpsed.dumps reads it)
+            if system.fluid is None:
+                quantities.remove("rho")
+            else:
+                part.outputs.append((60, "compute         dump_rho all sph/rho/atom"))
+                quantities[quantities.index("rho")] = "c_dump_rho"
         part.outputs.append((60, f"dump            particles all custom {every} dump.lammpstrj "
-                                 f"{' '.join(run.dump_quantities)}"))
+                                 f"{' '.join(quantities)}"))
         part.outputs.append((60, "dump_modify     particles sort id"))
     return part
 

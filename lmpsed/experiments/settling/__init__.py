@@ -301,31 +301,6 @@ T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8:
 WAKE_RINGS = [(1.0, 1.667), (1.667, 2.333), (2.333, 3.333)]   # in radii: [r_s, r_s + ds), ... at ds = 0.01 m
 
 
-def read_dump_frame(path, step: int | None = None):
-    """The LAMMPS text dump frame at ``step`` (None: the last one): column names and the array."""
-    found = None
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                break
-            if line.startswith("ITEM: TIMESTEP"):
-                s = int(f.readline())
-                f.readline()
-                n = int(f.readline())
-                for _ in range(4):
-                    f.readline()
-                cols = f.readline().split()[2:]
-                rows = [f.readline() for _ in range(n)]
-                if step is None or s == step:
-                    found = (cols, rows)
-                    if step is not None:
-                        break
-    if found is None:
-        raise ValueError(f"{path}: no frame at step {step}" if step is not None else f"{path}: no frame")
-    return found[0], np.loadtxt(found[1])
-
-
 def wake_rings(cols, a, radius, grain_type=3, fluid_type=1, rings=WAKE_RINGS) -> dict:
     """Fluid particles in rings around a 2D body (radii in units of ``radius``), ahead of (below) and behind
     (above) its centre, from one dump frame; with the body's centre and vertical velocity."""

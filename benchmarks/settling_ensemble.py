@@ -11,12 +11,15 @@ by k ds / N (k = 0 .. N-1; at most one spacing, 2-17 % of the wall gap, so the w
 mean, sample standard deviation, the standard error of the mean and a 95 % Student-t interval, against the
 target. Extra ``--set`` overrides go to every member. Writes DIR/ensemble.json and DIR/ensemble.md
 (DIR default runs/benchmarks/settling_ensemble/<case name>).
+
+The runs are the points of a sweep over the release point (``lmpsed.sweep.run_point``: a member that finished is
+not run again, an interrupted one is resumed), the same as
+``lmpsed sweep CASE --grid "grains.0.center=[x0, y0],[x0 + ds/N, y0],..."`` plus the ensemble statistics.
 """
 from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -25,21 +28,16 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from lmpsed.scenario import load_case  # noqa: E402
 from lmpsed.experiments.settling import ensemble_offsets, ensemble_summary  # noqa: E402
+from lmpsed.sweep import run_point  # noqa: E402
 
-def run_member(lmpsed: Path, case_file: Path, center, offset: float, sets: list[str], out: Path) -> dict:
-    pos = [center[0] + offset] + list(center[1:])
-    cmd = [str(lmpsed), "run", str(case_file), "--out", str(out), "--quiet",
-           "--set", f"grains.0.center=[{', '.join(repr(float(c)) for c in pos)}]"]
-    for s in sets:
-        cmd += ["--set", s]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+def member_row(out: Path, offset: float, action: dict) -> dict:
     res = json.loads((out / "results.json").read_text()) if (out / "results.json").exists() else {}
     m = res.get("metrics", {})
-    return {"offset": offset, "dir": str(out), "status": res.get("status", f"failed (exit {proc.returncode})"),
+    return {"offset": offset, "dir": str(out), "status": res.get("status", action["status"]),
             "terminal_velocity": m.get("terminal_velocity"), "uncertainty": m.get("terminal_velocity_uncertainty"),
             "steady": m.get("steady"), "steady_window": m.get("steady_window"),
             "target": m.get("terminal_velocity_target"), "wall_time_s": res.get("wall_time_s"),
-            "stderr_tail": proc.stderr[-2000:] if proc.returncode else ""}
+            "action": action["action"]}
 
 
 def main(argv=None):
@@ -57,12 +55,15 @@ def main(argv=None):
         ap.error(f"{args.case}: needs a settling case with one grain")
     out = args.out or ROOT / "runs/benchmarks/settling_ensemble" / case.case.name
     out.mkdir(parents=True, exist_ok=True)
-    lmpsed = Path(sys.executable).parent / "lmpsed"
     offsets = ensemble_offsets(case.fluid.spacing, args.members)
     center = case.grains[0].center
+    points = [{"grains.0.center": [center[0] + o] + list(center[1:])} for o in offsets]
+
+    def member(k):   # one point of a sweep over the release point (a finished member is not run again)
+        folder = out / f"member{k:02d}"
+        return member_row(folder, offsets[k], run_point(args.case, folder, points[k], args.sets))
     with ThreadPoolExecutor(args.jobs) as pool:
-        rows = list(pool.map(lambda ko: run_member(lmpsed, args.case, center, ko[1], args.sets,
-                                                   out / f"member{ko[0]:02d}"), enumerate(offsets)))
+        rows = list(pool.map(member, range(len(offsets))))
     ok = [r for r in rows if r["terminal_velocity"] is not None and r["steady"]]
     target = next((r["target"] for r in rows if r["target"]), None)
     summ = ensemble_summary([r["terminal_velocity"] for r in ok], target) if len(ok) >= 2 and target else None

@@ -1,4 +1,5 @@
-"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``, ``check``, ``calibrate``, ``report``.
+"""The ``lmpsed`` command: ``info``, ``build-plugin``, ``deck``, ``run``, ``resume``, ``check``, ``calibrate``,
+``report``, ``sweep``, ``batch``, ``export``, ``plot``, ``movie``.
 
 ``lmpsed run CASE.toml [--out DIR] [--np N] [--set key=value ...]`` validates the case (before LAMMPS
 starts), writes the deck, runs it (in this process, or under ``mpirun -np N``) and writes the result files.
@@ -230,6 +231,108 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _run_dir(path) -> Path:
+    d = Path(path)
+    if not (d / "system.json").exists():
+        print(f"lmpsed: {d}: not a run folder (no system.json; run the case with lmpsed run first)", file=sys.stderr)
+        raise SystemExit(2)
+    return d
+
+
+def _parse_times(text):
+    if text is None:
+        return None
+    try:
+        return [float(t) for t in text]
+    except ValueError:
+        print(f"lmpsed: --time {' '.join(text)}: expected times in s, e.g. --time 0 0.5 1.0", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _cmd_export(args) -> int:
+    from .export import write_vtk
+
+    d = _run_dir(args.run)
+    if not args.vtk:
+        print("lmpsed: export needs a format: --vtk", file=sys.stderr)
+        return 2
+    if args.every < 1:
+        print(f"lmpsed: --every must be >= 1, got {args.every}", file=sys.stderr)
+        return 2
+    paths = write_vtk(d, args.out, every=args.every, times=_parse_times(args.time))
+    print(f"wrote {len(paths) - 2} particle frames, {paths[0]} (open it in ParaView) and {paths[1]}")
+    return 0
+
+
+def _cmd_plot(args) -> int:
+    from . import plots
+
+    d = _run_dir(args.run)
+    try:
+        paths = [] if args.series_only else plots.snapshot(d, _parse_times(args.time), args.color, args.out)
+        if not args.no_series:
+            paths.append(plots.series(d, args.out))
+    except ValueError as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        return 2
+    for p in paths:
+        print(f"wrote {p}")
+    return 0
+
+
+def _cmd_movie(args) -> int:
+    from . import plots
+
+    d = _run_dir(args.run)
+    if args.fps < 1 or args.every < 1:
+        print(f"lmpsed: --fps and --every must be >= 1 (got {args.fps}, {args.every})", file=sys.stderr)
+        return 2
+    try:
+        p = plots.movie(d, args.out, args.color, args.fps, args.every, args.format)
+    except ValueError as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {p}")
+    return 0
+
+
+def _cmd_sweep(args) -> int:
+    from .scenario import CaseError
+    from .sweep import parse_grid, run_sweep
+
+    if args.jobs < 1:
+        print(f"lmpsed: --jobs must be >= 1, got {args.jobs}", file=sys.stderr)
+        return 2
+    try:
+        grid = parse_grid(args.grid)
+        out = Path(args.out or f"runs/sweep/{Path(args.case).stem}")
+        s = run_sweep(args.case, grid, out, jobs=args.jobs, metrics=args.metric, extra_sets=args.set, np_=args.np)
+    except (CaseError, ValueError) as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        return 2
+    bad = [p["name"] for p in s["points"] if p["status"] != "ok"]
+    print(f"lmpsed: sweep table {out / 'sweep.md'} ({len(s['points'])} points"
+          + (f"; not finished: {', '.join(bad)}" if bad else "") + ")")
+    return 1 if bad else 0
+
+
+def _cmd_batch(args) -> int:
+    from .batch import write_job
+    from .scenario import CaseError
+
+    out = Path(args.out or f"runs/{Path(args.case).stem}")
+    try:
+        script, deck = write_job(args.case, out, args.np, args.scheduler, args.time, args.resume, args.set,
+                                 job_name=args.job_name, partition=args.partition, account=args.account,
+                                 launcher=args.launcher)
+    except (CaseError, ValueError) as exc:
+        print(f"lmpsed: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {script} (submit with {'sbatch' if args.scheduler == 'slurm' else 'qsub'} {script}) and its deck "
+          f"{deck}")
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="lmpsed", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -292,8 +395,64 @@ def main(argv=None) -> int:
     s.add_argument("--runs", help="folder of the runs (default runs/<experiment>)")
     s.add_argument("--out", help="report folder (default: the runs folder)")
     s.set_defaults(func=_cmd_report)
+    _workflow_commands(sub)
     args = p.parse_args(argv)
     return args.func(args)
+
+
+def _workflow_commands(sub) -> None:
+    """``sweep``, ``batch``, ``export``, ``plot``, ``movie``."""
+    from .plots import COLORS
+
+    s = sub.add_parser("sweep", help="run the product of a grid of case values and tabulate their metrics")
+    s.add_argument("case", help="case file (TOML)")
+    s.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...", required=True,
+                   help="a case key and its values (repeatable: the points are the product)")
+    s.add_argument("--jobs", type=int, default=1, help="points run at the same time (default 1)")
+    s.add_argument("--np", type=int, default=1, help="MPI ranks per point")
+    s.add_argument("--out", help="sweep folder (default runs/sweep/<case>)")
+    s.add_argument("--metric", action="append", default=None, metavar="NAME",
+                   help="a results.json metric for the table (repeatable; default every numeric metric)")
+    s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="overrides for every point")
+    s.set_defaults(func=_cmd_sweep)
+    s = sub.add_parser("batch", help="write a Slurm or PBS job script (and the deck) that runs or resumes a case")
+    s.add_argument("case", help="case file (TOML)")
+    s.add_argument("--np", type=int, required=True, help="MPI ranks")
+    s.add_argument("--scheduler", choices=["slurm", "pbs"], required=True)
+    s.add_argument("--time", required=True, metavar="HH:MM:SS", help="wall-time limit of the job")
+    s.add_argument("--resume", action="store_true",
+                   help="the job goes on from the run folder's last checkpoint when there is one")
+    s.add_argument("--out", help="run folder (default runs/<case file name>)")
+    s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="case overrides")
+    s.add_argument("--job-name")
+    s.add_argument("--partition", help="Slurm partition / PBS queue")
+    s.add_argument("--account")
+    s.add_argument("--launcher", choices=["mpirun", "srun"], default="mpirun",
+                   help="mpirun of the mpich wheel (default) or Slurm's srun")
+    s.set_defaults(func=_cmd_batch)
+    s = sub.add_parser("export", help="write a run's particles and boundaries for ParaView (VTK .vtp + .pvd)")
+    s.add_argument("run", help="run folder")
+    s.add_argument("--vtk", action="store_true", help="VTK XML PolyData per frame and a .pvd collection")
+    s.add_argument("--out", help="output folder (default RUN/vtk)")
+    s.add_argument("--every", type=int, default=1, help="every N-th dump frame (default 1)")
+    s.add_argument("--time", nargs="+", metavar="T", help="only the frames closest to these times (s)")
+    s.set_defaults(func=_cmd_export)
+    s = sub.add_parser("plot", help="PNG pictures of a run's particles and time series")
+    s.add_argument("run", help="run folder")
+    s.add_argument("--time", nargs="+", metavar="T", help="times (s) of the snapshots (default: the last frame)")
+    s.add_argument("--color", choices=COLORS, default="velocity")
+    s.add_argument("--out", help="output folder (default RUN/plots)")
+    s.add_argument("--no-series", action="store_true", help="no time-series plot")
+    s.add_argument("--series-only", action="store_true", help="only the time-series plot")
+    s.set_defaults(func=_cmd_plot)
+    s = sub.add_parser("movie", help="an animation (GIF or MP4) of a run's particle dumps")
+    s.add_argument("run", help="run folder")
+    s.add_argument("--color", choices=COLORS, default="velocity")
+    s.add_argument("--format", choices=["gif", "mp4"], default="gif")
+    s.add_argument("--fps", type=int, default=10)
+    s.add_argument("--every", type=int, default=1, help="every N-th dump frame")
+    s.add_argument("--out", help="output folder (default RUN/plots)")
+    s.set_defaults(func=_cmd_movie)
 
 
 if __name__ == "__main__":

@@ -156,10 +156,24 @@ def _execute(case, system, deck, out, results, series, h5, t_wall0, progress, re
     h5.write_arrays(_analyse(case, system, series, results, wall))
     if error:
         results["status"], results["error"] = "failed", error
+    _export_vtk(system, out, results)
     _write_json(out, results)
     if error:
         raise RunFailed(error, results)
     return results
+
+
+def _export_vtk(system, out: Path, results: dict) -> None:
+    """``[output] vtk = true``: the dumps (or the initial and final state) as ParaView files in ``out/vtk``."""
+    if not getattr(system.run, "vtk", False) or not is_root():
+        return
+    from .export import write_vtk
+
+    try:
+        paths = write_vtk(out)
+        results["files"]["vtk"] = str(paths[0].relative_to(out))
+    except Exception as exc:   # the pictures must not hide the run's outcome
+        results["vtk_error"] = f"{type(exc).__name__}: {exc}"
 
 
 def _preflight(case: Case, system, results: dict) -> None:
@@ -248,6 +262,24 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
         start = end
 
 
+def _progress_bar(total: int, initial: int, dt: float):
+    """A tqdm bar of the steps with its ETA on a terminal (rank 0); None elsewhere (a log, CI: the plain progress
+    line every 2 s instead)."""
+    import sys
+
+    if not is_root() or not sys.stderr.isatty():
+        return None
+    import shutil
+
+    from tqdm import tqdm
+
+    width, rows = shutil.get_terminal_size((100, 24))
+    if rows < 2:      # a terminal of no size (a pty nobody sized): tqdm would draw nothing
+        return None
+    return tqdm(total=total, initial=initial, unit="step", ncols=width if width >= 60 else 100, mininterval=0.5,
+                desc=f"{total * dt:.4g} s simulated", file=sys.stderr)
+
+
 JSON_EVERY_S = 1.0    # s of wall time: results.json brought up to date after a chunk at most this often
 
 
@@ -267,6 +299,14 @@ class _Chunks:
         step, t_run0 = (resume or {}).get("step", 0), time.perf_counter()
         step0, last_print, last_json = step, t_run0, -math.inf
         last_ckpt = t_run0
+        bar = _progress_bar(total, step0, self.deck.dt) if self.progress else None
+        try:
+            return self._loop(resume, total, step, step0, t_run0, last_print, last_json, last_ckpt, bar)
+        finally:
+            if bar is not None:
+                bar.close()
+
+    def _loop(self, resume, total, step, step0, t_run0, last_print, last_json, last_ckpt, bar) -> int:
         for step, stage_done in run_chunks(self.eng, self.deck, self.out, resume):
             _sample(self.eng, self.deck, self.series, step)
             if step == 0:
@@ -279,7 +319,10 @@ class _Chunks:
             if now - last_json >= JSON_EVERY_S:     # a write costs ~2 ms: short chunks of fast runs add up
                 _write_json(self.out, self.results)
                 last_json = now
-            if self.progress and now - last_print > 2.0:
+            if bar is not None:
+                bar.update(step - bar.n)
+                bar.set_postfix_str(f"t = {step * self.deck.dt:.4f} s", refresh=False)
+            elif self.progress and now - last_print > 2.0:
                 rate = (step - step0) / (now - t_run0)
                 eta = (total - step) / rate if rate > 0 else float("nan")
                 root_print(f"  t = {step * self.deck.dt:8.4f} / {total * self.deck.dt:.4f} s  step {step:8d}  "

@@ -1,5 +1,6 @@
 # Two commands do all set-up on a fresh machine:
 #   make demo   creates .venv/, installs lmpsed and its dependencies, builds the plugin, runs the default case
+#               (a grain under water on a load cell, cases/demo/buoyancy_2d.toml) and draws it (runs/demo/plots/)
 #   make test   the same set-up, then the default test suite
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -23,7 +24,8 @@ setup: $(VENV)/.installed liggghts
 	$(VENV)/bin/lmpsed build-plugin
 
 demo: setup
-	$(VENV)/bin/lmpsed run cases/demo/settling_2d.toml --out runs/demo
+	$(VENV)/bin/lmpsed run cases/demo/buoyancy_2d.toml --out runs/demo
+	$(VENV)/bin/lmpsed plot runs/demo --color pressure
 
 test: setup
 	$(PY) -m pytest -q

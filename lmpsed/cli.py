@@ -305,8 +305,11 @@ def _cmd_sweep(args) -> int:
         return 2
     try:
         grid = parse_grid(args.grid)
-        out = Path(args.out or f"runs/sweep/{Path(args.case).stem}")
-        s = run_sweep(args.case, grid, out, jobs=args.jobs, metrics=args.metric, extra_sets=args.set, np_=args.np)
+        if not grid and len(args.case) < 2:
+            raise ValueError("a sweep needs at least one --grid key=v1,v2,... (or several case files)")
+        out = Path(args.out or f"runs/sweep/{Path(args.case[0]).stem}")
+        s = run_sweep(args.case if len(args.case) > 1 else args.case[0], grid, out, jobs=args.jobs,
+                      metrics=args.metric, extra_sets=args.set, np_=args.np, rerun=args.rerun)
     except (CaseError, ValueError) as exc:
         print(f"lmpsed: {exc}", file=sys.stderr)
         return 2
@@ -405,9 +408,10 @@ def _workflow_commands(sub) -> None:
     from .plots import COLORS
 
     s = sub.add_parser("sweep", help="run the product of a grid of case values and tabulate their metrics")
-    s.add_argument("case", help="case file (TOML)")
-    s.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...", required=True,
+    s.add_argument("case", nargs="+", help="case file(s) (TOML); several are one more axis of the product")
+    s.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
                    help="a case key and its values (repeatable: the points are the product)")
+    s.add_argument("--rerun", action="store_true", help="run every point again (timing); default: skip finished")
     s.add_argument("--jobs", type=int, default=1, help="points run at the same time (default 1)")
     s.add_argument("--np", type=int, default=1, help="MPI ranks per point")
     s.add_argument("--out", help="sweep folder (default runs/sweep/<case>)")

@@ -1,7 +1,8 @@
 """Parameter sweeps: the product of a grid of case values, one ``lmpsed run`` per point, one table.
 
-``lmpsed sweep CASE --grid key=v1,v2 [--grid key2=...] [--jobs J] [--out DIR] [--metric NAME ...]`` runs every
-point of the product (J at a time, each its own process) into ``DIR/<point>/``, and writes ``DIR/sweep.csv``,
+``lmpsed sweep CASE [CASE ...] --grid key=v1,v2 [--grid key2=...] [--jobs J] [--out DIR] [--metric NAME ...]``
+runs every point of the product (J at a time, each its own process; several case files are one more axis of it)
+into ``DIR/<point>/``, and writes ``DIR/sweep.csv``,
 ``DIR/sweep.md`` (the grid values and the chosen metrics of each point, with its status and wall time),
 ``DIR/sweep.png`` (the first metric against the first grid key, a line per value of the others) and
 ``DIR/sweep.json`` (the grid and the points). A point whose ``results.json`` says ``"ok"`` is not run again, so a
@@ -41,8 +42,6 @@ def parse_grid(items: list[str]) -> list[tuple[str, list]]:
         if key.strip() in dict(grid):
             raise CaseError(f"--grid {key.strip()}: given twice")
         grid.append((key.strip(), values))
-    if not grid:
-        raise CaseError("a sweep needs at least one --grid key=v1,v2,...")
     return grid
 
 
@@ -138,29 +137,42 @@ def run_point(case_file, folder: Path, point: dict, extra_sets=(), np_: int = 1)
 
 
 def run_sweep(case_file, grid, out, jobs: int = 1, metrics=None, extra_sets=(), np_: int = 1,
-              log=print) -> dict:
-    """Run every point of ``grid`` (from :func:`parse_grid`) for ``case_file`` into ``out``; write the table, the
-    plot and ``sweep.json``; return the summary (``points``: grid values, status, action, metrics)."""
+              log=print, rerun: bool = False) -> dict:
+    """Run every point of ``grid`` (from :func:`parse_grid`) for ``case_file`` (one path, or a list of paths: the
+    case files are then one more axis of the product, the points named by their stems) into ``out``; write the table, the
+    plot and ``sweep.json``; return the summary (``points``: case, grid values, status, action, metrics).
+    ``rerun``: run every point again (a timing benchmark), else finished points are skipped."""
     from .scenario import load_case
 
+    multi = isinstance(case_file, (list, tuple))    # a list of case files: one more axis, named by their stems
+    cases = [Path(c) for c in (case_file if multi else [case_file])]
+    if len({c.stem for c in cases}) != len(cases):
+        raise ValueError("two case files of the sweep have the same name; a point's folder is named after it")
+    if not grid and not multi:
+        raise ValueError("a sweep needs a --grid key=v1,v2,... or a list of case files")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    pts = points(grid)
-    for p in pts:     # every point validated before any run starts (a bad value names its field)
-        load_case(case_file, [*extra_sets, *_sets(p)])
-    names = [point_name(p) for p in pts]
+    pts = [(c, p) for c in cases for p in points(grid)]
+    for c, p in pts:     # every point validated before any run starts (a bad value names its field)
+        load_case(c, [*extra_sets, *_sets(p)])
+    names = [("_".join(x for x in (c.stem, point_name(p)) if x) if multi else point_name(p)) for c, p in pts]
     if len(set(names)) != len(names):
         raise ValueError("two grid points share a folder name; use values that differ in their text")
-    (out / "sweep.json").write_text(json.dumps({"case": str(case_file), "grid": grid, "extra_sets": list(extra_sets),
-                                                "points": [{"name": n, "values": p} for n, p in zip(names, pts)]},
+    head = {"cases": [str(c) for c in cases], "grid": grid, "extra_sets": list(extra_sets)}
+    (out / "sweep.json").write_text(json.dumps({**head, "points": [{"name": n, "case": str(c), "values": p}
+                                                                   for n, (c, p) in zip(names, pts)]},
                                                indent=2) + "\n")
+    if rerun:
+        for n in names:
+            if (out / n / "results.json").exists():
+                (out / n / "results.json").unlink()
     todo = [i for i, n in enumerate(names) if status_of(out / n) != "ok"]
-    log(f"lmpsed: sweep of {case_file}: {len(pts)} points, {len(pts) - len(todo)} finished before, "
-        f"{len(todo)} to run ({jobs} at a time) -> {out}")
+    log(f"lmpsed: sweep of {', '.join(map(str, cases))}: {len(pts)} points, {len(pts) - len(todo)} finished "
+        f"before, {len(todo)} to run ({jobs} at a time) -> {out}")
     done = {i: {"action": "skipped", "status": "ok", "wall_time_s": 0.0} for i in range(len(pts)) if i not in todo}
 
     def one(i):
-        r = run_point(case_file, out / names[i], pts[i], extra_sets, np_)
+        r = run_point(pts[i][0], out / names[i], pts[i][1], extra_sets, np_)
         log(f"  [{names[i]}] {r['action']}: {r['status']} in {r['wall_time_s']:.1f} s")
         return i, r
 
@@ -168,15 +180,17 @@ def run_sweep(case_file, grid, out, jobs: int = 1, metrics=None, extra_sets=(), 
         for i, r in pool.map(one, todo):
             done[i] = r
     rows = []
-    for i, (n, p) in enumerate(zip(names, pts)):
+    for i, (n, (c, p)) in enumerate(zip(names, pts)):
         res = _results(out / n)
-        rows.append({"name": n, "values": p, "status": res.get("status", "missing"), "action": done[i]["action"],
-                     "wall_time_s": res.get("wall_time_s"), "metrics": res.get("metrics", {})})
+        rows.append({"name": n, "case": str(c), "values": ({"case": c.stem} if multi else {}) | p,
+                     "status": res.get("status", "missing"), "action": done[i]["action"],
+                     "run_wall_time_s": done[i]["wall_time_s"], "wall_time_s": res.get("wall_time_s"),
+                     "metrics": res.get("metrics", {})})
     chosen = list(metrics) if metrics else _numeric_keys(rows)
     if _STOP["signal"] is not None:
         log(f"lmpsed: sweep stopped by signal {_STOP['signal']}: start it again to finish the missing points")
-    summary = {"case": str(case_file), "grid": grid, "metrics": chosen, "points": rows,
-               "files": write_table(out, grid, rows, chosen)}
+    table_grid = ([("case", [c.stem for c in cases])] if multi else []) + list(grid)
+    summary = {**head, "metrics": chosen, "points": rows, "files": write_table(out, table_grid, rows, chosen)}
     (out / "sweep.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
     return summary
 
@@ -233,12 +247,14 @@ def write_table(out: Path, grid, rows, metrics) -> list[str]:
     """``sweep.csv``, ``sweep.md`` and ``sweep.png`` of the points; the file names."""
     keys = [k for k, _ in grid]
     head = ["point", *keys, "status", "wall_time_s", *metrics]
-    table = [[r["name"], *[_cell(r["values"][k]) for k in keys], r["status"], _cell(r["wall_time_s"]),
-              *[_cell(r["metrics"].get(m)) for m in metrics]] for r in rows]
-    with open(out / "sweep.csv", "w", newline="") as f:
+    def table(cell):
+        return [[r["name"], *[cell(r["values"][k]) for k in keys], r["status"], cell(r["wall_time_s"]),
+                 *[cell(r["metrics"].get(m)) for m in metrics]] for r in rows]
+    with open(out / "sweep.csv", "w", newline="") as f:    # full precision here, 6 digits in the Markdown
         w = csv.writer(f)
         w.writerow(head)
-        w.writerows(table)
+        w.writerows(table(lambda v: json.dumps(v) if isinstance(v, list) else ("" if v is None else str(v))))
+    table = table(_cell)
     md = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     md += ["| " + " | ".join(row) + " |" for row in table]
     (out / "sweep.md").write_text("\n".join(md) + "\n")

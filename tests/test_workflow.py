@@ -207,6 +207,24 @@ def test_sweep_table_and_restart_after_kill(tmp_path):
     assert (out / "sweep.png").stat().st_size > 0
 
 
+def test_sweep_over_case_files(tmp_path):
+    """Several case files are one more axis of the sweep: a point per file (named after it) and grid value."""
+    files = [ROOT / "cases/buoyancy/A2d_rho2800_ds0.01.toml", ROOT / "cases/buoyancy/A2d_rho500_ds0.01.toml"]
+    proc = subprocess.run(lmpsed_cmd("sweep", *files, "--grid", "fluid.alpha=0.5,1.0", "--set", "run.time=0.05",
+                                     "--set", "analysis.window=[0.025, 0.05]", "--metric", "submerged_weight_exact",
+                                     "--jobs", "2", "--out", tmp_path), capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    with open(tmp_path / "sweep.csv") as f:
+        import csv
+        table = list(csv.DictReader(f))
+    assert [(r["case"], r["fluid.alpha"]) for r in table] == [
+        ("A2d_rho2800_ds0.01", "0.5"), ("A2d_rho2800_ds0.01", "1.0"), ("A2d_rho500_ds0.01", "0.5"),
+        ("A2d_rho500_ds0.01", "1.0")]
+    w = [float(r["submerged_weight_exact"]) for r in table]   # (rho_s - rho_f) g pi r^2 of each file's grain
+    assert w[0] == w[1] == pytest.approx((2800 - 998.21) * 9.81 * np.pi * 0.015 ** 2, rel=1e-9)
+    assert w[2] == pytest.approx((500 - 998.21) * 9.81 * np.pi * 0.015 ** 2, rel=1e-9)
+
+
 def test_sweep_refuses_a_bad_point_before_running(tmp_path):
     proc = subprocess.run(lmpsed_cmd("sweep", DEMO, "--grid", "run.cfl=0.1,0.9", "--out", tmp_path / "s"),
                           capture_output=True, text=True)

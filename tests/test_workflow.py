@@ -207,6 +207,37 @@ def test_sweep_table_and_restart_after_kill(tmp_path):
     assert (out / "sweep.png").stat().st_size > 0
 
 
+def test_sweep_sigterm_interrupts_the_points_and_a_restart_resumes_them(tmp_path):
+    """SIGTERM to the sweep is passed on to its running points: each writes a checkpoint and stops as
+    "interrupted"; the next start resumes them from their checkpoints (not from zero) and finishes them."""
+    out = tmp_path / "sweep"
+    cmd = lmpsed_cmd("sweep", DEMO, "--grid", "grains.0.density=2000,2800", "--set", "run.time=1.5", "--set",
+                     "grains.0.hold_until=0.05", "--jobs", "2", "--metric", "max_settling_velocity", "--out", out)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    names = ["density-2000", "density-2800"]
+
+    def steps(n):
+        try:
+            return json.loads((out / n / "results.json").read_text()).get("steps", 0)
+        except (FileNotFoundError, json.JSONDecodeError):
+            return 0
+    t0 = time.time()
+    while not all(steps(n) > 500 for n in names):
+        assert proc.poll() is None and time.time() - t0 < 120, proc.stdout.read()
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGTERM)
+    text = proc.communicate(timeout=120)[0]
+    assert "stopped by signal" in text
+    for n in names:
+        res = json.loads((out / n / "results.json").read_text())
+        assert res["status"] == "interrupted" and (out / n / "checkpoint").exists(), text
+    again = subprocess.run(cmd, capture_output=True, text=True)
+    assert again.returncode == 0 and again.stdout.count("resumed: ok") == 2, again.stdout + again.stderr
+    for n in names:
+        res = json.loads((out / n / "results.json").read_text())
+        assert res["status"] == "ok" and res["resumed"][0]["from_step"] > 500
+
+
 def test_sweep_over_case_files(tmp_path):
     """Several case files are one more axis of the sweep: a point per file (named after it) and grid value."""
     files = [ROOT / "cases/buoyancy/A2d_rho2800_ds0.01.toml", ROOT / "cases/buoyancy/A2d_rho500_ds0.01.toml"]

@@ -9,8 +9,9 @@ library, the one ParaView is built on: its files are what ParaView expects, and 
   (grains at their size: use ParaView's Point Gaussian representation scaled by ``radius``), ``density`` and
   ``pressure`` (Tait, SPH particles) where the density was dumped;
 - ``particles.pvd``: the collection with the frames' times in s (open this one in ParaView);
-- ``boundaries.vtp``: the walls (force-law planes, prisms, cylinders, spheres), inlet buffers and sinks as
-  surfaces (lines in 2D), with cell data ``kind`` (0 wall, 1 inlet, 2 sink) and ``index``.
+- ``boundaries.vtp``: the walls (force-law planes, prisms, cylinders, spheres; the boxes of fixed wall
+  particles), inlet buffers and sinks as surfaces (lines in 2D), with cell data ``kind`` (0 force-law wall,
+  1 inlet, 2 sink, 3 box of wall particles) and ``index``.
 
 2D runs are written in the z = 0 plane.
 """
@@ -25,7 +26,7 @@ import numpy as np
 from .builder import BOUNDARY, FLUID
 
 KINDS = {"fluid": 0, "boundary": 1, "grain": 2, "grain_surface": 3, "inflow_buffer": 4}
-BOUNDARY_KINDS = {"wall": 0, "inflow": 1, "outflow": 2}
+BOUNDARY_KINDS = {"wall": 0, "inflow": 1, "outflow": 2, "particle_wall": 3}
 
 
 def _vtk():
@@ -234,6 +235,8 @@ def boundaries_polydata(system):
     pieces = [("wall", w.index, w.region) for w in system.walls]
     from .scenario import Region
 
+    for i, w in enumerate(system.particle_walls, start=1):     # boxes of fixed particles (also in the dumps)
+        pieces.append(("particle_wall", i, Region(style="block", lo=w["lo"], hi=w["hi"])))
     for f in system.inflows:
         pieces.append(("inflow", f["index"], Region(style="block", lo=f["lo"], hi=f["hi"])))
     for f in system.outflows:

@@ -79,7 +79,8 @@ def test_vtk_output_reads_back_as_the_dump(default_run, tmp_path):
     slope = np.polyfit(depth, vtp["pressure"][fluid], 1)[0]
     assert slope == pytest.approx(998.21 * 9.81, rel=0.10)
     b = read_vtp(tmp_path / "vtk/boundaries.vtp")
-    assert b["n_cells"] == len(system.walls) >= 1 and set(b["cell/kind"]) == {0}
+    assert b["n_cells"] == len(system.walls) + len(system.particle_walls) == 3       # the bottom, the side walls
+    assert sorted(b["cell/kind"]) == [0, 3, 3]
     # output.vtk = true wrote the same files at the end of the run itself
     res = json.loads((default_run / "results.json").read_text())
     assert res["files"]["vtk"] == "vtk/particles.pvd" and read_pvd(default_run / "vtk/particles.pvd") == entries

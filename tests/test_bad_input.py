@@ -121,6 +121,9 @@ CHANNEL_BAD = [
      "analysis.profile = 'elsewhere': no such output.profiles entry"),
     ("wall friction negative", _set(["walls", 0, "friction"], -0.1), "`walls.0.friction`"),
     ("wall model unknown", _set(["fluid", "wall_model"], "sticky"), "`fluid.wall_model`"),
+    ("mixing length without its bed and depth", _set(["fluid", "turbulence"], "mixing_length"),
+     "turbulence = 'mixing_length' needs turbulence_bed"),
+    ("von Karman constant out of range", _set(["fluid", "turbulence_kappa"], 0.0), "`fluid.turbulence_kappa`"),
 ]
 
 

@@ -102,6 +102,11 @@ def _pairs(system: System, part: Part) -> None:
         model, coef = viscous_model(system)
         part.pair_styles.append((30, f"sph/noslip integrate_boundary {model}"))
         part.pair_coeffs.append((30, f"{FLUID} {BOUNDARY} sph/noslip {coef} {support}"))
+    if getattr(f, "turbulence", "none") == "mixing_length":   # the eddy viscosity between fluid particles
+        axis = "y" if system.dimension == 2 else "z"
+        part.pair_styles.append((35, f"sph/mixing_length kappa {f.turbulence_kappa:.10g} axis {axis} "
+                                     f"bed {f.turbulence_bed:.10g} depth {f.turbulence_depth:.10g}"))
+        part.pair_coeffs.append((35, f"{FLUID} {FLUID} sph/mixing_length {support}"))
     split = split_args(system)
     if split:   # the pairs without the hydrostatic pressure (pair sph/split)
         part.pair_styles.append((20, f"sph/split {split}"))

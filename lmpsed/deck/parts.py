@@ -5,7 +5,7 @@ them (e.g. the fluid's integrators before the coupling's, the pair sub-styles in
 
 Order keys used (lower first):
 
-- pair styles and their coefficients: 10 SPH base style, 20 hydrostatic split, 30 no-slip overlay, 40 density
+- pair styles and their coefficients: 10 SPH base style, 20 hydrostatic split, 30 no-slip overlay, 35 eddy viscosity, 40 density
   diffusion, 50 artificial stress, 60 fluid-grain law, 70 granular contacts
 - groups: 10 fluid, 20 grains, 30 grain surfaces, 40 union groups
 - fixes: 10 SPH integrators, 15 grain-surface integrator, 20 vest sync, 25 split, 30 XSPH / shifting / Shepard,

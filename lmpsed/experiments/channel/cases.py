@@ -134,7 +134,11 @@ def periodic_case_dict() -> dict:
     MLJ law with the hydrostatic reference force (5.1, section 5.2.1; psi_eq = 1/2, d_w0 = h: nothing
     calibrated); gravity tilted by S_b, and the drive holding the discharge q = u_m h_f = 0.036 m^2/s. The bed level
     z = 0 of (5.8) is the discs' top (a stated choice: Bezzola's y_R = d_s sublayer then lies above it); the water
-    reaches h_f = 0.09 m above it. Starts at the mean velocity u_m everywhere, 10 s, averaged over [5, 10] s."""
+    reaches h_f = 0.09 m above it. Starts at the mean velocity u_m everywhere, 10 s, averaged over [5, 10] s.
+    Turbulence: water's viscosity (Morris, 1e-3 Pa s) and Prandtl's mixing-length eddy viscosity with the free-surface
+    damping of Nezu & Nakagawa, l = kappa y sqrt(1 - y/h_f), kappa = 0.41, y above the discs' top, h_f the depth
+    that the water's volume gives (pair sph/mixing_length); without it the artificial viscosity made the profile
+    laminar (40.7 % RMS, docs/channel.md)."""
     ds, d_s, length = 0.01, GRAIN, 0.6
     crest = d_s
     return {
@@ -145,7 +149,9 @@ def periodic_case_dict() -> dict:
         "domain": {"lo": [0.0, -0.02], "hi": [length, 0.3], "periodic": [True, False]},
         "gravity": {"magnitude": 9.81, "slope": math.atan(SLOPE)},
         "fluid": {"rest_density": 998.21, "sound_speed": SOUND_SPEED, "spacing": ds, "smoothing_ratio": 1.5,
-                  "alpha": 0.01, "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas",
+                  "viscosity": "morris", "dynamic_viscosity": 1.0e-3,
+                  "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas",
+                  "turbulence": "mixing_length", "turbulence_bed": crest, "turbulence_depth": FLOW_DEPTH,
                   "blocks": [{"lo": [0.0, 0.0], "hi": [length, crest + FLOW_DEPTH], "velocity": [MEAN_VELOCITY, 0.0],
                               "surface": crest + FLOW_DEPTH}]},
         "walls": [{"kind": "mlj", "grains": False, "psi_eq": 0.5, "water_column": crest + FLOW_DEPTH,

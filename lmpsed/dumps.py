@@ -131,9 +131,10 @@ def _dt(run_dir: Path) -> float:
     return float(res.get("dt") or res["derived"]["dt"])
 
 
-def frames(run_dir, every: int = 1, times=None):
+def frames(run_dir, every: int = 1, times=None, last: bool = False):
     """The particle frames of the run in ``run_dir``: every ``every``-th frame of its dump (or the frames closest to
-    ``times``, in s); a run without a dump gives its initial system and, if it ended, its final snapshot."""
+    ``times``, in s; or only the last one); a run without a dump gives its initial system and, if it ended, its final
+    snapshot (``last``: the final snapshot, or the initial system of a run that did not end)."""
     from .builder import load_system
 
     run_dir = Path(run_dir)
@@ -142,14 +143,17 @@ def frames(run_dir, every: int = 1, times=None):
     dump = run_dir / DUMP
     if dump.exists() and dump.stat().st_size > 0:
         steps = dump_steps(dump)
-        if times is not None:
+        if last:
+            keep = steps[-1:]
+        elif times is not None:
             keep = sorted({min(steps, key=lambda s: abs(s * dt - t)) for t in times})
         else:
             keep = steps[::max(1, int(every))]
         for step, lo, hi, cols, arr in read_dump_frames(dump, set(keep)):
             yield Frame(step, step * dt, lo, hi, _physical(cols, arr, system))
         return
-    yield from _system_frames(run_dir, system, dt, times)
+    out = list(_system_frames(run_dir, system, dt, times))
+    yield from (out[-1:] if last else out)
 
 
 def _system_frames(run_dir: Path, system, dt: float, times):

@@ -151,7 +151,7 @@ def snapshot(run_dir, times=None, color: str = "velocity", out=None) -> list[Pat
     out = Path(out) if out else run_dir / "plots"
     out.mkdir(parents=True, exist_ok=True)
     system = load_system(run_dir)
-    picked = list(frames(run_dir, times=times)) if times else [list(frames(run_dir))[-1]]
+    picked = list(frames(run_dir, times=times)) if times else list(frames(run_dir, last=True))
     paths = []
     for fr in picked:
         scene = _Scene(system, color)

@@ -158,11 +158,11 @@ class Fluid(Strict):
     # "no_slip" (that, and the mirrored velocity 2 v_w - <v_f> in the viscous term, Adami et al. eq. 23: pair
     # sph/noslip; without it a plain wall at rest lets the water slip, measured 0.66 ds in a 2D Poiseuille flow)
     wall_model: Literal["continuity", "extrapolate", "no_slip"] = "continuity"
-    # turbulence closure of open-channel flow (pair sph/mixing_length): Prandtl's mixing-length eddy viscosity with
-    # the free-surface damping of Nezu & Nakagawa (1993), nu_t = l^2 |S|, l = kappa y sqrt(1 - y / H), y the height
-    # above turbulence_bed (m, e.g. the crests of a bed of grains), H = turbulence_depth (m, the flow depth; in a
-    # periodic flume fixed by the water's volume), |S| the SPH strain rate; added to the viscous term between fluid
-    # particles (Morris form). "none": the viscosity of the model alone
+    # turbulence closure of a free-surface flow over a bed (pair sph/mixing_length): Prandtl's mixing-length eddy
+    # viscosity with the free-surface damping of Nezu & Nakagawa (1993), nu_t = l^2 |S|, l = kappa y sqrt(1 - y / H),
+    # y the height above turbulence_bed (m, e.g. the crests of a bed of grains), H = turbulence_depth (m, the flow
+    # depth; in a periodic flume fixed by the water's volume), |S| the SPH strain rate; added to the viscous term
+    # between fluid particles (Morris form). "none": the viscosity of the model alone
     turbulence: Literal["none", "mixing_length"] = "none"
     turbulence_kappa: Annotated[float, Field(gt=0.1, le=1.0)] = 0.41     # von Karman's constant
     turbulence_bed: float | None = None

@@ -53,8 +53,7 @@ def particle_kind(system, types) -> np.ndarray:
 
 def particles_polydata(frame, system):
     """A vtkPolyData of one frame: a vertex per particle, point data for every quantity of the frame."""
-    _, dm, _, ns = _vtk()
-    vcore = _vtk()[0]
+    vcore, dm, _, ns = _vtk()
     pts = vcore.vtkPoints()
     pts.SetData(ns.numpy_to_vtk(np.ascontiguousarray(frame.data["x"], dtype=float), deep=True))
     n = len(frame.data["x"])

@@ -244,7 +244,7 @@ def build_system(case: Case) -> System:
         body_fitted = case.coupling.method == "boundary_particles"
     if body_fitted and system.grains and case.fluid is not None:
         _body_fitted_fluid(case, system, blocks)
-    _remove_fluid_inside_grains(system)
+    _remove_fluid_inside_grains(system, _fluid_clearance(case, system))
     if case.coupling.method == "boundary_particles" and system.grains:
         _add_grain_surfaces(case, system)
     if system.grains:
@@ -255,7 +255,7 @@ def build_system(case: Case) -> System:
         system.walls.append(WallSpec(i, w.kind, w.region, w.grains, _wall_params(case, system, w)))
     _open_boundaries(case, system)
     _check_inside(case, system)
-    _check_grain_overlaps(system)
+    _check_grain_overlaps(system, beds={i for i, g in enumerate(case.grains, 1) if g.kind == "bed"})
     _check_grains_in_walls(case, system)
     experiments.hook(case.analysis.kind, "build", case, system)
     derived["timestep"] = time_step(case, system)
@@ -385,9 +385,14 @@ def _open_boundaries(case: Case, system: System) -> None:
     system.sections = [{**s.model_dump(), "width": s.width or 2.0 * ds} for s in case.output.sections]
 
 
-def _check_grain_overlaps(system: System, rel_tol: float = 1e-6) -> None:
+BED_OVERLAP = 0.05     # of the smaller radius: the contacts of a settled bed carry its weight
+
+
+def _check_grain_overlaps(system: System, rel_tol: float = 1e-6, beds=frozenset()) -> None:
     """Refuse grains that overlap each other by more than ``rel_tol`` of the smaller radius (touching is
-    allowed): a Hertz contact that starts compressed explodes on the first step."""
+    allowed): a Hertz contact that starts compressed explodes on the first step. A pair with a grain of a settled
+    bed (the entries ``beds``, kind "bed") may overlap by up to BED_OVERLAP: its contacts are at rest under the
+    bed's weight (a 2D disc is a cylinder of unit length on the Hertz law of spheres, so it overlaps more)."""
     d = system.dimension
     c = [(gs.index, k, np.asarray(x[:d], float), float(r)) for gs in system.grains
          for k, (x, r) in enumerate(zip(gs.centers, _radii(system, gs)))]
@@ -402,7 +407,9 @@ def _check_grain_overlaps(system: System, rel_tol: float = 1e-6) -> None:
         return
     i, j = pairs[:, 0], pairs[:, 1]
     gap = np.linalg.norm(pts[i] - pts[j], axis=1) - (rad[i] + rad[j])
-    bad = np.flatnonzero(gap < -rel_tol * np.minimum(rad[i], rad[j]))
+    in_bed = np.array([e in beds for e, *_ in c])
+    tol = np.where(in_bed[i] | in_bed[j], BED_OVERLAP, rel_tol)
+    bad = np.flatnonzero(gap < -tol * np.minimum(rad[i], rad[j]))
     if len(bad):
         i, j, g = int(i[bad[0]]), int(j[bad[0]]), float(gap[bad[0]])
         raise ValueError(f"grains.{c[i][0] - 1}: grain {c[i][1]} at {pts[i].tolist()} overlaps grain {c[j][1]} "
@@ -505,10 +512,19 @@ def _bed_file(gr, d: int):
     return x, np.asarray(bed.radii, float), float(bed.density)
 
 
-def _remove_fluid_inside_grains(system: System) -> None:
-    """Drop the SPH fluid particles whose centres lie inside a grain: the grain displaces that water (without
-    this, a grain placed in the water starts with fluid particles inside it, which the MLJ law expels
-    violently and which add their mass to the water). Boundary particles are kept."""
+def _fluid_clearance(case: Case, system: System) -> float:
+    """How far beyond a grain's surface the initial water is removed: 0 (inside the grain only), or for
+    ``coupling.fluid_clearance = "equilibrium"`` the MLJ law's equilibrium distance d_weq = psi_eq d_w0 (a packed
+    bed: the pore water the law would expel at once is not laid out)."""
+    if case.fluid is None or case.coupling.fluid_clearance != "equilibrium" or case.coupling.method != "mlj":
+        return 0.0
+    return case.coupling.psi_eq * case.coupling.d_w0_over_h * smoothing_length(case)
+
+
+def _remove_fluid_inside_grains(system: System, clearance: float = 0.0) -> None:
+    """Drop the SPH fluid particles whose centres lie inside a grain (or within ``clearance`` of its surface): the
+    grain displaces that water (without this, a grain placed in the water starts with fluid particles inside it,
+    which the MLJ law expels violently and which add their mass to the water). Boundary particles are kept."""
     if not system.grains or not np.any(system.type == FLUID):
         return
     d = system.dimension
@@ -517,7 +533,7 @@ def _remove_fluid_inside_grains(system: System) -> None:
     for g in system.grains:
         for c in g.centers:
             r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
-            inside |= is_fluid & (r2 < g.radius ** 2)
+            inside |= is_fluid & (r2 < (g.radius + clearance) ** 2)
     n = int(inside.sum())
     if n:
         keep = ~inside
@@ -761,7 +777,10 @@ def _check_inside(case: Case, system: System) -> None:
     pad = np.zeros(len(pts))
     is_grain = system.type >= FIRST_GRAIN
     pad[is_grain] = system.diameter[is_grain] / 2
-    bad = np.any((pts - pad[:, None] < lo) | (pts + pad[:, None] > hi), axis=1)
+    # a grain may reach across a periodic boundary (its centre inside the box)
+    per = np.array([bool(p) for p in list(system.periodic)[:d]])
+    pad2 = np.where(per[None, :], 0.0, pad[:, None])
+    bad = np.any((pts - pad2 < lo) | (pts + pad2 > hi) | (pts < lo) | (pts >= hi), axis=1)
     if np.any(bad):
         first = pts[np.argmax(bad)]
         raise ValueError(f"domain: {int(bad.sum())} particles lie outside [domain.lo, domain.hi] = "

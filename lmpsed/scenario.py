@@ -366,6 +366,9 @@ class Coupling(Strict):
     # boundary particles, psi_eq d_w0 for mlj) instead of the plain lattice, so that the hole it leaves is the
     # grain's volume; None = on for boundary_particles, off for mlj
     body_fitted_fluid: bool | None = None
+    # the initial water: removed inside the grains ("radius"), or also within the law's equilibrium distance of their
+    # surface ("equilibrium", mlj: a packed bed whose pores are smaller than the law's reach)
+    fluid_clearance: Literal["radius", "equilibrium"] = "radius"
     d_w0_over_h: Annotated[float, Field(gt=0, le=5)] = 1.0
     cutoff_over_h: Annotated[float, Field(gt=0, le=5)] | None = None   # D_w/h; default = d_w0 (repulsive only)
     psi_eq: Annotated[float, Field(gt=0, lt=1)] = 0.5                  # d_weq / h

@@ -33,7 +33,8 @@ from ..physics import dem as phys
 from .granular import PIER_SCOUR_GRAVEL, GrainMaterial, fix_wall_gran, pair_commands
 from .timestep import contact_report
 
-__all__ = ["BedSpec", "Bed", "prepare_bed", "bed_statistics", "gather_grains", "save_bed", "load_bed"]
+__all__ = ["BedSpec", "Bed", "prepare_bed", "bed_statistics", "gather_grains", "save_bed", "load_bed",
+           "PeriodicBedSpec", "prepare_periodic_bed", "periodic_bed_statistics"]
 
 
 @dataclass
@@ -226,3 +227,172 @@ def load_bed(path) -> Bed:
                float(z["porosity"]), float(z["porosity_bulk"]), float(z["height"]), float(z["ke_per_grain"]),
                float(z["ke_threshold"]), float(z["simulated_time"]), float(z["wall_time"]), float(z["dt"]),
                json.loads(str(z["info"])))
+
+
+# -- a periodic bed on a rough base (bed-load flumes) -------------------------------------------------------------
+@dataclass
+class PeriodicBedSpec:
+    """A bed for a flume periodic along the flow (x) and, in 3D, across it (y): ``layers`` layers of mobile grains of
+    diameter d poured onto a rough base of fixed grains, one layer of touching grains on the lattice of spacing d
+    (centres at ((i + 1/2) d, d/2) in 2D, ((i + 1/2) d, (j + 1/2) d, d/2) in 3D: the base a case builds with a
+    ``kind = "lattice"`` grain entry, ``lo = 0``, ``hi = (L, d)`` or ``(L, W, d)``, ``spacing = d``, ``fixed =
+    true``). A layer is L / d discs in 2D and the close-packed 2 L W / (sqrt(3) d^2) spheres in 3D."""
+    dimension: int = 2
+    layers: float = 5.0
+    diameter: float = 0.01
+    length: float = 0.3            # m, x (the period along the flow)
+    width: float = 0.0             # m, y (3D: the period across the flow)
+    size_spread: float = 0.0       # relative half-width of a uniform diameter distribution
+    material: GrainMaterial = field(default_factory=lambda: PIER_SCOUR_GRAVEL)
+    ke_ratio: float = 1e-6
+    v_cap: float = 0.3
+    v_ref: float = 0.5
+    steps_per_contact: int = 40
+    max_time: float = 3.0
+    check_every: float = 0.01
+    seed: int = 1
+
+    @property
+    def count(self) -> int:
+        d = self.diameter
+        per_layer = self.length / d if self.dimension == 2 else 2.0 * self.length * self.width / (math.sqrt(3) * d * d)
+        return int(round(self.layers * per_layer))
+
+    def base(self) -> np.ndarray:
+        """Centres (n, 3) of the fixed base grains."""
+        d = self.diameter
+        n = int(round(self.length / d))
+        if self.dimension == 2:
+            return np.column_stack([(np.arange(n) + 0.5) * d, np.full(n, 0.5 * d), np.zeros(n)])
+        m = int(round(self.width / d))
+        ix, iy = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
+        return np.column_stack([(ix.ravel() + 0.5) * d, (iy.ravel() + 0.5) * d, np.full(n * m, 0.5 * d)])
+
+
+def _periodic_initial(spec: PeriodicBedSpec, rng) -> tuple[np.ndarray, np.ndarray]:
+    """A loose jittered lattice (spacing 1.1 d_max, alternate layers shifted by s/2) above the base."""
+    d, dim = spec.diameter, spec.dimension
+    radii = 0.5 * d * (1.0 + spec.size_spread * rng.uniform(-1, 1, spec.count))
+    s = 1.1 * 2.0 * radii.max()
+    nx = max(1, int(spec.length // s))
+    ny = max(1, int(spec.width // s)) if dim == 3 else 1
+    sx, sy = spec.length / nx, (spec.width / ny if dim == 3 else 0.0)
+    nz = math.ceil(spec.count / (nx * ny))
+    pos = []
+    for k in range(nz):
+        shift = 0.5 * (k % 2)
+        for j in range(ny):
+            for i in range(nx):
+                pos.append([(i + 0.5 + shift) * sx, (j + 0.5 + shift) * sy, d + 0.6 * s + k * s])
+    pos = np.array(pos[:spec.count])
+    pos[:, 0] = (pos[:, 0] + rng.uniform(-0.02, 0.02, len(pos)) * d) % spec.length
+    if dim == 3:
+        pos[:, 1] = (pos[:, 1] + rng.uniform(-0.02, 0.02, len(pos)) * d) % spec.width
+    else:           # 2D: x along the flow, y up
+        pos[:, 1], pos[:, 2] = pos[:, 2], 0.0
+    return pos, radii
+
+
+def prepare_periodic_bed(spec: PeriodicBedSpec = PeriodicBedSpec(), engine=None, log: str | None = None,
+                         verbose: bool = False) -> Bed:
+    """Pour ``spec.count`` grains onto the fixed base in a box periodic along x (and y in 3D) and settle them as
+    :func:`prepare_bed` does (drag-capped deposition, then relaxation until the kinetic energy per grain falls
+    below ``ke_ratio m g d``). Returns the mobile grains (the base is ``spec.base()``); ``height`` is the mean top
+    of the highest grain per d-wide column above the base's bottom (y = 0 in 2D, z = 0 in 3D)."""
+    from ..engine import Engine, is_root, nprocs
+
+    dim, d = spec.dimension, spec.diameter
+    if dim not in (2, 3) or (dim == 3 and spec.width <= 0):
+        raise ValueError("PeriodicBedSpec: dimension 2, or 3 with width > 0")
+    rng = np.random.default_rng(spec.seed)
+    pos, radii = _periodic_initial(spec, rng)
+    base = spec.base()
+    mat = spec.material if spec.material.restitution or spec.material.damping_ratio else \
+        spec.material.with_(restitution=0.5)
+    r_mean = float(radii.mean())
+    rep = contact_report(mat, float(radii.min()), spec.v_ref, spec.steps_per_contact)
+    dt = rep.dt
+    m = phys.sphere_mass(r_mean, mat.density) if dim == 3 else math.pi * r_mean ** 2 * mat.density
+    threshold = spec.ke_ratio * m * 9.81 * 2.0 * r_mean
+    up = dim - 1
+    top = float(pos[:, up].max() + radii.max())
+    hi = 1.2 * top + 0.01
+    box = (f"0 {spec.length} 0 {hi} {-0.5 * d} {0.5 * d}" if dim == 2 else
+           f"0 {spec.length} 0 {spec.width} 0 {hi}")
+    e = engine or Engine(plugin=False, log=log)
+    e.commands(["units si", f"dimension {dim}", "atom_style sphere", "atom_modify map array",
+                f"boundary p {'f p' if dim == 2 else 'p f'}", "newton off", "comm_modify vel yes",
+                f"region box block {box}", "create_box 2 box", f"neighbor {0.2 * r_mean} bin",
+                "neigh_modify delay 0", "thermo_modify lost error"])
+    for p in pos:
+        e.command(f"create_atoms 1 single {p[0]:.10g} {p[1]:.10g} {p[2]:.10g} units box")
+    for p in base:
+        e.command(f"create_atoms 2 single {p[0]:.10g} {p[1]:.10g} {p[2]:.10g} units box")
+    dens = "density/disc" if dim == 2 else "density"
+    n = len(radii)
+    for i, r in enumerate(radii, 1):
+        if spec.size_spread:
+            e.command(f"set atom {i} diameter {2 * r:.10g}")
+    if not spec.size_spread:
+        e.command(f"set type 1 diameter {2 * r_mean:.10g}")
+    e.commands([f"set type 2 diameter {d:.10g}", f"set group all {dens} {mat.density}",
+                "group mobile type 1"])
+    e.commands(pair_commands(mat, r_mean))
+    g = "0 -1 0" if dim == 2 else "0 0 -1"
+    e.commands([fix_wall_gran("floor", "mobile", mat, r_mean, f"{'yplane' if dim == 2 else 'zplane'} 0.0 NULL"),
+                f"fix nve mobile nve/sphere{' disc' if dim == 2 else ''}", f"fix grav mobile gravity 9.81 vector {g}",
+                f"fix drag mobile viscous {m * 9.81 / spec.v_cap:.6g}"]
+               + (["fix 2d all enforce2d"] if dim == 2 else [])
+               + [f"timestep {dt}", "compute erot mobile erotate/sphere", "compute ke mobile ke",
+                  "thermo_style custom step c_ke c_erot", "thermo 1000", "run 0"])
+    chunk = max(1, int(round(spec.check_every / dt)))
+    t0 = time.perf_counter()
+    t, drag, ke = 0.0, True, math.inf
+    while t < spec.max_time:
+        e.command(f"run {chunk} pre no post no")
+        t += chunk * dt
+        ke = (e.lmp.extract_compute("ke", 0, 0) + e.lmp.extract_compute("erot", 0, 0)) / n
+        if verbose and is_root():
+            print(f"t = {t:.3f} s  KE/grain = {ke:.3e} J (threshold {threshold:.2e}) drag={drag}", flush=True)
+        if drag and ke < 10 * threshold:
+            e.commands(["unfix drag", "run 0"])
+            drag = False
+        elif not drag and ke < threshold:
+            break
+    wall = time.perf_counter() - t0
+    x, rr = gather_grains(e, n + len(base))
+    x, rr = x[:n], rr[:n]
+    if dim == 2:
+        x[:, 2] = 0.0
+    if engine is None:
+        e.close()
+    st = periodic_bed_statistics(x, rr, spec)
+    info = {"spec": {k: v for k, v in asdict(spec).items() if k != "material"}, "material": asdict(spec.material),
+            "contact": rep.as_dict(), "at_rest": bool(ke < threshold), "ranks": nprocs(), "periodic": True,
+            "base": {"spacing": d, "diameter": d, "count": int(len(base))}}
+    lo = (0.0, 0.0, -0.5 * d) if dim == 2 else (0.0, 0.0, 0.0)
+    hib = (spec.length, hi, 0.5 * d) if dim == 2 else (spec.length, spec.width, hi)
+    return Bed(x, rr, mat.density, lo, hib, st["porosity"], float("nan"), st["height"], float(ke),
+               float(threshold), t, wall, dt, info)
+
+
+def periodic_bed_statistics(positions, radii, spec: PeriodicBedSpec) -> dict:
+    """Mean surface height (the highest grain top per d-wide column, averaged) and the porosity of the mobile
+    layer, 1 - V_solid / (A (h - d)), A = L (2D, per unit depth) or L W, above the base's top d."""
+    x, r = np.asarray(positions, float), np.asarray(radii, float)
+    d, dim = spec.diameter, spec.dimension
+    up = dim - 1
+    nx = max(1, int(round(spec.length / d)))
+    cx = np.clip((x[:, 0] / spec.length * nx).astype(int), 0, nx - 1)
+    if dim == 3:
+        ny = max(1, int(round(spec.width / d)))
+        cy = np.clip((x[:, 1] / spec.width * ny).astype(int), 0, ny - 1)
+        top = np.full((nx, ny), d)
+        np.maximum.at(top, (cx, cy), x[:, up] + r)
+        vol, area = float(np.sum(4.0 / 3.0 * math.pi * r ** 3)), spec.length * spec.width
+    else:
+        top = np.full(nx, d)
+        np.maximum.at(top, cx, x[:, up] + r)
+        vol, area = float(np.sum(math.pi * r ** 2)), spec.length
+    height = float(top.mean())
+    return {"height": height, "porosity": 1.0 - vol / (area * (height - d)) if height > d else float("nan")}

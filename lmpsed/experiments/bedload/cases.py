@@ -1,0 +1,148 @@
+"""The case files of ``cases/bedload/``, written by :func:`write_case_files` (the beds by :func:`write_beds`).
+
+A sweep over the Shields number theta = h S / ((s - 1) d) at a fixed water depth h above the bed, by the slope S.
+The choices, with their reasons:
+
+- grains: d = 0.01 m, rho_s = 2500 kg/m^3, Hertz E = 4e8 Pa, nu = 0.25, mu = 0.45 (the thesis' pier-scour gravel,
+  section 6.3), restitution 0.5; five layers poured by :func:`lmpsed.dem.bed.prepare_periodic_bed` on a base of
+  fixed touching grains (one row in 2D, a square layer in 3D) that gives the bed its roughness and keeps it from
+  sliding as a block;
+- flume: periodic along x over 30 d (2D; 3D 12 d x 6 d, periodic across too), gravity tilted by S
+  (gravity.slope = atan S), no drive: the bed shear stress is the water column's weight along the slope;
+- water: ds = d/2 (the thesis' low-resolution force model, section 6.1), h = 1.5 ds, depth H = 0.05 m (5 d, 10 ds)
+  above the bed's top; water's viscosity (Morris) and the mixing-length eddy viscosity (l = kappa y sqrt(1 - y/H), y
+  above the bed's top), density diffusion 0.1; sound speed 12 x the log-law mean velocity (at least 15 m/s);
+  starts at rest, the bed held for the first HOLD s; the pores start dry and the water drains into them, so the
+  surface starts higher by the pores' volume per area (the water above the bed is then ~H deep);
+- coupling: the thesis' low-resolution MLJ law, d_w0 = h - r_s, d_weq = d_w0 / 2, mu_v = eta = 0.1 (section 6.1),
+  with the hydrostatic reference force at the bed's top, F = rho_f g H ds^(dim-1) (nothing calibrated); the water is
+  laid out only farther than d_weq from the grains' surfaces (``coupling.fluid_clearance = "equilibrium"``);
+- outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
+  profile; averaging window the second half of the run.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+DIAMETER, DENSITY, LAYERS = 0.01, 2500.0, 5
+DEPTH = 0.05                                 # m of water above the bed's top
+LENGTH = {2: 0.3, 3: 0.12}
+WIDTH = {2: 0.0, 3: 0.06}
+HOLD = 0.5                                   # s: the bed held while the water settles into it
+TIME, OUTPUT = 10.0, 0.02
+RHO_F, G = 1000.0, 9.81
+MATERIAL = {"name": "pier-scour gravel (thesis 6.3)", "youngs_modulus": 4.0e8, "poisson": 0.25, "friction": 0.45,
+            "restitution": 0.5}
+SHIELDS = {2: (0.02, 0.03, 0.05, 0.08, 0.12, 0.17, 0.25), 3: (0.08, 0.12, 0.17, 0.25)}
+
+
+def bed_spec(dim: int):
+    from ...dem.bed import PeriodicBedSpec
+    from ...dem.granular import PIER_SCOUR_GRAVEL
+
+    return PeriodicBedSpec(dimension=dim, layers=LAYERS, diameter=DIAMETER, length=LENGTH[dim], width=WIDTH[dim],
+                           material=PIER_SCOUR_GRAVEL.with_(density=DENSITY, restitution=0.5))
+
+
+def write_beds(folder: str | Path, dims=(2, 3)) -> list[Path]:
+    """Pour the beds (:func:`lmpsed.dem.bed.prepare_periodic_bed`) into ``folder/beds/bed_<dim>d.npz``."""
+    from ...dem.bed import prepare_periodic_bed, save_bed
+
+    out = []
+    for dim in dims:
+        path = Path(folder) / "beds" / f"bed_{dim}d.npz"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        save_bed(prepare_periodic_bed(bed_spec(dim)), path)
+        out.append(path)
+    return out
+
+
+def slope_for(theta: float) -> float:
+    """S = theta (s - 1) d / H."""
+    return theta * (DENSITY / RHO_F - 1.0) * DIAMETER / DEPTH
+
+
+def log_law_mean_velocity(slope: float) -> float:
+    """u_m = u_* 2.5 ln(11 H / k_s), k_s = 2.5 d (Keulegan), u_* = sqrt(g H S): the velocity scale."""
+    return math.sqrt(G * DEPTH * slope) * 2.5 * math.log(11.0 * DEPTH / (2.5 * DIAMETER))
+
+
+def case_dict(dim: int, theta: float, bed_top: float, porosity: float) -> dict:
+    ds = 0.5 * DIAMETER
+    L, W = LENGTH[dim], WIDTH[dim]
+    S = slope_for(theta)
+    # the pores are laid out dry (fluid_clearance) and the water drains into them while the bed is held: the surface
+    # starts higher by the pores' volume per area, porosity x (bed top - base top)
+    surface = round((bed_top + DEPTH + porosity * (bed_top - DIAMETER)) / ds) * ds
+    c = max(15.0, round(12.0 * log_law_mean_velocity(S), 1))
+    top = surface + 0.1
+    lo = [0.0, -0.02] if dim == 2 else [0.0, 0.0, -0.02]
+    hi = [L, top] if dim == 2 else [L, W, top]
+    vec = (lambda *v: list(v)) if dim == 3 else (lambda x, y, z: [x, z])
+    n_up = int(round((surface + 0.02) / (0.5 * ds)))
+    name = f"bedload_{dim}d_theta{theta:g}"
+    h = 1.5 * ds
+    return {
+        "case": {"name": name, "dimension": dim,
+                 "description": f"bed-load flume, {dim}D, Shields number {theta:g} (slope {S:.4g}, depth {DEPTH} m)",
+                 "reference": "transport rate against Meyer-Peter & Mueller (1948) and Wong & Parker (2006); "
+                              "low-resolution force model of Vetsch (2012) section 6.1"},
+        "domain": {"lo": lo, "hi": hi, "periodic": [True, False] if dim == 2 else [True, True, False]},
+        "gravity": {"magnitude": G, "slope": math.atan(S)},
+        "fluid": {"rest_density": RHO_F, "sound_speed": c, "spacing": ds, "smoothing_ratio": 1.5,
+                  "viscosity": "morris", "dynamic_viscosity": 1.0e-3,
+                  "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas",
+                  "turbulence": "mixing_length", "turbulence_bed": bed_top, "turbulence_depth": DEPTH,
+                  "blocks": [{"lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, surface), "surface": surface}]},
+        "walls": [{"kind": "mlj", "grains": False, "psi_eq": 0.5, "water_column": surface,
+                   "region": {"style": "plane", "point": vec(0.0, 0.0, 0.0), "normal": vec(0.0, 0.0, 1.0)}}],
+        "grains": [{"kind": "lattice", "lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, DIAMETER), "spacing": DIAMETER,
+                    "radius": 0.5 * DIAMETER, "density": DENSITY, "fixed": True},
+                   {"kind": "bed", "file": f"beds/bed_{dim}d.npz", "hold_until": HOLD}],
+        "material": MATERIAL,
+        "coupling": {"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
+                     "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1,
+                     "fluid_clearance": "equilibrium"},
+        "run": {"time": TIME, "cfl": 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5},
+        "output": {"profiles": [{"name": "column", "start": vec(L / 14.0, W / 2.0, 0.25 * ds),
+                                 "end": vec(L * 13.0 / 14.0, W / 2.0, (n_up - 0.5) * 0.5 * ds),
+                                 "grid": [7, n_up] if dim == 2 else [7, 1, n_up]}]},
+        "analysis": {"kind": "bedload", "profile": "column",
+                     "reference": {"shields_number": theta, "slope": S, "flow_depth": DEPTH}},
+    }
+
+
+HEADER = """Generated by lmpsed.experiments.bedload.cases.write_case_files() (edit there, not here).
+{description}; {reference}.
+The choices and their reasons: the module's docstring (thesis' pier-scour gravel, 5 poured layers on a fixed base,
+ds = d/2 with the thesis' low-resolution MLJ law, hydrostatic reference force, tilted gravity, no drive)."""
+
+
+def bed_top(path) -> tuple[float, float]:
+    """The bed's mean top and the porosity of its mobile layer (lmpsed.dem.bed.periodic_bed_statistics)."""
+    from ...dem.bed import load_bed
+
+    bed = load_bed(path)
+    return round(float(bed.height), 4), round(float(bed.porosity), 3)
+
+
+def write_case_files(folder: str | Path) -> list[Path]:
+    """One case file per (dimension, Shields number) of SHIELDS; the beds must exist (:func:`write_beds`)."""
+    from ..buoyancy import to_toml
+
+    folder = Path(folder)
+    out = []
+    for dim, thetas in SHIELDS.items():
+        bed = folder / "beds" / f"bed_{dim}d.npz"
+        if not bed.exists():
+            raise FileNotFoundError(f"{bed}: pour the beds first (write_beds)")
+        top, porosity = bed_top(bed)
+        for theta in thetas:
+            data = case_dict(dim, theta, top, porosity)
+            path = folder / f"{dim}d_theta{theta:g}.toml"
+            path.write_text(to_toml(data, HEADER.format(**data["case"])))
+            out.append(path)
+    return out

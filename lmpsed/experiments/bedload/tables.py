@@ -1,0 +1,135 @@
+"""``lmpsed report bedload``: every bed-load run under a folder (``results.json`` with ``experiment = "bedload"``) in
+one table with its averaging window and uncertainties, the critical Shields number by extrapolation to zero
+transport, and q*(theta) on a log plot against Meyer-Peter & Mueller and both Wong-Parker forms
+(``bedload_report.md``, ``bedload_report.png``)."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..channel.tables import fmt
+
+MOVING = 1e-3          # q* above which a point counts as transporting (the issue's "bed at rest": q* < 1e-3)
+
+
+def collect(runs) -> list[dict]:
+    out = []
+    runs = Path(runs)
+    for f in sorted(runs.rglob("results.json")):
+        try:
+            r = json.loads(f.read_text())
+        except (OSError, json.JSONDecodeError):
+            continue
+        if r.get("experiment") == "bedload" and r.get("metrics", {}).get("shields_number") is not None:
+            r["_dir"] = str(f.parent)
+            r["_label"] = str(f.parent.relative_to(runs)) if f.parent != runs else f.parent.name
+            r["_dim"] = r.get("parameters", {}).get("case", {}).get("dimension")
+            out.append(r)
+    return out
+
+
+def critical_shields(theta, qstar, moving=MOVING) -> dict:
+    """theta_c by extrapolation to zero transport: a straight line through q*^(2/3) against theta over the points
+    with q* > ``moving`` (the 3/2 power of the excess Shields number that MPM and Wong-Parker share), theta_c its
+    root; with the standard error of the root from the fit's covariance. Needs 2 transporting points."""
+    theta, qstar = np.asarray(theta, float), np.asarray(qstar, float)
+    use = np.isfinite(theta) & np.isfinite(qstar) & (qstar > moving)
+    if use.sum() < 2:
+        return {"critical_shields": None, "points": int(use.sum())}
+    x, y = theta[use], qstar[use] ** (2.0 / 3.0)
+    if use.sum() > 2:
+        (a, b), cov = np.polyfit(x, y, 1, cov=True)
+    else:
+        a, b = np.polyfit(x, y, 1)
+        cov = np.zeros((2, 2))
+    tc = -b / a
+    # d tc = -db/a + b da / a^2
+    jac = np.array([b / a ** 2, -1.0 / a])
+    err = float(math.sqrt(max(jac @ cov @ jac, 0.0)))
+    return {"critical_shields": float(tc), "critical_shields_uncertainty": err, "slope": float(a),
+            "points": int(use.sum()), "coefficient_3_2": float(a ** 1.5) if a > 0 else None}
+
+
+def table(rows: list[dict]) -> str:
+    head = ["run", "dim", "theta (target)", "theta", "h (m)", "q_s (m^2/s)", "q*", "+- q*", "MPM", "WP 3/2",
+            "WP 1.6", "q* / WP 3/2", "moving", "entrain (1/s m)", "steady", "window (s)", "grains / fluid change",
+            "wall (s)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        m, ref = r["metrics"], r.get("reference", {})
+        wp = ref.get("wong_parker_3_2")
+        q = m.get("transport_rate_dimensionless")
+        cells = [r["_label"], fmt(r["_dim"]), fmt(ref.get("shields_number")), fmt(m.get("shields_number")),
+                 fmt(m.get("flow_depth")), fmt(m.get("transport_rate")), fmt(q),
+                 fmt(m.get("transport_rate_dimensionless_uncertainty"), ".2g"), fmt(ref.get("meyer_peter_mueller")),
+                 fmt(wp), fmt(ref.get("wong_parker_1_6")), fmt(q / wp if wp else None),
+                 fmt(m.get("grains_in_motion_fraction")), fmt(m.get("entrainment_rate")), fmt(m.get("steady")),
+                 "-".join(fmt(x, ".3g") for x in m.get("window", [])),
+                 f"{m.get('grain_count_change')} / {m.get('fluid_count_change')}", fmt(m.get("wall_time_s"), ".0f")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def write_report(runs, out) -> list:
+    rows = sorted(collect(runs), key=lambda r: (r["_dim"] or 0, r["metrics"]["shields_number"]))
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    md = ["# Bed-load transport: q* against the Shields number", "",
+          "theta = rho_f g_x h / ((rho_s - rho_f) g d) with h the water depth above the bed level (half the bed's "
+          "solid fraction) and g_x gravity's component along the slope; q* = q_s / sqrt((s - 1) g d^3), q_s the "
+          "mobile grains' volume flux per unit width over the averaging window, its uncertainty the standard error "
+          "of 5 block means. MPM: 8 (theta - 0.047)^1.5; WP: Wong & Parker (2006) 3.97 (theta - 0.0495)^1.5 and "
+          "4.93 (theta - 0.047)^1.6.", "", table(rows), ""]
+    for dim in sorted({r["_dim"] for r in rows}):
+        sub = [r for r in rows if r["_dim"] == dim]
+        th = [r["metrics"]["shields_number"] for r in sub]
+        qs = [r["metrics"]["transport_rate_dimensionless"] for r in sub]
+        c = critical_shields(th, qs)
+        at_rest = [r["_label"] for r in sub if r["metrics"]["shields_number"] < 0.03]
+        rest_ok = all(r["metrics"]["transport_rate_dimensionless"] < MOVING for r in sub
+                      if r["metrics"]["shields_number"] < 0.03)
+        md += [f"## {dim}D", "",
+               f"- critical Shields number (q*^(2/3) linear in theta over the {c['points']} points with q* > {MOVING}, "
+               f"extrapolated to q* = 0): " + (f"{c['critical_shields']:.4f} +- {c['critical_shields_uncertainty']:.4f}"
+                                               if c["critical_shields"] is not None else "not enough points"),
+               f"- points below theta = 0.03: {', '.join(at_rest) or 'none'}; all at rest (q* < {MOVING}): "
+               f"{'yes' if rest_ok else 'no'}", ""]
+    (out / "bedload_report.md").write_text("\n".join(md))
+    paths = [out / "bedload_report.md"]
+    if rows:
+        paths.append(_plot(rows, out / "bedload_report.png"))
+    return paths
+
+
+def _plot(rows, path) -> Path:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    th = np.linspace(0.01, 0.4, 400)
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    ax.plot(th, 8.0 * np.maximum(th - 0.047, 0) ** 1.5, "k-", label="Meyer-Peter & Mueller")
+    ax.plot(th, 3.97 * np.maximum(th - 0.0495, 0) ** 1.5, "k--", label="Wong & Parker 3/2")
+    ax.plot(th, 4.93 * np.maximum(th - 0.047, 0) ** 1.6, "k:", label="Wong & Parker 1.6")
+    ax.fill_between(th, 0.5 * 3.97 * np.maximum(th - 0.0495, 0) ** 1.5, 2 * 3.97 * np.maximum(th - 0.0495, 0) ** 1.5,
+                    color="0.9", label="factor 2 of WP 3/2")
+    for dim, mk in ((2, "o"), (3, "s")):
+        sub = [r for r in rows if r["_dim"] == dim]
+        if not sub:
+            continue
+        x = [r["metrics"]["shields_number"] for r in sub]
+        y = [max(r["metrics"]["transport_rate_dimensionless"], 1e-5) for r in sub]
+        e = [r["metrics"].get("transport_rate_dimensionless_uncertainty") or 0 for r in sub]
+        ax.errorbar(x, y, yerr=e, fmt=mk, capsize=3, label=f"lmpsed {dim}D")
+    ax.set_yscale("log")
+    ax.set_ylim(1e-5, 3.0)
+    ax.set_xlabel("Shields number theta")
+    ax.set_ylabel("q* = q_s / sqrt((s-1) g d^3)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

@@ -1,0 +1,254 @@
+"""Bed-load transport (lmpsed.experiments.bedload, compute grain/profile, lmpsed.dem.bed's periodic pour): the slice
+volumes of the solid-fraction profile, the transport measurement on a synthetic grain field moving at a known
+velocity (flux, grains in motion, entrainment events, in LAMMPS through the deck), the bed level and surface
+definitions, the metrics on synthetic series against the momentum balance, and the case files."""
+import math
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY
+
+from conftest import ROOT
+from lmpsed.builder import build_system
+from lmpsed.deck import make_deck
+from lmpsed.dem.bed import load_bed
+from lmpsed.engine import Engine
+from lmpsed.experiments import bedload
+from lmpsed.experiments.bedload import cases
+from lmpsed.plugin import build as build_plugin
+from lmpsed.scenario import load_case
+
+CASES = ROOT / "cases" / "bedload"
+
+
+def profile(e, cid="gp"):
+    return np.array(e.lmp.numpy.extract_compute(cid, LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY), dtype=float)
+
+
+def grain_box(e, dim, L, H, grains, v=(0.0, 0.0, 0.0)):
+    """Grains (x, y, z, r) in a box periodic along x (and y in 3D), all moving at v."""
+    zlo, zhi = (-0.05, 0.05) if dim == 2 else (0.0, H)
+    yhi = H if dim == 2 else L
+    e.commands(f"""
+units si
+dimension {dim}
+atom_style sphere
+boundary p {'f p' if dim == 2 else 'p f'}
+region box block 0 {L} 0 {yhi} {zlo} {zhi}
+create_box 1 box
+""")
+    for x, y, z, r in grains:
+        e.command(f"create_atoms 1 single {x} {y} {z} units box")
+    for i, (*_, r) in enumerate(grains, 1):
+        e.command(f"set atom {i} diameter {2 * r} density 2500")
+    e.command(f"velocity all set {v[0]} {v[1]} {v[2]} units box")
+    e.command(f"plugin load {build_plugin()}")
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_slice_volumes_sum_to_the_grains(dim):
+    # grains cut by many slabs: the slabs' solid volumes add up to pi r^2 (disc) / 4/3 pi r^3 (sphere) per grain, and
+    # the solid fraction is that volume over the slab (L dz, or L^2 dz)
+    L, r = 0.1, 0.0123
+    grains = [(0.03, 0.031, 0.0 if dim == 2 else 0.05, r), (0.07, 0.0517, 0.0 if dim == 2 else 0.02, 0.7 * r)]
+    with Engine(plugin=False) as e:
+        grain_box(e, dim, L, 0.1, grains)
+        up = "y" if dim == 2 else "z"
+        e.commands([f"compute gp all grain/profile {up} 0.0 0.1 37", "run 0"])
+        a = profile(e)
+    vol = [math.pi * g[3] ** 2 if dim == 2 else 4 / 3 * math.pi * g[3] ** 3 for g in grains]
+    assert a[:, 5].sum() == pytest.approx(sum(vol), rel=1e-12)
+    dz = 0.1 / 37
+    area = L if dim == 2 else L * L
+    assert np.allclose(a[:, 1], a[:, 5] / (area * dz), rtol=1e-12)
+    assert a[:, 4].sum() == 2
+    assert np.allclose(a[:, 0], (np.arange(37) + 0.5) * dz)
+
+
+def test_slice_of_a_sphere_is_exact():
+    # one slab [c - r/2, c + r/2] of a sphere: pi (r^2 r - (r^3/8 + r^3/8)/3) = 11/12 pi r^3; of a disc: r^2 (sqrt(3)/2
+    # + pi/3)
+    r, L = 0.01, 0.05
+    with Engine(plugin=False) as e:
+        grain_box(e, 3, L, 0.05, [(0.025, 0.025, 0.025, r)])
+        e.commands(["compute gp all grain/profile z 0.02 0.03 1", "run 0"])
+        assert profile(e)[0, 5] == pytest.approx(11 / 12 * math.pi * r ** 3, rel=1e-12)
+    with Engine(plugin=False) as e:
+        grain_box(e, 2, L, 0.05, [(0.025, 0.025, 0.0, r)])
+        e.commands(["compute gp all grain/profile y 0.02 0.03 1", "run 0"])
+        assert profile(e)[0, 5] == pytest.approx(r * r * (math.sqrt(3) / 2 + math.pi / 3), rel=1e-12)
+
+
+def test_row_of_touching_discs_and_its_bed_level():
+    # a row of touching discs (d, period L = n d): solid fraction pi/4 averaged over the row's height, 1 at the centre
+    # line; the bed level (half the bulk) lies where 2 sqrt(r^2 - u^2) / d = 1/2 above the centres, u = r sqrt(3)/2
+    d, n = 0.01, 10
+    grains = [((k + 0.5) * d, 0.02, 0.0, d / 2) for k in range(n)]
+    with Engine(plugin=False) as e:
+        grain_box(e, 2, n * d, 0.05, grains, v=(0.3, 0.0, 0.0))
+        e.commands(["compute gp all grain/profile y 0.0 0.05 1000", "run 0"])
+        a = profile(e)
+    inrow = (a[:, 0] > 0.015) & (a[:, 0] < 0.025)
+    assert a[inrow, 1].mean() == pytest.approx(math.pi / 4, rel=2e-3)
+    assert a[:, 1].max() == pytest.approx(1.0, abs=1e-3)
+    assert np.allclose(a[a[:, 5] > 0, 2], 0.3, rtol=1e-12)     # the solid velocity of a uniformly moving row
+    half = bedload.half_level(a[:, 0], a[:, 1])
+    # bulk = median over phi > max/2; for a single row that is the median of 2 sqrt(1 - (u/r)^2) above 1/2
+    s = a[:, 1]
+    bulk = np.median(s[s > 0.5 * s.max()])
+    u = (d / 2) * math.sqrt(1 - (bulk / 2) ** 2)
+    assert half == pytest.approx(0.02 + u, abs=5e-5)
+
+
+
+
+def test_transport_measurement_on_grains_moving_at_known_velocity(tmp_path):
+    # the bed's mobile grains all moving at u = 0.2 m/s: the flux q_s = sum m u / (rho_s L) = N (pi r^2) u / L exactly
+    # (per unit width), all of them in motion; half of them stopped: q_s halves and as many depositions are counted
+    case = load_case(CASES / "2d_theta0.12.toml")
+    system = build_system(case)
+    deck = make_deck(system, str(build_plugin()))
+    deck.write(tmp_path)
+    bl = system.instruments["bedload"]
+    bed = system.grains[1]
+    n, r, L = len(bed.centers), bed.radius, case.domain.hi[0]
+    vol = float(np.sum(math.pi * (system.diameter[system.type == bed.type] / 2) ** 2))
+    u = 0.2
+    with Engine() as e:
+        e.commands(deck.setup_in(tmp_path))
+        e.commands(["run 0", f"velocity bedgrains set {u} 0 0 units box", "run 0"])
+        assert e.variable("bl_flux") == pytest.approx(vol * u / L, rel=1e-12)
+        assert e.variable("bl_moving_n") == n == bl["grains"]
+        # stop the grains of ids below the median and count again one sample later (no force acts in 0 steps)
+        ids = np.sort(np.flatnonzero(system.type == bed.type) + 1)
+        half = ids[: n // 2]
+        e.command(f"group slow id {' '.join(str(i) for i in half)}")
+        e.commands(["velocity slow set 0 0 0 units box", "run 0"])
+        slow_vol = float(np.sum(math.pi * (system.diameter[half - 1] / 2) ** 2))
+        assert e.variable("bl_flux") == pytest.approx((vol - slow_vol) * u / L, rel=1e-12)
+        assert e.variable("bl_moving_n") == n - n // 2
+
+
+def test_metrics_of_synthetic_series_follow_the_momentum_balance():
+    # series of a steady bed: a given solid profile (a block of phi = 0.6 up to z_b), the water's kernel sum up to
+    # z_s, a constant flux: bed level z_b, depth z_s - z_b, tau = rho g sin(a) h, theta, q* = q / sqrt((s-1) g d^3)
+    case = load_case(CASES / "2d_theta0.12.toml")
+    system = build_system(case)
+    bl = system.instruments["bedload"]
+    nt, zb, zs, q = 50, 0.06, 0.108, 2.0e-5
+    t = np.linspace(0.0, 2.0, nt)
+    z = (np.arange(200) + 0.5) * (0.2 / 200)
+    phi = np.where(z < zb, 0.6, 0.0)
+    solid = np.zeros((nt, 200, 6))
+    solid[:, :, 0], solid[:, :, 1] = z, phi
+    opts = case.analysis.options
+    pr = next(p for p in case.output.profiles if p.name == opts["profile"])
+    nx, nz = pr.grid
+    zz = np.linspace(pr.start[1], pr.end[1], nz)
+    grid = np.zeros((nt, nx * nz, 10))
+    grid[:, :, 1] = np.repeat(zz, nx)
+    grid[:, :, 8] = np.where(grid[:, :, 1] < zs, 1.0, 0.0)
+    # a kernel sum that falls linearly over one ds across the surface, as a lattice's does
+    ds = case.fluid.spacing
+    grid[:, :, 8] = np.clip((zs - grid[:, :, 1]) / ds + 0.5, 0.0, 1.0)
+    series = {"time": t, "bedload/solid_profile": solid, f"profiles/{opts['profile']}": grid,
+              "bedload/flux": np.full(nt, q), "bedload/moving": np.full(nt, 3.0),
+              "bedload/grain_count": np.full(nt, bl["grains"]), "bedload/fluid_count": np.full(nt, 500.0),
+              "bedload/grain_top": np.full(nt, zb), "bedload/fluid_velocity": np.full(nt, 0.8),
+              "bedload/entrained": np.ones(nt), "bedload/deposited": np.zeros(nt)}
+    m, ref = bedload.metrics(case, system, series)
+    assert m["bed_level"] == pytest.approx(zb, abs=0.2 / 200)
+    assert m["water_surface"] == pytest.approx(zs, abs=0.1 * ds)
+    h = m["water_surface"] - m["bed_level"]
+    g = case.gravity_vector()
+    assert m["bed_shear_stress"] == pytest.approx(1000.0 * g[0] * h, rel=1e-12)
+    d, s1 = bl["diameter"], bl["density"] / 1000.0 - 1.0
+    assert m["shields_number"] == pytest.approx(m["bed_shear_stress"] / (1500.0 * 9.81 * d), rel=1e-12)
+    assert m["transport_rate"] == pytest.approx(q) and m["transport_rate_uncertainty"] == pytest.approx(0.0, abs=1e-15)
+    assert m["transport_rate_dimensionless"] == pytest.approx(q / math.sqrt(s1 * 9.81 * d ** 3), rel=1e-12)
+    assert m["grains_in_motion_fraction"] == pytest.approx(3.0 / bl["grains"])
+    assert m["steady"] and m["grain_count_change"] == 0 and m["grains_below_surface"]
+    w = m["window"]
+    inw = (t >= w[0]) & (t <= w[1])
+    assert m["entrainment_rate"] == pytest.approx((inw.sum() - 1) / (t[inw][-1] - t[inw][0]) / bl["area"])
+    # the laws at the measured theta
+    th = m["shields_number"]
+    assert ref["wong_parker_3_2"] == pytest.approx(3.97 * max(th - 0.0495, 0) ** 1.5, rel=1e-9)
+    assert ref["meyer_peter_mueller"] == pytest.approx(8 * max(th - 0.047, 0) ** 1.5, rel=1e-9)
+
+
+def test_block_stats():
+    v = np.concatenate([np.full(10, 1.0), np.full(10, 3.0)] * 1)
+    mean, err = bedload.block_stats(v, blocks=2)
+    assert mean == 2.0 and err == pytest.approx(np.std([1.0, 3.0], ddof=1) / math.sqrt(2))
+
+
+def test_case_files_are_the_generators():
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "beds").mkdir()
+        for f in (CASES / "beds").glob("*.npz"):
+            (Path(tmp) / "beds" / f.name).write_bytes(f.read_bytes())
+        for path in cases.write_case_files(tmp):
+            assert (CASES / path.name).read_text() == path.read_text(), path.name
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_the_poured_beds(dim):
+    # the committed beds: the spec's grain count, at rest, every grain above the base's top and inside the period
+    bed = load_bed(CASES / "beds" / f"bed_{dim}d.npz")
+    spec = cases.bed_spec(dim)
+    assert len(bed.radii) == spec.count
+    assert bed.info["at_rest"]
+    up = dim - 1
+    base = spec.base()
+    assert np.all(bed.positions[:, up] > 0.5 * spec.diameter)
+    for x in bed.positions:       # no grain inside a base grain (nested in its hollows at most by the contact overlap)
+        dx = np.abs(base[:, :dim] - x[:dim])
+        dx[:, 0] = np.minimum(dx[:, 0], spec.length - dx[:, 0])
+        if dim == 3:
+            dx[:, 1] = np.minimum(dx[:, 1], spec.width - dx[:, 1])
+        assert np.min(np.linalg.norm(dx, axis=1)) > 0.95 * spec.diameter
+    assert np.all((bed.positions[:, 0] >= 0) & (bed.positions[:, 0] < spec.length))
+    # the mobile layer is 5 layers thick: mean top between 4 and 6 d above the base's top
+    assert 4.0 * spec.diameter < bed.height - spec.diameter < 6.0 * spec.diameter
+
+
+def test_shields_slope_design():
+    # S = theta (s - 1) d / H, and the log-law velocity scale u_* 2.5 ln(11 H / k_s)
+    assert cases.slope_for(0.1) == pytest.approx(0.1 * 1.5 * 0.01 / 0.05)
+    u_star = math.sqrt(9.81 * 0.05 * 0.03)
+    assert cases.log_law_mean_velocity(0.03) == pytest.approx(u_star * 2.5 * math.log(11 * 0.05 / 0.025))
+
+
+def test_critical_shields_by_extrapolation():
+    # q* = 4 (theta - 0.05)^1.5 exactly: the root of the q*^(2/3) line is 0.05, whatever the points (above the
+    # threshold; the points at rest are left out)
+    from lmpsed.experiments.bedload.tables import critical_shields
+
+    th = np.array([0.02, 0.04, 0.08, 0.12, 0.2, 0.3])
+    q = 4.0 * np.maximum(th - 0.05, 0.0) ** 1.5
+    c = critical_shields(th, q)
+    assert c["critical_shields"] == pytest.approx(0.05, abs=1e-12) and c["points"] == 4
+    assert c["coefficient_3_2"] == pytest.approx(4.0, rel=1e-9)
+    assert critical_shields([0.1], [0.01])["critical_shields"] is None
+
+
+def test_report_from_results(tmp_path):
+    import json
+    from lmpsed.experiments.bedload.tables import write_report
+
+    for k, th in enumerate((0.02, 0.1, 0.2)):
+        d = tmp_path / f"p{k}"
+        d.mkdir()
+        q = 3.97 * max(th - 0.0495, 0) ** 1.5
+        (d / "results.json").write_text(json.dumps({
+            "experiment": "bedload", "parameters": {"case": {"dimension": 2}},
+            "metrics": {"shields_number": th, "transport_rate_dimensionless": q, "window": [5, 10],
+                        "transport_rate_dimensionless_uncertainty": 0.0},
+            "reference": bedload.laws(th, 0.01, 2500.0, 1000.0, 9.81)}))
+    md, png = write_report(tmp_path, tmp_path / "report")
+    text = md.read_text()
+    assert "0.0495 +- 0.0000" in text and "all at rest (q* < 0.001): yes" in text
+    assert png.exists()

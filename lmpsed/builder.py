@@ -530,9 +530,13 @@ def _remove_fluid_inside_grains(system: System, clearance: float = 0.0) -> None:
     d = system.dimension
     inside = np.zeros(len(system.x), bool)
     is_fluid = system.type == FLUID
+    period = np.array([(hi - lo) if p else 0.0 for lo, hi, p in
+                       zip(system.box_lo[:d], system.box_hi[:d], list(system.periodic)[:d])])
     for g in system.grains:
         for c in g.centers:
-            r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
+            dx = system.x[:, :d] - c[:d]
+            dx -= period * np.round(dx / np.where(period > 0, period, 1.0))    # the nearest periodic image
+            r2 = np.sum(dx ** 2, axis=1)
             inside |= is_fluid & (r2 < (g.radius + clearance) ** 2)
     n = int(inside.sum())
     if n:

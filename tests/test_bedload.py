@@ -252,3 +252,26 @@ def test_report_from_results(tmp_path):
     text = md.read_text()
     assert "0.0495 +- 0.0000" in text and "all at rest (q* < 0.001): yes" in text
     assert png.exists()
+
+
+@pytest.mark.parametrize("clearance", ["radius", "equilibrium"])
+def test_initial_water_clears_the_grains(clearance):
+    # the builder removes the water inside the grains ("radius": the pores stay full) or also within the MLJ law's
+    # equilibrium distance d_weq of their surface ("equilibrium"); the grains across the periodic boundary are in
+    # the box, and the settled bed's contacts (overlapping by its weight) are accepted
+    from lmpsed.builder import FLUID, smoothing_length
+
+    case = load_case(CASES / "2d_theta0.12.toml")
+    case = case.model_copy(update={"coupling": case.coupling.model_copy(update={"fluid_clearance": clearance})})
+    system = build_system(case)
+    gap = 0.0 if clearance == "radius" else case.coupling.psi_eq * case.coupling.d_w0_over_h * smoothing_length(case)
+    fluid = system.x[system.type == FLUID, :2]
+    grains = np.concatenate([g.centers[:, :2] for g in system.grains])
+    L = case.domain.hi[0]
+    dx = np.abs(fluid[:, None, 0] - grains[None, :, 0])
+    dx = np.minimum(dx, L - dx)                       # periodic along x
+    dist = np.hypot(dx, fluid[:, None, 1] - grains[None, :, 1])
+    assert dist.min() >= 0.5 * cases.DIAMETER + gap - 1e-12
+    if clearance == "equilibrium":    # and only those: some water lies just beyond that distance
+        assert dist.min() < 0.5 * cases.DIAMETER + gap + case.fluid.spacing
+    assert system.derived["fluid_removed_inside_grains"] > 0

@@ -12,11 +12,12 @@ The choices, with their reasons:
 - water: ds = d/2 (the thesis' low-resolution force model, section 6.1), h = 1.5 ds, depth H = 0.05 m (5 d, 10 ds)
   above the bed's top; water's viscosity (Morris) and the mixing-length eddy viscosity (l = kappa y sqrt(1 - y/H), y
   above the bed's top), density diffusion 0.1; sound speed 12 x the log-law mean velocity (at least 15 m/s);
-  starts at rest, the bed held for the first HOLD s; the pores start dry and the water drains into them, so the
-  surface starts higher by the pores' volume per area (the water above the bed is then ~H deep);
+  starts at rest, the bed held for the first HOLD s;
 - coupling: the thesis' low-resolution MLJ law, d_w0 = h - r_s, d_weq = d_w0 / 2, mu_v = eta = 0.1 (section 6.1),
-  with the hydrostatic reference force at the bed's top, F = rho_f g H ds^(dim-1) (nothing calibrated); the water is
-  laid out only farther than d_weq from the grains' surfaces (``coupling.fluid_clearance = "equilibrium"``);
+  with the hydrostatic reference force at the bed's top, F = rho_f g H ds^(dim-1) (nothing calibrated); the water
+  fills the pores (lattice points outside the grains): with the pores laid out dry instead
+  (``coupling.fluid_clearance = "equilibrium"``) the water column's weight rests on the grains, nothing buoys them,
+  and the bed did not move up to theta = 0.19 (docs/bedload.md);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -70,13 +71,11 @@ def log_law_mean_velocity(slope: float) -> float:
     return math.sqrt(G * DEPTH * slope) * 2.5 * math.log(11.0 * DEPTH / (2.5 * DIAMETER))
 
 
-def case_dict(dim: int, theta: float, bed_top: float, porosity: float) -> dict:
+def case_dict(dim: int, theta: float, bed_top: float) -> dict:
     ds = 0.5 * DIAMETER
     L, W = LENGTH[dim], WIDTH[dim]
     S = slope_for(theta)
-    # the pores are laid out dry (fluid_clearance) and the water drains into them while the bed is held: the surface
-    # starts higher by the pores' volume per area, porosity x (bed top - base top)
-    surface = round((bed_top + DEPTH + porosity * (bed_top - DIAMETER)) / ds) * ds
+    surface = round((bed_top + DEPTH) / ds) * ds
     c = max(15.0, round(12.0 * log_law_mean_velocity(S), 1))
     top = surface + 0.1
     lo = [0.0, -0.02] if dim == 2 else [0.0, 0.0, -0.02]
@@ -104,8 +103,7 @@ def case_dict(dim: int, theta: float, bed_top: float, porosity: float) -> dict:
                    {"kind": "bed", "file": f"beds/bed_{dim}d.npz", "hold_until": HOLD}],
         "material": MATERIAL,
         "coupling": {"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
-                     "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1,
-                     "fluid_clearance": "equilibrium"},
+                     "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1},
         "run": {"time": TIME, "cfl": 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5},
         "output": {"profiles": [{"name": "column", "start": vec(L / 14.0, W / 2.0, 0.25 * ds),
                                  "end": vec(L * 13.0 / 14.0, W / 2.0, (n_up - 0.5) * 0.5 * ds),
@@ -121,12 +119,11 @@ The choices and their reasons: the module's docstring (thesis' pier-scour gravel
 ds = d/2 with the thesis' low-resolution MLJ law, hydrostatic reference force, tilted gravity, no drive)."""
 
 
-def bed_top(path) -> tuple[float, float]:
-    """The bed's mean top and the porosity of its mobile layer (lmpsed.dem.bed.periodic_bed_statistics)."""
+def bed_top(path) -> float:
+    """The bed's mean top (lmpsed.dem.bed.periodic_bed_statistics)."""
     from ...dem.bed import load_bed
 
-    bed = load_bed(path)
-    return round(float(bed.height), 4), round(float(bed.porosity), 3)
+    return round(float(load_bed(path).height), 4)
 
 
 def write_case_files(folder: str | Path) -> list[Path]:
@@ -139,9 +136,9 @@ def write_case_files(folder: str | Path) -> list[Path]:
         bed = folder / "beds" / f"bed_{dim}d.npz"
         if not bed.exists():
             raise FileNotFoundError(f"{bed}: pour the beds first (write_beds)")
-        top, porosity = bed_top(bed)
+        top = bed_top(bed)
         for theta in thetas:
-            data = case_dict(dim, theta, top, porosity)
+            data = case_dict(dim, theta, top)
             path = folder / f"{dim}d_theta{theta:g}.toml"
             path.write_text(to_toml(data, HEADER.format(**data["case"])))
             out.append(path)

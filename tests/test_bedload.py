@@ -275,3 +275,62 @@ def test_initial_water_clears_the_grains(clearance):
     if clearance == "equilibrium":    # and only those: some water lies just beyond that distance
         assert dist.min() < 0.5 * cases.DIAMETER + gap + case.fluid.spacing
     assert system.derived["fluid_removed_inside_grains"] > 0
+
+
+MPI_SCRIPT = """
+import sys
+import numpy as np
+from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY
+from lmpsed.builder import build_system
+from lmpsed.deck import make_deck
+from lmpsed.engine import Engine, is_root
+from lmpsed.plugin import build
+from lmpsed.scenario import load_case
+
+case = load_case(sys.argv[1])
+system = build_system(case)
+deck = make_deck(system, str(build()))
+from pathlib import Path
+out = Path(sys.argv[2])
+if is_root():
+    deck.write(out)
+from mpi4py import MPI
+MPI.COMM_WORLD.Barrier()
+with Engine() as e:
+    e.commands(deck.setup_in(out))
+    # the grains moving at velocities that depend on their position only (the same on any number of ranks)
+    e.commands(["variable ux atom 0.05*sin(200*x)+0.02", "variable uy atom 0.03*cos(300*y)",
+                "velocity bedgrains set v_ux v_uy 0 units box", "run 0"])
+    a = np.array(e.lmp.numpy.extract_compute("bl_solid", LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY), dtype=float)
+    vals = np.array([e.variable("bl_flux"), e.variable("bl_moving_n"), e.variable("bl_count")])
+    if is_root():
+        np.savez(out / "values.npz", profile=a, values=vals, nprocs=MPI.COMM_WORLD.Get_size())
+"""
+
+
+@pytest.mark.mpi
+def test_one_vs_two_ranks(tmp_path):
+    # the flux, the count in motion and the solid-fraction profile of the committed 2D bed: the same on 1 and 2 ranks
+    import os
+    import subprocess
+    import sys
+
+    script = tmp_path / "bedload_mpi.py"
+    script.write_text(MPI_SCRIPT)
+    res = {}
+    for n in (1, 2):
+        out = tmp_path / f"r{n}"
+        out.mkdir()
+        cmd = [sys.executable, str(script), str(CASES / "2d_theta0.12.toml"), str(out)]
+        if n > 1:
+            cmd = [str(Path(sys.executable).parent / "mpirun"), "-np", str(n)] + cmd
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=dict(os.environ, OMP_NUM_THREADS="1"))
+        assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+        res[n] = dict(np.load(out / "values.npz"))
+    assert int(res[2]["nprocs"]) == 2
+    v1, v2 = res[1]["values"], res[2]["values"]
+    assert v1[1] > 10 and v1[2] == 150                   # grains in motion; all counted
+    np.testing.assert_allclose(v2, v1, rtol=1e-12, atol=1e-15)
+    p1, p2 = res[1]["profile"], res[2]["profile"]
+    assert p1[:, 1].max() > 0.5
+    np.testing.assert_allclose(p2, p1, rtol=1e-10, atol=1e-13)

@@ -14,6 +14,10 @@ In the run (deck part; time series in timeseries.h5 every output interval):
   a tenth of the settling-velocity scale);
 - ``bedload/grain_top``: the highest mobile grain's top;
 - ``bedload/fluid_velocity``: the water's mean velocity along x (sum m v_x / sum m);
+- ``bedload/fluid_force_x``, ``bedload/fluid_force_vertical``: the water's central MLJ force on the mobile grains
+  (``compute group/group``, the pair law's single(): the tangential friction is not in it), against the grains'
+  buoyancy rho_f g V in the metrics (``fluid_force_vertical_over_buoyancy``: 1 when the pore water's pressure
+  carries them as a continuum's would);
 - ``bedload/solid_profile`` (array series): ``compute grain/profile`` over all grains (base included) on
   ``profile_bins`` slabs of the vertical from 0 to ``profile_top``: solid fraction and solid velocity by the exact
   slice volume of every grain (src_plugins/compute_grain_profile.md).
@@ -97,7 +101,8 @@ def build(case, system) -> None:
     thr = opts["motion_threshold"] or 0.1 * math.sqrt((rho_s / rho_f - 1.0) * g * diam)
     top = opts["profile_top"] or hi[d - 1]
     bins = opts["profile_bins"] or max(4, int(round(top / (0.1 * diam))))
-    system.instruments["bedload"] = {"types": [g.type for g in gs], "density": rho_s, "diameter": diam,
+    vol = float(sum(np.sum(system.mass[system.type == g.type]) for g in gs)) / rho_s     # the grains' volume
+    system.instruments["bedload"] = {"types": [g.type for g in gs], "density": rho_s, "diameter": diam, "volume": vol,
                                      "area": area, "motion_threshold": thr, "profile_top": top,
                                      "profile_bins": bins, "grains": int(sum(len(g.centers) for g in gs))}
 
@@ -123,6 +128,10 @@ def deck_part(system) -> Part:
           (20, f"compute         bl_top bedgrains reduce max v_bl_toph"),
           (20, "variable        bl_top equal c_bl_top"),
           (20, "variable        bl_uf equal vcm(fluid,x)"),
+          # the central MLJ force of the water on the mobile grains (pair single(): without the tangential friction)
+          (20, "compute         bl_ff bedgrains group/group fluid pair yes"),
+          (20, "variable        bl_ffx equal c_bl_ff[1]"),
+          (20, f"variable        bl_ffv equal c_bl_ff[{d}]"),
           (20, f"compute         bl_solid grains grain/profile {up} 0.0 {bl['profile_top']:.10g} "
                f"{bl['profile_bins']}")]
     o.insert(0, (20, f"variable        bl_toph atom {up}+radius"))
@@ -141,7 +150,8 @@ def deck_part(system) -> Part:
     part.variables += [(45, "bedload/entrained", "bl_entrained"), (45, "bedload/deposited", "bl_deposited")]
     part.variables += [(20, "bedload/flux", "bl_flux"), (20, "bedload/moving", "bl_moving_n"),
                        (20, "bedload/grain_count", "bl_count"), (20, "bedload/fluid_count", "bl_fluid"),
-                       (20, "bedload/grain_top", "bl_top"), (20, "bedload/fluid_velocity", "bl_uf")]
+                       (20, "bedload/grain_top", "bl_top"), (20, "bedload/fluid_velocity", "bl_uf"),
+                       (45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
     part.arrays.append(("bedload/solid_profile", "bl_solid"))
     return part
 
@@ -275,6 +285,15 @@ def metrics(case, system, series) -> tuple[dict, dict]:
     for key, name in (("bedload/entrained", "entrainment_rate"), ("bedload/deposited", "deposition_rate")):
         ev = np.asarray(series[key], float)[sel][1:]      # each sample counts the events since the one before
         m[name] = float(ev.sum() / span / bl["area"]) if span > 0 else None
+    if "bedload/fluid_force_vertical" in series:
+        # the water's central force on the mobile grains against their buoyancy rho_f g V (pores full, hydrostatic)
+        # and against the weight of the water column above the bed resting on them (-rho_f g h A)
+        fv = float(np.mean(np.asarray(series["bedload/fluid_force_vertical"], float)[sel]))
+        m["fluid_force_vertical"] = fv
+        m["fluid_force_x"] = float(np.mean(np.asarray(series["bedload/fluid_force_x"], float)[sel]))
+        m["buoyancy"] = rho_f * g * bl["volume"]
+        m["fluid_force_vertical_over_buoyancy"] = fv / m["buoyancy"]
+        m["water_column_weight"] = rho_f * g * h * bl["area"]
     ref = {"density_ratio_minus_1": s1, "grain_diameter": d, "transport_scale": scale}
     ref.update(laws(theta, d, rho_s, rho_f, g))
     return m, ref

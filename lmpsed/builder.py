@@ -244,7 +244,8 @@ def build_system(case: Case) -> System:
         body_fitted = case.coupling.method == "boundary_particles"
     if body_fitted and system.grains and case.fluid is not None:
         _body_fitted_fluid(case, system, blocks)
-    _remove_fluid_inside_grains(system, _fluid_clearance(case, system))
+    if case.coupling.method != "unresolved":      # unresolved: the grains are immersed in the water's lattice
+        _remove_fluid_inside_grains(system, _fluid_clearance(case, system))
     if case.coupling.method == "boundary_particles" and system.grains:
         _add_grain_surfaces(case, system)
     if system.grains:

@@ -356,8 +356,12 @@ class Coupling(Strict):
     "boundary_particles"``: the grain surface is resolved by SPH boundary particles (shells at r_s - ds/2,
     r_s - 3ds/2, ...) that move with the grain as one rigid body (LAMMPS ``fix rigid``) and take part in the SPH
     momentum and continuity equations like the tank's wall particles; the fluid force on the grain is then the
-    SPH pressure and viscous force on them, with no force-law parameter (the MLJ fields are ignored)."""
-    method: Literal["mlj", "boundary_particles"] = "mlj"
+    SPH pressure and viscous force on them, with no force-law parameter (the MLJ fields are ignored). ``method =
+    "unresolved"``: grains smaller than or like the SPH particles (a packed bed at ds ~ d/2) immersed in the water,
+    which flows through them: each grain feels the pressure-gradient force -V grad p (its buoyancy in still water)
+    and the drag 0.5 rho C_D A |u_r| u_r of the water's Shepard-interpolated velocity (Dallavalle's C_D(Re)), the
+    water the opposite force (pair sph/dem/drag; no force-law parameter, the MLJ fields are ignored)."""
+    method: Literal["mlj", "boundary_particles", "unresolved"] = "mlj"
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)

@@ -12,8 +12,22 @@ def coupling_part(system: System) -> Part:
     if system.surface_type:
         _surface_particles(system, part)
     if system.fluid is not None and system.grains:
-        _mlj(system, part)
+        if system.coupling.method == "unresolved":
+            _unresolved(system, part)
+        else:
+            _mlj(system, part)
     return part
+
+
+def _unresolved(system: System, part: Part) -> None:
+    """Immersed grains (pair sph/dem/drag): pressure-gradient force and drag from the water around each grain, its
+    reaction on the water; nu for the grain Reynolds number is the water's (Morris viscosity) or 1e-6 m^2/s."""
+    f, der = system.fluid, system.derived
+    nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
+    part.pair_styles.append((60, "sph/dem/drag gradient corrected"))   # exact for a linear pressure field
+    for g in system.grains:
+        part.pair_coeffs.append((60, f"{FLUID} {g.type} sph/dem/drag {der['kernel_support']:.10g} "
+                                     f"{f.rest_density:.10g} {f.sound_speed:.10g} {nu:.10g}"))
 
 
 def _surface_particles(system: System, part: Part) -> None:

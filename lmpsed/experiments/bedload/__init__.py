@@ -128,10 +128,7 @@ def deck_part(system) -> Part:
           (20, f"compute         bl_top bedgrains reduce max v_bl_toph"),
           (20, "variable        bl_top equal c_bl_top"),
           (20, "variable        bl_uf equal vcm(fluid,x)"),
-          # the central MLJ force of the water on the mobile grains (pair single(): without the tangential friction)
-          (20, "compute         bl_ff bedgrains group/group fluid pair yes"),
-          (20, "variable        bl_ffx equal c_bl_ff[1]"),
-          (20, f"variable        bl_ffv equal c_bl_ff[{d}]"),
+
           (20, f"compute         bl_solid grains grain/profile {up} 0.0 {bl['profile_top']:.10g} "
                f"{bl['profile_bins']}")]
     o.insert(0, (20, f"variable        bl_toph atom {up}+radius"))
@@ -150,8 +147,13 @@ def deck_part(system) -> Part:
     part.variables += [(45, "bedload/entrained", "bl_entrained"), (45, "bedload/deposited", "bl_deposited")]
     part.variables += [(20, "bedload/flux", "bl_flux"), (20, "bedload/moving", "bl_moving_n"),
                        (20, "bedload/grain_count", "bl_count"), (20, "bedload/fluid_count", "bl_fluid"),
-                       (20, "bedload/grain_top", "bl_top"), (20, "bedload/fluid_velocity", "bl_uf"),
-                       (45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
+                       (20, "bedload/grain_top", "bl_top"), (20, "bedload/fluid_velocity", "bl_uf")]
+    if system.coupling.method == "mlj":
+        # the central MLJ force of the water on the mobile grains (pair single(): without the tangential friction)
+        o += [(20, "compute         bl_ff bedgrains group/group fluid pair yes"),
+              (20, "variable        bl_ffx equal c_bl_ff[1]"),
+              (20, f"variable        bl_ffv equal c_bl_ff[{d}]")]
+        part.variables += [(45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
     part.arrays.append(("bedload/solid_profile", "bl_solid"))
     return part
 

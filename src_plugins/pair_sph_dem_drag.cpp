@@ -1,0 +1,464 @@
+/* ----------------------------------------------------------------------
+   lmpsed plugin: pair style sph/dem/drag
+
+   Unresolved (mesoscale) two-way SPH-DEM coupling for grains smaller
+   than or similar to the SPH particles (Robinson, Ramaioli & Luding
+   2014, Int. J. Multiphase Flow 59; the usual CFD-DEM force set).
+   For each grain i (radius r_i, velocity v_i), over the SPH fluid atoms
+   j within the kernel support H (Lucy kernel W, as LAMMPS' SPH package):
+
+     w_j    = V_j W(r_ij),  V_j = m_type(j) / rho_j,  S_i = sum_j w_j
+     u_f    = sum_j w_j v_j / S_i                     (Shepard velocity)
+     pbar   = sum_j w_j p_j / S_i,  p_j = B [(rho_j/rho0)^7 - 1]
+     grad p = sum_j V_j (p_j - pbar) grad_i W_ij
+     F_i    = min(S_i, 1) [ -V_i grad p + 1/2 rho0 C_D A_i |u_r| u_r ]
+              u_r = u_f - v_i,  C_D = (0.63 + 4.8/sqrt(Re))^2 (Dallavalle),
+              Re = 2 r_i |u_r| / nu
+     fluid j gets -F_i w_j / S_i   (sum over j: -F_i, momentum conserved)
+
+   With "pair_style sph/dem/drag gradient corrected" grad p is multiplied
+   by M^-1, M = sum_j V_j (x_j - x_i) (x) grad_i W_ij (exact for a linear
+   pressure field; the plain sum is 1e-2 off on a lattice with H = 3 ds).
+
+   V_i = 4/3 pi r^3, A_i = pi r^2 (3D); V_i = pi r^2, A_i = 2 r (2D, per
+   unit depth). Grains are the atoms with radius > 0, fluid atoms those
+   with radius 0 (atom_style hybrid sphere sph, SPH particles as points).
+
+   Two passes over the neighbour list: pass 1 sums the kernel sums of each
+   grain (ghost grains' sums reverse-communicated to their owners with
+   newton on), the owner computes F_i and the reaction per unit weight
+   F_i / S_i, which is forward-communicated to the ghost grains; pass 2
+   gives the reaction to the fluid atoms (ghosts too with newton on, whose
+   forces LAMMPS reverse-communicates).
+------------------------------------------------------------------------- */
+
+#include "pair_sph_dem_drag.h"
+#include "sph_common.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using sph_common::lucy_w_r;
+using sph_common::lucy_wfd;
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
+{
+  restartinfo = 0;
+  writedata = 0;
+  single_enable = 1;    // single() returns 0 (no pairwise form): compute group/group sees nothing of it
+  corrected = 0;
+  cut = rho0 = csound = visc = bcoef = nullptr;
+  nmax = 0;
+  sums = react = nullptr;
+  comm_forward = 3;
+  comm_reverse = NSUM;
+}
+
+/* ---------------------------------------------------------------------- */
+
+PairSPHDEMDrag::~PairSPHDEMDrag()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(cut);
+    memory->destroy(rho0);
+    memory->destroy(csound);
+    memory->destroy(visc);
+    memory->destroy(bcoef);
+  }
+  memory->destroy(sums);
+  memory->destroy(react);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::grow_work()
+{
+  if (atom->nmax > nmax) {
+    nmax = atom->nmax;
+    memory->destroy(sums);
+    memory->destroy(react);
+    memory->create(sums, nmax, NSUM, "pair:sph/dem/drag:sums");
+    memory->create(react, nmax, 3, "pair:sph/dem/drag:react");
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHDEMDrag::cd_times_speed(double speed, double radius, double nu)
+{
+  const double a = 0.63 * sqrt(speed) + 4.8 * sqrt(nu / (2.0 * radius));
+  return a * a;
+}
+
+/* ----------------------------------------------------------------------
+   keyword "gradient corrected": g <- M^-1 g with M = sum_j V_j (x_j - x_i) (x)
+   grad_i W_ij (symmetric), which makes the gradient of a linear pressure field
+   exact up to the Shepard residual (p_i - pbar) sum_j V_j grad_i W_ij; the
+   plain gradient is kept where det M is below DETMIN (few, one-sided neighbours)
+------------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::renormalise(const double *s, int dim, double &gx, double &gy, double &gz)
+{
+  constexpr double DETMIN2 = 1.0e-2, DETMIN3 = 1.0e-3;
+  const double a = s[MXX], b = s[MYY], c = s[MZZ], d = s[MXY], e = s[MXZ], f = s[MYZ];
+  if (dim == 2) {
+    const double det = a * b - d * d;
+    if (det < DETMIN2) return;
+    const double x = (b * gx - d * gy) / det, y = (a * gy - d * gx) / det;
+    gx = x;
+    gy = y;
+    return;
+  }
+  // cofactors of the symmetric matrix [[a d e] [d b f] [e f c]]
+  const double c00 = b * c - f * f, c01 = e * f - d * c, c02 = d * f - b * e;
+  const double c11 = a * c - e * e, c12 = d * e - a * f, c22 = a * b - d * d;
+  const double det = a * c00 + d * c01 + e * c02;
+  if (det < DETMIN3) return;
+  const double x = (c00 * gx + c01 * gy + c02 * gz) / det;
+  const double y = (c01 * gx + c11 * gy + c12 * gz) / det;
+  const double z = (c02 * gx + c12 * gy + c22 * gz) / det;
+  gx = x;
+  gy = y;
+  gz = z;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHDEMDrag::grain_first(int a, int b) const
+{
+  const double ra = atom->radius[a], rb = atom->radius[b];
+  if (ra > 0.0 && rb > 0.0)
+    error->one(FLERR,
+               "Pair sph/dem/drag: atoms {} and {} (types {} and {}) both have a radius > 0; the style pairs "
+               "SPH fluid atoms (radius 0: set diameter 0) with grains (radius > 0)",
+               atom->tag[a], atom->tag[b], atom->type[a], atom->type[b]);
+  if (ra > 0.0) return 1;
+  if (rb > 0.0) return 0;
+  return -1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  grow_work();
+
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double *rho = atom->rho;
+  double *radius = atom->radius;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int dim = domain->dimension;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int i = 0; i < nall; i++) {
+    for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
+    react[i][0] = react[i][1] = react[i][2] = 0.0;
+  }
+
+  // pass 1: kernel sums of every grain over its fluid neighbours
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const int first = grain_first(i, j);
+      if (first < 0) continue;
+      const int g = first ? i : j, fl = first ? j : i;
+      if (!(newton_pair || g < nlocal)) continue;    // newton off: the owner of g has the pair too
+
+      // del = x_g - x_fl
+      const double sgn = first ? 1.0 : -1.0;
+      const double delx = sgn * dx, dely = sgn * dy, delz = sgn * dz;
+      const double r = sqrt(rsq);
+      const double h = cut[itype][jtype];
+      const double vol = mass[type[fl]] / rho[fl];
+      const double w = vol * lucy_w_r(r, h, dim);
+      const double vwfd = vol * lucy_wfd(r, h, dim);    // V_j dW/dr / r: V_j grad_g W = vwfd del
+      const double r0 = rho0[itype][jtype];
+      const double q = rho[fl] / r0, q3 = q * q * q;
+      const double p = bcoef[itype][jtype] * (q3 * q3 * q - 1.0);
+
+      double *s = sums[g];
+      s[S] += w;
+      s[SVX] += w * v[fl][0];
+      s[SVY] += w * v[fl][1];
+      s[SVZ] += w * v[fl][2];
+      s[SP] += w * p;
+      s[GPX] += p * vwfd * delx;
+      s[GPY] += p * vwfd * dely;
+      s[GPZ] += p * vwfd * delz;
+      s[G0X] += vwfd * delx;
+      s[G0Y] += vwfd * dely;
+      s[G0Z] += vwfd * delz;
+      s[SRHO] += w * r0;
+      s[SNU] += w * visc[itype][jtype];
+      // M = sum_j V_j (x_j - x_g) (x) grad_g W = -sum_j V_j wfd del (x) del (~ identity in the bulk)
+      s[MXX] -= vwfd * delx * delx;
+      s[MYY] -= vwfd * dely * dely;
+      s[MZZ] -= vwfd * delz * delz;
+      s[MXY] -= vwfd * delx * dely;
+      s[MXZ] -= vwfd * delx * delz;
+      s[MYZ] -= vwfd * dely * delz;
+    }
+  }
+  if (newton_pair) comm->reverse_comm(this);
+
+  // the force on each owned grain, and its reaction per unit weight
+
+  for (int i = 0; i < nlocal; i++) {
+    const double *s = sums[i];
+    if (radius[i] <= 0.0 || s[S] < SMIN) continue;
+    const double ri = radius[i];
+    const double sinv = 1.0 / s[S];
+    const double pbar = s[SP] * sinv;
+    double gpx = s[GPX] - pbar * s[G0X];
+    double gpy = s[GPY] - pbar * s[G0Y];
+    double gpz = s[GPZ] - pbar * s[G0Z];
+    if (corrected) renormalise(s, dim, gpx, gpy, gpz);
+    const double rho0e = s[SRHO] * sinv, nue = s[SNU] * sinv;
+    const double urx = s[SVX] * sinv - v[i][0];
+    const double ury = s[SVY] * sinv - v[i][1];
+    const double urz = s[SVZ] * sinv - v[i][2];
+    const double speed = sqrt(urx * urx + ury * ury + urz * urz);
+    const double vi = (dim == 3) ? 4.0 / 3.0 * M_PI * ri * ri * ri : M_PI * ri * ri;
+    const double ai = (dim == 3) ? M_PI * ri * ri : 2.0 * ri;
+    const double cdrag = 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
+    const double frac = (s[S] < 1.0) ? s[S] : 1.0;
+    const double fx = frac * (-vi * gpx + cdrag * urx);
+    const double fy = frac * (-vi * gpy + cdrag * ury);
+    const double fz = frac * (-vi * gpz + cdrag * urz);
+    f[i][0] += fx;
+    f[i][1] += fy;
+    f[i][2] += fz;
+    react[i][0] = fx * sinv;
+    react[i][1] = fy * sinv;
+    react[i][2] = fz * sinv;
+  }
+  comm->forward_comm(this);
+
+  // pass 2: the reaction -F_g w_j / S_g on the fluid atoms
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const int first = grain_first(i, j);
+      if (first < 0) continue;
+      const int g = first ? i : j, fl = first ? j : i;
+      if (!(newton_pair || fl < nlocal)) continue;    // newton off: the owner of fl has the pair too
+      const double *rg = react[g];
+      if (rg[0] == 0.0 && rg[1] == 0.0 && rg[2] == 0.0) continue;
+      const double w = mass[type[fl]] / rho[fl] * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
+      f[fl][0] -= rg[0] * w;
+      f[fl][1] -= rg[1] * w;
+      f[fl][2] -= rg[2] * w;
+    }
+  }
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(cut, n + 1, n + 1, "pair:cut");
+  memory->create(rho0, n + 1, n + 1, "pair:rho0");
+  memory->create(csound, n + 1, n + 1, "pair:csound");
+  memory->create(visc, n + 1, n + 1, "pair:visc");
+  memory->create(bcoef, n + 1, n + 1, "pair:bcoef");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) cut[i][j] = rho0[i][j] = csound[i][j] = visc[i][j] = bcoef[i][j] = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   pair_style sph/dem/drag [gradient plain | corrected]
+------------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::settings(int narg, char **arg)
+{
+  corrected = 0;
+  if (narg == 0) return;
+  if (narg == 2 && strcmp(arg[0], "gradient") == 0) {
+    if (strcmp(arg[1], "plain") == 0) return;
+    if (strcmp(arg[1], "corrected") == 0) {
+      corrected = 1;
+      return;
+    }
+  }
+  error->all(FLERR, "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain | corrected]");
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J H rho0 c0 nu   (I, J: fluid and grain types, either order)
+------------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::coeff(int narg, char **arg)
+{
+  if (narg != 6) error->all(FLERR, "Incorrect args for pair_coeff sph/dem/drag: I J H rho0 c0 nu");
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double h_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double rho0_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double c0_one = utils::numeric(FLERR, arg[4], false, lmp);
+  const double nu_one = utils::numeric(FLERR, arg[5], false, lmp);
+  if (h_one <= 0.0 || rho0_one <= 0.0 || c0_one <= 0.0 || nu_one < 0.0)
+    error->all(FLERR, "Incorrect args for pair_coeff sph/dem/drag: need H > 0, rho0 > 0, c0 > 0, nu >= 0");
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      cut[i][j] = h_one;
+      rho0[i][j] = rho0_one;
+      csound[i][j] = c0_one;
+      visc[i][j] = nu_one;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::init_style()
+{
+  if (!atom->radius_flag || !atom->rho_flag)
+    error->all(FLERR, "Pair sph/dem/drag requires per-atom radius and density (atom_style hybrid sphere sph)");
+  if (!atom->mass)
+    error->all(FLERR, "Pair sph/dem/drag requires per-type masses (the SPH fluid's volume is mass/rho)");
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "Pair sph/dem/drag requires ghost velocities: comm_modify vel yes");
+  neighbor->add_request(this);
+}
+
+/* ----------------------------------------------------------------------
+   type pairs without coefficients do not interact (the style alone, without
+   hybrid/overlay, needs no coefficients for fluid-fluid or grain-grain pairs)
+------------------------------------------------------------------------- */
+
+double PairSPHDEMDrag::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) {
+    cut[i][j] = rho0[i][j] = csound[i][j] = visc[i][j] = bcoef[i][j] = 0.0;
+  } else {
+    bcoef[i][j] = csound[i][j] * csound[i][j] * rho0[i][j] / 7.0;
+  }
+  cut[j][i] = cut[i][j];
+  rho0[j][i] = rho0[i][j];
+  csound[j][i] = csound[i][j];
+  visc[j][i] = visc[i][j];
+  bcoef[j][i] = bcoef[i][j];
+  return cut[i][j];
+}
+
+/* ----------------------------------------------------------------------
+   no pairwise form: zero force and energy (so that compute group/group and
+   pair/local run; they do not see this term)
+------------------------------------------------------------------------- */
+
+double PairSPHDEMDrag::single(int, int, int, int, double, double, double, double &fforce)
+{
+  fforce = 0.0;
+  return 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairSPHDEMDrag::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    buf[m++] = react[j][0];
+    buf[m++] = react[j][1];
+    buf[m++] = react[j][2];
+  }
+  return m;
+}
+
+void PairSPHDEMDrag::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++) {
+    react[i][0] = buf[m++];
+    react[i][1] = buf[m++];
+    react[i][2] = buf[m++];
+  }
+}
+
+int PairSPHDEMDrag::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  for (int i = first; i < last; i++)
+    for (int k = 0; k < NSUM; k++) buf[m++] = sums[i][k];
+  return m;
+}
+
+void PairSPHDEMDrag::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++) {
+    double *s = sums[list[i]];
+    for (int k = 0; k < NSUM; k++) s[k] += buf[m++];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double PairSPHDEMDrag::memory_usage()
+{
+  return Pair::memory_usage() + (double) (NSUM + 3) * nmax * sizeof(double);
+}

@@ -1,0 +1,67 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   lmpsed plugin: unresolved (mesoscale) two-way SPH-DEM coupling of
+   grains smaller than or similar to the SPH particles: pressure-gradient
+   (buoyancy) and Dallavalle drag force on each grain, the reaction spread
+   over the fluid by the kernel weights. Documentation: pair_sph_dem_drag.md
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(sph/dem/drag,PairSPHDEMDrag);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SPH_DEM_DRAG_H
+#define LMP_PAIR_SPH_DEM_DRAG_H
+
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+class PairSPHDEMDrag : public Pair {
+ public:
+  // per-grain sums of pass 1 (reverse-communicated with newton on)
+  enum { S = 0, SVX, SVY, SVZ, SP, GPX, GPY, GPZ, G0X, G0Y, G0Z, SRHO, SNU, MXX, MYY, MZZ, MXY, MXZ, MYZ, NSUM };
+  static constexpr double SMIN = 1.0e-6;   // no force on a grain with a smaller Shepard sum
+
+  PairSPHDEMDrag(class LAMMPS *);
+  ~PairSPHDEMDrag() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  double memory_usage() override;
+
+  // C_D |u_r| of the Dallavalle drag, C_D = (0.63 + 4.8 / sqrt(Re))^2, Re = 2 r |u_r| / nu, written as
+  // (0.63 sqrt|u_r| + 4.8 sqrt(nu / 2r))^2: regular at u_r = 0 (the Stokes-like limit 23.04 nu / 2r)
+  static double cd_times_speed(double speed, double radius, double nu);
+
+ protected:
+  int corrected;      // 1: pressure gradient renormalised by [sum_j V_j (x_j - x_i) (x) grad_i W_ij]^-1
+  double **cut;       // kernel support radius H [m]
+  double **rho0;      // Tait reference density [kg/m^3]
+  double **csound;    // Tait sound speed c0 [m/s]
+  double **visc;      // kinematic viscosity nu [m^2/s]
+  double **bcoef;     // per type pair (init_one): Tait B = c0^2 rho0 / 7 [Pa]
+
+  int nmax;           // size of the per-atom work arrays
+  double **sums;      // per atom (grains): the NSUM sums of pass 1
+  double **react;     // per atom (grains): F_i / S_i, the reaction per unit weight (forward-communicated)
+
+  void allocate();
+  void grow_work();
+  // 1 if atom a is the grain and b the fluid atom of the pair, 0 if the other way round, -1 if neither
+  int grain_first(int a, int b) const;
+  void renormalise(const double *s, int dim, double &gx, double &gy, double &gz);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

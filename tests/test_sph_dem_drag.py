@@ -1,0 +1,400 @@
+"""pair sph/dem/drag (unresolved SPH-DEM coupling): buoyancy of a grain in hydrostatic water on a lattice (3D
+and 2D), Dallavalle drag in a uniform stream (Stokes-like and inertial Re), the per-atom forces of a random
+system against a numpy transcription of the formulas, exact momentum conservation (newton on and off), the
+style beside sph/taitwater and granular in hybrid/overlay, and 1-vs-2-rank agreement."""
+import ctypes
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from test_sph_common import lucy_dwdr, lucy_w
+
+from lmpsed.engine import Engine
+
+H = 0.03         # kernel support [m]
+DS = 0.01        # lattice spacing [m]
+RHO0 = 1000.0
+C0 = 50.0
+NU = 1.0e-6
+G = 9.81
+B = C0**2 * RHO0 / 7.0
+
+
+def tait_p(rho):
+    return B * ((np.asarray(rho) / RHO0) ** 7 - 1.0)
+
+
+def tait_rho(p):
+    return RHO0 * (np.asarray(p) / B + 1.0) ** (1.0 / 7.0)
+
+
+def dallavalle_cd(re):
+    return (0.63 + 4.8 / np.sqrt(re)) ** 2
+
+
+# ---------------------------------------------------------------------------------------------------------
+# system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
+# ---------------------------------------------------------------------------------------------------------
+def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain"):
+    """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone), run 0.
+    swap: the fluid is type 2 and the grains type 1."""
+    dim = sysd["dim"]
+    lo, hi = sysd["lo"], sysd["hi"]
+    xf, xg = sysd["xf"], sysd["xg"]
+    nf, ng = len(xf), len(xg)
+    n = nf + ng
+    pad = lambda a: np.column_stack([a, np.zeros(len(a))]) if a.shape[1] == 2 else a
+    x = np.vstack([pad(xf), pad(xg)])
+    v = np.vstack([pad(sysd["vf"]), pad(sysd["vg"])])
+    zlo, zhi = (lo[2], hi[2]) if dim == 3 else (-0.5 * DS, 0.5 * DS)
+    e.commands(f"""
+units si
+dimension {dim}
+newton {newton}
+boundary {sysd['boundary']}
+atom_style hybrid sphere sph
+atom_modify map array
+comm_modify vel yes
+{('processors ' + processors) if processors else ''}
+region box block {lo[0]} {hi[0]} {lo[1]} {hi[1]} {zlo} {zhi}
+create_box 2 box
+mass {2 if swap else 1} {float(sysd['mf'])!r}
+mass {1 if swap else 2} 1.0
+neighbor 0.002 bin
+""")
+    tf, tg = (2, 1) if swap else (1, 2)
+    e.lmp.create_atoms(n, list(range(1, n + 1)), [tf] * nf + [tg] * ng, x.ravel().tolist(), v.ravel().tolist())
+    assert e.lmp.get_natoms() == n
+    radius = np.concatenate([np.zeros(nf), sysd["rg"]])
+    rho = np.concatenate([sysd["rhof"], np.full(ng, 2650.0)])
+    rmass = np.concatenate([np.full(nf, sysd["mf"]), 2650.0 * 4 / 3 * np.pi * sysd["rg"] ** 3])
+    for name, vals in (("radius", radius), ("rho", rho), ("rmass", rmass)):
+        e.lmp.scatter_atoms(name, 1, 1, (ctypes.c_double * n)(*vals.tolist()))
+    e.commands(pair or f"""
+pair_style hybrid/overlay sph/dem/drag gradient {gradient}
+pair_coeff * * none
+pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {H} {RHO0} {C0} {NU}
+""")
+    e.command("run 0")
+
+
+def forces(e):
+    n = e.lmp.get_natoms()
+    return np.array(e.lmp.gather_atoms("f", 1, 3)[:3 * n]).reshape(n, 3)
+
+
+def run_forces(sysd, **kw):
+    e = Engine()
+    try:
+        build(e, sysd, **kw)
+        return forces(e)
+    finally:
+        e.close()
+
+
+def lattice(n, dim, lo=None):
+    lo = np.zeros(dim) if lo is None else np.asarray(lo, float)
+    axes = [(np.arange(k) + 0.5) * DS + lo[a] for a, k in enumerate(n)]
+    return np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, dim)
+
+
+def min_image(d, sysd):
+    """Minimum-image separations along the periodic directions of the box."""
+    d = d.copy()
+    per = sysd["boundary"].split()
+    for a in range(sysd["dim"]):
+        if per[a] == "p":
+            L = sysd["hi"][a] - sysd["lo"][a]
+            d[..., a] -= L * np.round(d[..., a] / L)
+    return d
+
+
+def reference(sysd, gradient="plain"):
+    """The force of every atom from the formulas of pair_sph_dem_drag.md, written out in numpy."""
+    dim = sysd["dim"]
+    xf, xg, vf, vg, rg = sysd["xf"], sysd["xg"], sysd["vf"], sysd["vg"], sysd["rg"]
+    vol = sysd["mf"] / sysd["rhof"]
+    p = tait_p(sysd["rhof"])
+    ff = np.zeros((len(xf), dim))
+    fg = np.zeros((len(xg), dim))
+    shep = np.zeros(len(xg))
+    for g in range(len(xg)):
+        d = min_image(xg[g] - xf, sysd)            # x_g - x_j
+        r = np.linalg.norm(d, axis=1)
+        w = vol * lucy_w(r, H, dim)
+        s = w.sum()
+        shep[g] = s
+        if s < 1e-6:
+            continue
+        uf = (w[:, None] * vf).sum(0) / s
+        pbar = (w * p).sum() / s
+        with np.errstate(invalid="ignore", divide="ignore"):
+            gw = np.where(r[:, None] > 0, lucy_dwdr(r, H, dim)[:, None] * d / r[:, None], 0.0)
+        gradp = ((vol * (p - pbar))[:, None] * gw).sum(0)
+        if gradient == "corrected":
+            m = -(vol[:, None, None] * d[:, :, None] * gw[:, None, :]).sum(0)   # sum V (x_j - x_g) (x) grad W
+            if np.linalg.det(m) >= (1e-3 if dim == 3 else 1e-2):
+                gradp = np.linalg.solve(m, gradp)
+        ur = uf - vg[g]
+        speed = np.linalg.norm(ur)
+        vi = 4 / 3 * np.pi * rg[g] ** 3 if dim == 3 else np.pi * rg[g] ** 2
+        ai = np.pi * rg[g] ** 2 if dim == 3 else 2 * rg[g]
+        drag = 0.5 * RHO0 * dallavalle_cd(2 * rg[g] * speed / NU) * ai * speed * ur if speed > 0 else 0 * ur
+        fg[g] = min(s, 1.0) * (-vi * gradp + drag)
+        ff -= fg[g] * (w / s)[:, None]
+    return ff, fg, shep
+
+
+# ---------------------------------------------------------------------------------------------------------
+# (a) buoyancy in hydrostatic water
+# ---------------------------------------------------------------------------------------------------------
+def hydrostatic_system(dim, grain):
+    """Periodic lattice (8 x 8 columns in 3D, 8 in 2D) of 16 layers, surface zs = 16 ds, density from Tait
+    with p = rho0 g (zs - z); one grain of radius 4 mm held still at `grain`."""
+    n = (8, 8, 16) if dim == 3 else (8, 16)
+    xf = lattice(n, dim)
+    zs = n[-1] * DS
+    rhof = tait_rho(RHO0 * G * (zs - xf[:, -1]))
+    hi = [n[0] * DS, n[1] * DS, 0.25] if dim == 3 else [n[0] * DS, 0.25, 0.0]
+    lo = [0.0, 0.0, -0.05] if dim == 3 else [0.0, -0.05, 0.0]
+    return dict(dim=dim, lo=lo, hi=hi, boundary="p p f" if dim == 3 else "p f p", xf=xf, rhof=rhof,
+                vf=np.zeros_like(xf), xg=np.array([grain], float), vg=np.zeros((1, dim)), rg=np.array([0.004]),
+                mf=RHO0 * DS**dim, zs=zs)
+
+
+# grain positions: on a lattice site, in a cell centre, and a generic point, all 8 ds deep (> H from surface
+# and bottom)
+GRAINS3 = [(0.04 - 0.005, 0.04 - 0.005, 0.08 - 0.005), (0.04, 0.04, 0.08), (0.0413, 0.0378, 0.0821)]
+GRAINS2 = [(0.04 - 0.005, 0.08 - 0.005), (0.04, 0.08), (0.0413, 0.0821)]
+
+
+@pytest.mark.parametrize("gradient", ["plain", "corrected"])
+@pytest.mark.parametrize("dim,grain", [(3, g) for g in GRAINS3] + [(2, g) for g in GRAINS2])
+def test_buoyancy_hydrostatic_lattice(dim, grain, gradient):
+    sysd = hydrostatic_system(dim, grain)
+    f = run_forces(sysd, gradient=gradient)
+    fg = f[-1]
+    r = sysd["rg"][0]
+    vi = 4 / 3 * math.pi * r**3 if dim == 3 else math.pi * r**2
+    want = RHO0 * G * vi                                  # Archimedes: rho0 g V, up
+    up = dim - 1
+    _, fg_ref, shep = reference(sysd, gradient)
+    # Shepard sum on the lattice (H = 3 ds): 1 - 2.3e-3 <= S <= 1 + 2.6e-3 at these positions
+    assert abs(shep[0] - 1.0) < 3e-3
+    lateral = np.abs(fg[:up]).max()
+    if gradient == "plain":
+        # measured |F_up / (rho0 g V) - 1| = 6.1e-3, 1.34e-2, 3.9e-3 (3D), 4.9e-4, 1.08e-2, 3.5e-3 (2D) at the
+        # three positions: the lattice quadrature of sum_j V_j (x_j - x_i) (x) grad W (-1 to 1.3e-2 at H = 3 ds);
+        # lateral force up to 1.0e-3 (3D), 3.4e-3 (2D) of it at the generic position
+        assert fg[up] == pytest.approx(want, rel=2e-2), (fg, want)
+        assert lateral < 5e-3 * want, fg
+    else:
+        # renormalised: F_up = min(S, 1) rho0 g V to 1.2e-9 (symmetric positions) and 1.6e-6 (generic: the
+        # Shepard residual (p_i - pbar) sum_j V_j grad W), lateral up to 2.4e-6 of it (measured)
+        assert fg[up] == pytest.approx(min(shep[0], 1.0) * want, rel=1e-5), (fg, want)
+        assert fg[up] == pytest.approx(want, rel=3e-3)
+        assert lateral < 1e-5 * want, fg
+    assert fg[up] > 0
+    if dim == 2:
+        assert fg[2] == 0.0
+    # the fluid takes the reaction (Newton's third law summed over the fluid)
+    np.testing.assert_allclose(f[:-1].sum(0), -fg, rtol=0, atol=1e-13 * want)
+    # and the grain's force agrees with the numpy transcription of the formulas
+    np.testing.assert_allclose(fg[:dim], fg_ref[0], rtol=0, atol=1e-10 * want)
+
+
+def test_buoyancy_follows_the_pressure_gradient():
+    """Control: with a uniform density (no pressure gradient) the same grain gets no buoyancy; with the
+    gradient doubled it gets twice as much (the force is the pressure gradient, not a constant)."""
+    sysd = hydrostatic_system(3, GRAINS3[2])
+    want = RHO0 * G * 4 / 3 * math.pi * 0.004**3
+    sysd["rhof"] = np.full(len(sysd["xf"]), 1.001 * RHO0)
+    assert abs(run_forces(sysd, gradient="corrected")[-1]).max() < 1e-9 * want
+    sysd["rhof"] = tait_rho(2 * RHO0 * G * (sysd["zs"] - sysd["xf"][:, 2]))
+    _, _, shep = reference(sysd)
+    assert run_forces(sysd, gradient="corrected")[-1][2] == pytest.approx(2 * min(shep[0], 1) * want, rel=1e-5)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# (b) drag in a uniform stream
+# ---------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("dim", [3, 2])
+@pytest.mark.parametrize("U", [1.0e-4, 0.5])        # Re = 2 r U / nu = 0.8 and 4000 (r = 4 mm)
+def test_drag_uniform_stream(dim, U):
+    n = (8, 8, 8) if dim == 3 else (8, 8)
+    xf = lattice(n, dim)
+    L = 8 * DS
+    grain = np.array([0.0413, 0.0378, 0.0421][:dim])
+    rhof = np.full(len(xf), 1.002 * RHO0)                 # uniform, p = 3.6 kPa (cancels in p_j - pbar)
+    vf = np.zeros_like(xf)
+    vf[:, 0] = U
+    sysd = dict(dim=dim, lo=[0, 0, 0], hi=[L, L, L], boundary="p p p", xf=xf, rhof=rhof, vf=vf,
+                xg=grain[None, :], vg=np.zeros((1, dim)), rg=np.array([0.004]), mf=RHO0 * DS**dim)
+    f = run_forces(sysd)
+    r = 0.004
+    re = 2 * r * U / NU
+    area = math.pi * r**2 if dim == 3 else 2 * r
+    _, _, shep = reference(sysd)
+    assert abs(shep[0] - 1.0) < 4e-3                      # 1 - 2.4e-3 (3D), 1 - 3.0e-3 (2D)
+    want = min(shep[0], 1.0) * 0.5 * RHO0 * dallavalle_cd(re) * area * U**2
+    assert f[-1][0] == pytest.approx(want, rel=1e-10)
+    # across the stream only the rounding of p_j - pbar at p = 3.6 kPa (measured 4e-10 (3D), 1.8e-9 (2D) of F_x at
+    # U = 1e-4 m/s)
+    assert abs(f[-1][1]) < 1e-8 * want and abs(f[-1][2]) < 1e-8 * want
+    np.testing.assert_allclose(f[:-1].sum(0), -f[-1], rtol=0, atol=1e-12 * want)
+    # the grain moving with the stream feels nothing; moving at 2U against the fluid at rest, the mirror force
+    sysd["vg"] = np.array([[U] + [0.0] * (dim - 1)])
+    assert abs(run_forces(sysd)[-1]).max() < 1e-8 * want     # rounding of p_j - pbar only
+    sysd["vf"] = np.zeros_like(xf)
+    f2 = run_forces(sysd)
+    assert f2[-1][0] == pytest.approx(-want, rel=1e-10)
+
+
+def test_drag_stokes_limit_at_rest_and_closed_form():
+    """u_r -> 0: no NaN, F -> 0 like |u_r| (C_D |u_r| finite: 23.04 nu / 2r); the Dallavalle numbers."""
+    assert dallavalle_cd(0.8) == pytest.approx((0.63 + 4.8 / math.sqrt(0.8)) ** 2)
+    n = (6, 6, 6)
+    xf = lattice(n, 3)
+    L = 6 * DS
+    for U in (0.0, 1e-12):
+        vf = np.zeros_like(xf)
+        vf[:, 0] = U
+        sysd = dict(dim=3, lo=[0, 0, 0], hi=[L, L, L], boundary="p p p", xf=xf, rhof=np.full(len(xf), RHO0),
+                    vf=vf, xg=np.array([[0.031, 0.029, 0.03]]), vg=np.zeros((1, 3)), rg=np.array([0.004]),
+                    mf=RHO0 * DS**3)
+        f = run_forces(sysd)
+        assert np.isfinite(f).all()
+        _, _, shep = reference(sysd)
+        r = 0.004
+        stokes = min(shep[0], 1) * 0.5 * RHO0 * math.pi * r**2 * (4.8 * math.sqrt(NU / (2 * r))) ** 2 * U
+        assert f[-1][0] == pytest.approx(stokes, rel=3e-5, abs=1e-300)    # 0.63 sqrt(U) / (4.8 sqrt(nu/2r))
+        if U > 0:
+            re = 2 * r * U / NU                                              # 8e-9
+            full = min(shep[0], 1) * 0.5 * RHO0 * dallavalle_cd(re) * math.pi * r**2 * U**2
+            assert f[-1][0] == pytest.approx(full, rel=1e-10)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# (c) random system: per-atom forces against numpy, momentum conservation, newton on = off
+# ---------------------------------------------------------------------------------------------------------
+def random_system(dim, seed=5, nf=None):
+    rng = np.random.default_rng(seed)
+    L = np.array([0.12, 0.1, 0.08][:dim])
+    nf = nf or (1500 if dim == 3 else 500)
+    xf = rng.uniform(0, 1, (nf, dim)) * L
+    xf[:, -1] *= 0.75                                     # water below 3/4 of the height: a free surface
+    # grains: inside, across the periodic boundary, across the middle x = L/2 (the rank boundary), at the surface
+    xg = np.array([[0.03, 0.05, 0.03], [0.002, 0.098, 0.02], [0.0595, 0.04, 0.025], [0.061, 0.02, 0.05],
+                   [0.09, 0.06, 0.058], [0.11, 0.01, 0.07]])[:, :dim]
+    if dim == 2:
+        xg[:, 1] = [0.03, 0.02, 0.025, 0.05, 0.073, 0.068]
+    ng = len(xg)
+    hi = list(L) + [0.0] * (3 - dim)
+    hi[dim - 1] = 0.1                                     # room above the water (non-periodic direction)
+    return dict(dim=dim, lo=[0, 0, 0], hi=hi, boundary="p p f" if dim == 3 else "p f p",
+                xf=xf, rhof=RHO0 * (1 + rng.uniform(-0.01, 0.02, nf)), vf=rng.normal(0, 0.2, (nf, dim)),
+                xg=xg, vg=rng.normal(0, 0.1, (ng, dim)), rg=rng.uniform(0.002, 0.008, ng),
+                mf=RHO0 * 0.75 * np.prod(L) / nf)
+
+
+@pytest.mark.parametrize("gradient", ["plain", "corrected"])
+@pytest.mark.parametrize("dim", [3, 2])
+def test_random_system_reference_and_momentum(dim, gradient):
+    """Measured: per-atom forces = numpy to 1.1e-14 of the largest grain force; sum of all forces < 2.2e-16 of
+    sum |f|; newton on = off to 2.3e-15."""
+    sysd = random_system(dim)
+    f_on = run_forces(sysd, newton="on", gradient=gradient)
+    f_off = run_forces(sysd, newton="off", gradient=gradient)
+    ff_ref, fg_ref, shep = reference(sysd, gradient)
+    ng = len(sysd["xg"])
+    # the system covers all cases: grains with S < 1 (surface), S ~ 1
+    assert shep.min() < 0.9 and shep.max() > 0.95, shep
+    scale = np.abs(fg_ref).max()
+    np.testing.assert_allclose(f_on[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
+    # momentum: the forces of all atoms sum to zero
+    tot = f_on.sum(0)
+    assert np.abs(tot).max() < 1e-12 * np.abs(f_on).sum(0).max(), tot
+    assert np.abs(f_off.sum(0)).max() < 1e-12 * np.abs(f_off).sum(0).max()
+    np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-13 * scale)
+
+
+def test_hybrid_overlay_and_type_order():
+    """Beside sph/taitwater and granular in hybrid/overlay, the grains get exactly this style's force plus the
+    others' (checked by switching it off), and the fluid may be the higher type number; compute
+    group/group runs (single() returns 0)."""
+    sysd = random_system(3, seed=9, nf=800)
+    tait = f"pair_coeff 1 1 sph/taitwater {RHO0} {C0} 0.1 {H}"
+    gran = "pair_coeff 2 2 granular hertz/material 1e7 0.2 0.3 tangential linear_nohistory 1.0 0.5"
+
+    def deck(with_drag):
+        return "\n".join(["pair_style hybrid/overlay sph/taitwater granular" + (" sph/dem/drag" if with_drag else ""),
+                          tait, gran,
+                          f"pair_coeff 1 2 sph/dem/drag {H} {RHO0} {C0} {NU}" if with_drag
+                          else "pair_coeff 1 2 none", "group fluid type 1", "group grain type 2",
+                          "compute gg grain group/group fluid", "thermo_style custom step c_gg[1]"])
+
+    alone = run_forces(sysd)
+    both = run_forces(sysd, pair=deck(True))
+    none = run_forces(sysd, pair=deck(False))
+    np.testing.assert_allclose(both - none, alone, rtol=0, atol=1e-9 * np.abs(alone).max())
+    assert np.abs(alone).max() > 0
+    # fluid as type 2, grains as type 1 (pair_coeff 2 1): the same forces
+    np.testing.assert_array_equal(run_forces(sysd, swap=True), alone)
+
+
+# ---------------------------------------------------------------------------------------------------------
+# (d) 1 vs 2 ranks
+# ---------------------------------------------------------------------------------------------------------
+MPI_SCRIPT = r'''
+import sys
+sys.path.insert(0, {testdir!r})
+import numpy as np
+from lmpsed.engine import Engine, rank
+import test_sph_dem_drag as t
+out = sys.argv[1]
+res = {{}}
+for dim in (3, 2):
+    sysd = t.random_system(dim)
+    for newton, gradient in (("on", "plain"), ("off", "plain"), ("on", "corrected")):
+        e = Engine()
+        t.build(e, sysd, newton=newton, processors="* 1 1", gradient=gradient)
+        res[f"f{{dim}}{{newton}}{{gradient}}"] = t.forces(e)
+        res[f"nlocal{{dim}}{{newton}}{{gradient}}"] = np.array(e.comm.allgather(e.lmp.extract_global("nlocal")))
+        e.close()
+if rank() == 0:
+    np.savez(out, **res)
+'''
+
+
+def run_ranks(tmp_path, nprocs):
+    script = tmp_path / "drag_mpi.py"
+    script.write_text(MPI_SCRIPT.format(testdir=str(Path(__file__).resolve().parent)))
+    out = tmp_path / f"drag{nprocs}.npz"
+    cmd = [sys.executable, str(script), str(out)]
+    if nprocs > 1:
+        cmd = [str(Path(sys.executable).parent / "mpirun"), "-np", str(nprocs)] + cmd
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
+                          env=dict(os.environ, OMP_NUM_THREADS="1"))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return dict(np.load(out))
+
+
+@pytest.mark.mpi
+def test_one_vs_two_ranks(tmp_path):
+    r1 = run_ranks(tmp_path, 1)
+    r2 = run_ranks(tmp_path, 2)
+    for dim in (3, 2):
+        for key in ("onplain", "offplain", "oncorrected"):
+            nl = r2[f"nlocal{dim}{key}"]
+            assert len(nl) == 2 and nl.min() > 100, nl
+            a1, a2 = r1[f"f{dim}{key}"], r2[f"f{dim}{key}"]
+            scale = np.abs(a1).max()
+            assert scale > 0
+            print(dim, key, "max |f(2 ranks) - f(1 rank)| / max |f| =", np.abs(a2 - a1).max() / scale)
+            np.testing.assert_allclose(a2, a1, rtol=0, atol=1e-10 * scale)

@@ -358,7 +358,7 @@ class Coupling(Strict):
     momentum and continuity equations like the tank's wall particles; the fluid force on the grain is then the
     SPH pressure and viscous force on them, with no force-law parameter (the MLJ fields are ignored). ``method =
     "unresolved"``: grains smaller than or like the SPH particles (a packed bed at ds ~ d/2) immersed in the water,
-    which flows through them: each grain feels the pressure-gradient force -V grad p (its buoyancy in still water)
+    which flows through them: each grain feels the pressure-gradient force -V grad p (in still water its upthrust, rho g V)
     and the drag 0.5 rho C_D A |u_r| u_r of the water's Shepard-interpolated velocity (Dallavalle's C_D(Re)), the
     water the opposite force (pair sph/dem/drag; no force-law parameter, the MLJ fields are ignored)."""
     method: Literal["mlj", "boundary_particles", "unresolved"] = "mlj"

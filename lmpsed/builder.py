@@ -808,7 +808,8 @@ def time_step(case: Case, system: System) -> dict:
         if _contacts_possible(system):
             gs = min(system.grains, key=lambda s: s.radius)
             tc = float(physics.hertz_contact_time(gs.radius, gs.density, case.material.impact_velocity,
-                                                  system.derived["youngs_modulus"], case.material.poisson))
+                                                  system.derived["youngs_modulus"], case.material.poisson,
+                                                  mass=gs.mass))
             if dt > tc / 10.0:
                 raise ValueError(f"run.dt = {dt:.4g} s: a grain contact lasts t_c = {tc:.4g} s (4.99, grains.{gs.index - 1} "
                                  f"at material.impact_velocity); allowed 0 < run.dt <= t_c/10 = {tc / 10.0:.4g} s "
@@ -836,7 +837,8 @@ def time_step(case: Case, system: System) -> dict:
         gs = min(system.grains, key=lambda s: s.radius)
         mat = case.material
         E = system.derived["youngs_modulus"]
-        tc = float(physics.hertz_contact_time(gs.radius, gs.density, mat.impact_velocity, E, mat.poisson))
+        tc = float(physics.hertz_contact_time(gs.radius, gs.density, mat.impact_velocity, E, mat.poisson,
+                                             mass=gs.mass))   # 2D: the disc's (unit length)
         system.derived["contact_time"] = tc
         cands["dem_contact_time t_c/20 (4.99)"] = tc / 20.0
     if not cands:

@@ -82,7 +82,7 @@ def _contact_time(case, system) -> float | None:
     gs = min(system.grains, key=lambda s: s.radius)
     E = system.derived.get("youngs_modulus") or case.material.effective_youngs_modulus(gs.radius, gs.density)
     return float(physics.hertz_contact_time(gs.radius, gs.density, case.material.impact_velocity, E,
-                                            case.material.poisson))
+                                            case.material.poisson, mass=gs.mass))    # 2D: the disc's mass
 
 
 def _not_candidate(key: str, case, system) -> str:

@@ -85,7 +85,7 @@ GEOMETRY = [
     ("no water", lambda d: d.pop("tank"), "fluid: the case makes no water particle"),
     ("water block thinner than ds", lambda d: (d.pop("tank"), d["fluid"].update(
         blocks=[{"lo": [0.0, 0.0], "hi": [0.1, 0.004]}])), "fluid: the case makes no water particle"),
-    ("time step longer than a contact", lambda d: d["run"].update(dt=1e-3), "allowed 0 < run.dt <= t_c/10"),
+    ("time step longer than a contact", lambda d: d["run"].update(dt=0.05), "allowed 0 < run.dt <= t_c/10"),
     ("lattice grains overlapping", _add_grain({"kind": "lattice", "lo": [0.02, 0.05], "hi": [0.13, 0.08],
                                                "spacing": 0.02, "radius": 0.015, "density": 2800.0,
                                                "fixed": True}), "overlaps grain 1 of grains.1"),

@@ -1,6 +1,8 @@
 """DEM relations (section 4.3) against Tab. 4-1 and the worked examples of the thesis."""
 import math
 
+import pytest
+
 import lmpsed.physics as ph
 from lmpsed.data import read_table
 
@@ -109,3 +111,15 @@ def test_hysteresis_damping_factor():
 def test_dem_time_step():
     assert math.isclose(ph.dem_time_step(0.01, 2.0, alpha_s=0.5), 0.5 * 0.005)
     assert math.isclose(ph.dem_time_step(0.01, 2.0, a_max=1e4, alpha_s=0.5), 0.5 * 1e-3)
+
+
+def test_contact_time_of_a_heavier_grain_on_the_same_spring():
+    # without gravity the Hertz impact's duration scales with m^(2/5) at a given stiffness and speed (4.107-4.108
+    # with delta_max from the energy balance 2/5 K delta^2.5 = m v^2): a 2D disc (pi r^2 rho per unit length)
+    # against the sphere of the same radius
+    from lmpsed.physics import hertz_contact_time, sphere_mass
+    r, rho, v, E, nu = 0.005, 2500.0, 1.0, 4e8, 0.25
+    m_disc = math.pi * r * r * rho
+    t_s = hertz_contact_time(r, rho, v, E, nu, g=0.0)
+    t_d = hertz_contact_time(r, rho, v, E, nu, g=0.0, mass=m_disc)
+    assert t_d / t_s == pytest.approx((m_disc / sphere_mass(r, rho)) ** 0.4, rel=1e-9)

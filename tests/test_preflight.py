@@ -74,7 +74,11 @@ def test_contact_time_mlj_oscillation_and_load_cell():
     m = case.material
     E = physics.youngs_modulus_for_penetration(gs.radius, gs.density, m.impact_velocity, m.penetration_ratio,
                                                m.poisson)
-    tc = physics.hertz_contact_time(gs.radius, gs.density, m.impact_velocity, E, m.poisson)
+    # a 2D disc: the cylinder of unit length on the Hertz law of spheres, its mass pi r^2 rho
+    assert gs.mass == pytest.approx(math.pi * gs.radius ** 2 * gs.density, rel=1e-12)
+    tc = physics.hertz_contact_time(gs.radius, gs.density, m.impact_velocity, E, m.poisson, mass=gs.mass)
+    tc_sphere = physics.hertz_contact_time(gs.radius, gs.density, m.impact_velocity, E, m.poisson)
+    assert tc > tc_sphere          # the heavier disc on the same spring: a longer contact
     assert _row(d, "dem_contact_time")["value"] == pytest.approx(tc / 20.0, rel=1e-12)
     assert d["timestep"]["contact_time"] == pytest.approx(tc, rel=1e-12)
     lc = _row(d, "load_cell")
@@ -103,7 +107,8 @@ def test_contact_time_shown_where_no_contact_is_possible():
     row = _row(d, "dem_contact_time")
     assert not row["applies"] and "no grain contact" in row["note"]
     m = case.material
-    tc = physics.hertz_contact_time(0.01, 2800.0, m.impact_velocity, 60e9, m.poisson)   # granite, A.1.5
+    tc = physics.hertz_contact_time(0.01, 2800.0, m.impact_velocity, 60e9, m.poisson,   # granite, A.1.5
+                                    mass=math.pi * 0.01 ** 2 * 2800.0)                # a 2D disc
     assert row["value_if_contact"] == pytest.approx(tc / 20.0, rel=1e-12)
     assert _row(d, "mlj_oscillation")["applies"] and d["counts"]["grains"] == 1
 
@@ -161,9 +166,10 @@ def test_warnings_of_the_measured_tanks():
                                               "fluid.density_diffusion_limiter=none"])
     assert "fourtakas_fine_cfl" in ids(CASES / "settling" / "AAA_fourtakas.toml", ["run.cfl=0.25"])
     assert ids(CASES / "settling" / "AAA_fourtakas.toml") == set()           # cfl 0.125: measured to run
-    # the step actually taken counts: the demo's contact time sets dt = 0.167 h/c_s
+    # the step actually taken counts: the demo's dt = 0.1675 h/c_s (its cfl)
     d = _summary(DEMO)[2]
-    assert d["timestep"]["limit"].startswith("dem_contact_time")
+    assert d["timestep"]["limit"].startswith("sph_cfl")
+    assert d["timestep"]["alpha_s_effective"] == pytest.approx(0.1675, abs=1e-4)
     assert d["timestep"]["alpha_s_effective"] == pytest.approx(d["timestep"]["dt"] * 24.0 / 0.015)
 
 

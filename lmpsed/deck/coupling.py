@@ -21,11 +21,13 @@ def coupling_part(system: System) -> Part:
 
 def _unresolved(system: System, part: Part) -> None:
     """Immersed grains (pair sph/dem/drag): pressure-gradient force and drag from the water around each grain, its
-    reaction on the water; nu for the grain Reynolds number is the water's (Morris viscosity) or 1e-6 m^2/s."""
+    reaction on the water; nu for the grain Reynolds number is the water's (Morris viscosity) or 1e-6 m^2/s. Fixed
+    grains take no part (a base under the water's floor: with them in it, the 2D bed-load flume lost a particle
+    through its floor within 0.2 s, without them it ran)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     part.pair_styles.append((60, "sph/dem/drag gradient corrected"))   # exact for a linear pressure field
-    for g in system.grains:
+    for g in (g for g in system.grains if not g.fixed):
         part.pair_coeffs.append((60, f"{FLUID} {g.type} sph/dem/drag {der['kernel_support']:.10g} "
                                      f"{f.rest_density:.10g} {f.sound_speed:.10g} {nu:.10g}"))
 

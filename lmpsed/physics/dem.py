@@ -82,14 +82,15 @@ def maximum_penetration(mass, stiffness, impact_velocity, two_body=True, g=9.81)
     return b + math.sqrt(b * b + (2.0 if two_body else 1.0) * m * v * v / c)
 
 
-def hertz_maximum_penetration(radius, density, impact_velocity, youngs_modulus, poisson, g=9.81):
+def hertz_maximum_penetration(radius, density, impact_velocity, youngs_modulus, poisson, g=9.81, mass=None):
     """Maximum penetration [m] of the sphere-triangle impact (case B) with Hertz law, Eqs. (4.87), (4.67).
 
     Solves the energy balance of Eq. (4.86) with the Hertz potential (4.66), 2/5 K delta^2.5 = m g delta +
     m v_c^2, with K of two identical spheres (Eqs. 4.64-4.65), by bisection. Inverse of
-    :func:`youngs_modulus_for_penetration` (times the radius).
+    :func:`youngs_modulus_for_penetration` (times the radius). ``mass`` [kg]: the grain's mass where it is not the
+    sphere's (a 2D disc in LAMMPS: a cylinder of unit length, pi r^2 rho, on the Hertz law of spheres).
     """
-    m = sphere_mass(radius, density)
+    m = sphere_mass(radius, density) if mass is None else check("mass", mass, gt=0.0)
     k = hertz_stiffness(radius, radius, youngs_modulus, poisson)
     v, g = check("impact_velocity", impact_velocity, ge=0.0), check("g", g, ge=0.0)
     f = lambda d: 0.4 * k * d ** 2.5 - m * g * d - m * v * v  # noqa: E731 - monotone beyond its minimum
@@ -162,7 +163,7 @@ def contact_time(mass, stiffness, impact_velocity, g=9.81):
     return 2.0 * math.pi / w0 * (1.0 - theta / math.pi)
 
 
-def hertz_contact_time(radius, density, impact_velocity, youngs_modulus, poisson, g=9.81):
+def hertz_contact_time(radius, density, impact_velocity, youngs_modulus, poisson, g=9.81, mass=None):
     """Contact time [s] of the sphere-triangle Hertz impact (case B) of Tab. 4-1, Eqs. (4.51), (4.70), (4.107)-(4.108).
 
     Oscillator used: reduced mass mu_m = m_s / 2 of the sphere and its mirrored counterpart (Eq. 4.51, two
@@ -170,9 +171,11 @@ def hertz_contact_time(radius, density, impact_velocity, youngs_modulus, poisson
     stiffness c2 = K sqrt(delta_max) (Eq. 4.70), delta_max from :func:`hertz_maximum_penetration`; then
     Eqs. (4.107)-(4.108). This estimate lies about 4.5 % below the contact times printed in Tab. 4-1 (the
     thesis does not state its oscillator; mass m_s with c2 would be 35 % above, m_s / 2 with c1 7 % above).
+    ``mass``: the grain's mass where it is not the sphere's (a 2D disc: pi r^2 rho per unit length, whose contact
+    on the Hertz law of spheres lasts (m_disc / m_sphere)^(2/5) longer).
     """
-    m = sphere_mass(radius, density)
-    delta = hertz_maximum_penetration(radius, density, impact_velocity, youngs_modulus, poisson, g)
+    m = sphere_mass(radius, density) if mass is None else check("mass", mass, gt=0.0)
+    delta = hertz_maximum_penetration(radius, density, impact_velocity, youngs_modulus, poisson, g, mass=m)
     c2 = equivalent_linear_stiffness_frequency(hertz_stiffness(radius, radius, youngs_modulus, poisson), delta)
     return contact_time(reduced_mass(m, m), c2, impact_velocity, g)
 

@@ -18,6 +18,9 @@ The choices, with their reasons:
   fills the pores (lattice points outside the grains): with the pores laid out dry instead
   (``coupling.fluid_clearance = "equilibrium"``) the water column's weight rests on the grains, nothing buoys them,
   and the bed did not move up to theta = 0.19 (docs/bedload.md);
+- ``*_unresolved_*``: the same with ``coupling.method = "unresolved"`` (pair sph/dem/drag: the grains immersed in
+  the water's lattice, each with the pressure-gradient force -V grad p and Dallavalle's drag of the water's
+  Shepard velocity, the water the opposite force; nothing calibrated);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -38,6 +41,8 @@ RHO_F, G = 1000.0, 9.81
 MATERIAL = {"name": "pier-scour gravel (thesis 6.3)", "youngs_modulus": 4.0e8, "poisson": 0.25, "friction": 0.45,
             "restitution": 0.5}
 SHIELDS = {2: (0.02, 0.03, 0.05, 0.08, 0.12, 0.17, 0.25), 3: (0.08, 0.12, 0.17, 0.25)}
+# the thesis' low-resolution MLJ law, and the unresolved coupling (pair sph/dem/drag: buoyancy and drag)
+COUPLINGS = {2: ("mlj", "unresolved"), 3: ("mlj", "unresolved")}
 
 
 def bed_spec(dim: int):
@@ -71,7 +76,7 @@ def log_law_mean_velocity(slope: float) -> float:
     return math.sqrt(G * DEPTH * slope) * 2.5 * math.log(11.0 * DEPTH / (2.5 * DIAMETER))
 
 
-def case_dict(dim: int, theta: float, bed_top: float) -> dict:
+def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> dict:
     ds = 0.5 * DIAMETER
     L, W = LENGTH[dim], WIDTH[dim]
     S = slope_for(theta)
@@ -82,7 +87,7 @@ def case_dict(dim: int, theta: float, bed_top: float) -> dict:
     hi = [L, top] if dim == 2 else [L, W, top]
     vec = (lambda *v: list(v)) if dim == 3 else (lambda x, y, z: [x, z])
     n_up = int(round((surface + 0.02) / (0.5 * ds)))
-    name = f"bedload_{dim}d_theta{theta:g}"
+    name = f"bedload_{dim}d{'' if coupling == 'mlj' else '_' + coupling}_theta{theta:g}"
     h = 1.5 * ds
     return {
         "case": {"name": name, "dimension": dim,
@@ -102,8 +107,9 @@ def case_dict(dim: int, theta: float, bed_top: float) -> dict:
                     "radius": 0.5 * DIAMETER, "density": DENSITY, "fixed": True},
                    {"kind": "bed", "file": f"beds/bed_{dim}d.npz", "hold_until": HOLD}],
         "material": MATERIAL,
-        "coupling": {"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
-                     "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1},
+        "coupling": ({"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
+                      "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1}
+                     if coupling == "mlj" else {"method": coupling}),
         "run": {"time": TIME, "cfl": 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5},
         "output": {"profiles": [{"name": "column", "start": vec(L / 14.0, W / 2.0, 0.25 * ds),
                                  "end": vec(L * 13.0 / 14.0, W / 2.0, (n_up - 0.5) * 0.5 * ds),
@@ -137,9 +143,11 @@ def write_case_files(folder: str | Path) -> list[Path]:
         if not bed.exists():
             raise FileNotFoundError(f"{bed}: pour the beds first (write_beds)")
         top = bed_top(bed)
-        for theta in thetas:
-            data = case_dict(dim, theta, top)
-            path = folder / f"{dim}d_theta{theta:g}.toml"
-            path.write_text(to_toml(data, HEADER.format(**data["case"])))
-            out.append(path)
+        for coupling in COUPLINGS[dim]:
+            for theta in thetas:
+                data = case_dict(dim, theta, top, coupling)
+                tag = "" if coupling == "mlj" else f"{coupling}_"
+                path = folder / f"{dim}d_{tag}theta{theta:g}.toml"
+                path.write_text(to_toml(data, HEADER.format(**data["case"])))
+                out.append(path)
     return out

@@ -59,6 +59,7 @@ PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
   writedata = 0;
   single_enable = 1;    // single() returns 0 (no pairwise form): compute group/group sees nothing of it
   corrected = 0;
+  react_all = 0;
   cut = rho0 = csound = visc = bcoef = nullptr;
   nmax = 0;
   sums = react = nullptr;
@@ -262,9 +263,11 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     f[i][0] += fx;
     f[i][1] += fy;
     f[i][2] += fz;
-    react[i][0] = fx * sinv;
-    react[i][1] = fy * sinv;
-    react[i][2] = fz * sinv;
+    // the water's share: the drag alone (reaction drag, the default) or the whole force (reaction all)
+    const double keep = react_all ? 0.0 : 1.0;
+    react[i][0] = (fx + keep * frac * vi * gpx) * sinv;
+    react[i][1] = (fy + keep * frac * vi * gpy) * sinv;
+    react[i][2] = (fz + keep * frac * vi * gpz) * sinv;
   }
   comm->forward_comm(this);
 
@@ -319,21 +322,28 @@ void PairSPHDEMDrag::allocate()
 /* ---------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
-   pair_style sph/dem/drag [gradient plain | corrected]
+   pair_style sph/dem/drag [gradient plain | corrected] [reaction drag | all]
 ------------------------------------------------------------------------- */
 
 void PairSPHDEMDrag::settings(int narg, char **arg)
 {
   corrected = 0;
-  if (narg == 0) return;
-  if (narg == 2 && strcmp(arg[0], "gradient") == 0) {
-    if (strcmp(arg[1], "plain") == 0) return;
-    if (strcmp(arg[1], "corrected") == 0) {
+  react_all = 0;
+  const char *use =
+      "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] [reaction drag|all]";
+  if (narg % 2) error->all(FLERR, use);
+  for (int a = 0; a < narg; a += 2) {
+    if (strcmp(arg[a], "gradient") == 0 && strcmp(arg[a + 1], "plain") == 0)
+      corrected = 0;
+    else if (strcmp(arg[a], "gradient") == 0 && strcmp(arg[a + 1], "corrected") == 0)
       corrected = 1;
-      return;
-    }
+    else if (strcmp(arg[a], "reaction") == 0 && strcmp(arg[a + 1], "drag") == 0)
+      react_all = 0;
+    else if (strcmp(arg[a], "reaction") == 0 && strcmp(arg[a + 1], "all") == 0)
+      react_all = 1;
+    else
+      error->all(FLERR, use);
   }
-  error->all(FLERR, "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain | corrected]");
 }
 
 /* ----------------------------------------------------------------------

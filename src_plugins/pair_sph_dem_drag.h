@@ -43,6 +43,7 @@ class PairSPHDEMDrag : public Pair {
   static double cd_times_speed(double speed, double radius, double nu);
 
  protected:
+  int react_all;      // 1: the water takes -F (drag and pressure-gradient force); 0: -F_drag only (model B)
   int corrected;      // 1: pressure gradient renormalised by [sum_j V_j (x_j - x_i) (x) grad_i W_ij]^-1
   double **cut;       // kernel support radius H [m]
   double **rho0;      // Tait reference density [kg/m^3]

@@ -244,7 +244,7 @@ def test_report_from_results(tmp_path):
         d.mkdir()
         q = 3.97 * max(th - 0.0495, 0) ** 1.5
         (d / "results.json").write_text(json.dumps({
-            "experiment": "bedload", "parameters": {"case": {"dimension": 2}},
+            "experiment": "bedload", "parameters": {"case": {"dimension": 2}, "coupling": {"method": "mlj"}},
             "metrics": {"shields_number": th, "transport_rate_dimensionless": q, "window": [5, 10],
                         "transport_rate_dimensionless_uncertainty": 0.0},
             "reference": bedload.laws(th, 0.01, 2500.0, 1000.0, 9.81)}))

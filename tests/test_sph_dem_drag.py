@@ -40,7 +40,7 @@ def dallavalle_cd(re):
 # ---------------------------------------------------------------------------------------------------------
 # system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
 # ---------------------------------------------------------------------------------------------------------
-def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain"):
+def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all"):
     """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone), run 0.
     swap: the fluid is type 2 and the grains type 1."""
     dim = sysd["dim"]
@@ -76,7 +76,7 @@ neighbor 0.002 bin
     for name, vals in (("radius", radius), ("rho", rho), ("rmass", rmass)):
         e.lmp.scatter_atoms(name, 1, 1, (ctypes.c_double * n)(*vals.tolist()))
     e.commands(pair or f"""
-pair_style hybrid/overlay sph/dem/drag gradient {gradient}
+pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction}
 pair_coeff * * none
 pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {H} {RHO0} {C0} {NU}
 """)
@@ -333,7 +333,8 @@ def test_hybrid_overlay_and_type_order():
     gran = "pair_coeff 2 2 granular hertz/material 1e7 0.2 0.3 tangential linear_nohistory 1.0 0.5"
 
     def deck(with_drag):
-        return "\n".join(["pair_style hybrid/overlay sph/taitwater granular" + (" sph/dem/drag" if with_drag else ""),
+        style = "pair_style hybrid/overlay sph/taitwater granular" + (" sph/dem/drag reaction all" if with_drag else "")
+        return "\n".join([style,
                           tait, gran,
                           f"pair_coeff 1 2 sph/dem/drag {H} {RHO0} {C0} {NU}" if with_drag
                           else "pair_coeff 1 2 none", "group fluid type 1", "group grain type 2",
@@ -398,3 +399,33 @@ def test_one_vs_two_ranks(tmp_path):
             assert scale > 0
             print(dim, key, "max |f(2 ranks) - f(1 rank)| / max |f| =", np.abs(a2 - a1).max() / scale)
             np.testing.assert_allclose(a2, a1, rtol=0, atol=1e-10 * scale)
+
+
+# (e) the water's share of the force: the drag alone (reaction drag, the style's default: the water already
+# carries its whole weight through its own pressure when its lattice fills the grains' volume, Zhou et al. 2010's
+# model B) or the whole force (reaction all)
+@pytest.mark.parametrize("dim", [3, 2])
+def test_reaction_drag_leaves_the_pressure_force_to_the_grain(dim):
+    sysd = hydrostatic_system(dim, (GRAINS3 if dim == 3 else GRAINS2)[0])
+    f_all = run_forces(sysd, gradient="corrected", reaction="all")
+    f_drag = run_forces(sysd, gradient="corrected", reaction="drag")
+    np.testing.assert_array_equal(f_drag[-1], f_all[-1])               # the grain: the same buoyancy
+    assert np.abs(f_drag[:-1]).max() == 0.0                             # still water: no drag, nothing on the water
+    assert np.abs(f_all[:-1].sum(0) + f_all[-1]).max() < 1e-12 * np.abs(f_all[-1]).max()
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_reaction_drag_in_a_uniform_stream_is_the_whole_reaction(dim):
+    # uniform density: no pressure gradient, the whole force is drag, both modes give the same forces
+    n = (8, 8, 8) if dim == 3 else (8, 8)
+    xf = lattice(n, dim)
+    L = 8 * DS
+    vf = np.zeros_like(xf)
+    vf[:, 0] = 0.3
+    sysd = dict(dim=dim, lo=[0, 0, 0], hi=[L, L, L], boundary="p p p", xf=xf, rhof=np.full(len(xf), 1.002 * RHO0),
+                vf=vf, xg=np.array([0.0413, 0.0378, 0.0421][:dim])[None, :], vg=np.zeros((1, dim)),
+                rg=np.array([0.004]), mf=RHO0 * DS**dim)
+    f_all = run_forces(sysd, reaction="all")
+    f_drag = run_forces(sysd, reaction="drag")
+    np.testing.assert_allclose(f_drag, f_all, rtol=0, atol=1e-9 * np.abs(f_all[-1]).max())
+    np.testing.assert_allclose(f_drag[:-1].sum(0), -f_drag[-1], rtol=0, atol=1e-12 * np.abs(f_all[-1]).max())

@@ -27,6 +27,7 @@ def collect(runs) -> list[dict]:
             r["_dir"] = str(f.parent)
             r["_label"] = str(f.parent.relative_to(runs)) if f.parent != runs else f.parent.name
             r["_dim"] = r.get("parameters", {}).get("case", {}).get("dimension")
+            r["_coupling"] = r.get("parameters", {}).get("coupling", {}).get("method", "mlj")
             out.append(r)
     return out
 
@@ -54,7 +55,7 @@ def critical_shields(theta, qstar, moving=MOVING) -> dict:
 
 
 def table(rows: list[dict]) -> str:
-    head = ["run", "dim", "theta (target)", "theta", "h (m)", "q_s (m^2/s)", "q*", "+- q*", "MPM", "WP 3/2",
+    head = ["run", "dim", "coupling", "theta (target)", "theta", "h (m)", "q_s (m^2/s)", "q*", "+- q*", "MPM", "WP 3/2",
             "WP 1.6", "q* / WP 3/2", "moving", "entrain (1/s m)", "steady", "window (s)", "grains / fluid change",
             "wall (s)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -62,7 +63,7 @@ def table(rows: list[dict]) -> str:
         m, ref = r["metrics"], r.get("reference", {})
         wp = ref.get("wong_parker_3_2")
         q = m.get("transport_rate_dimensionless")
-        cells = [r["_label"], fmt(r["_dim"]), fmt(ref.get("shields_number")), fmt(m.get("shields_number")),
+        cells = [r["_label"], fmt(r["_dim"]), r["_coupling"], fmt(ref.get("shields_number")), fmt(m.get("shields_number")),
                  fmt(m.get("flow_depth")), fmt(m.get("transport_rate")), fmt(q),
                  fmt(m.get("transport_rate_dimensionless_uncertainty"), ".2g"), fmt(ref.get("meyer_peter_mueller")),
                  fmt(wp), fmt(ref.get("wong_parker_1_6")), fmt(q / wp if wp else None),
@@ -74,7 +75,7 @@ def table(rows: list[dict]) -> str:
 
 
 def write_report(runs, out) -> list:
-    rows = sorted(collect(runs), key=lambda r: (r["_dim"] or 0, r["metrics"]["shields_number"]))
+    rows = sorted(collect(runs), key=lambda r: (r["_dim"] or 0, r["_coupling"], r["metrics"]["shields_number"]))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     md = ["# Bed-load transport: q* against the Shields number", "",
@@ -83,15 +84,19 @@ def write_report(runs, out) -> list:
           "mobile grains' volume flux per unit width over the averaging window, its uncertainty the standard error "
           "of 5 block means. MPM: 8 (theta - 0.047)^1.5; WP: Wong & Parker (2006) 3.97 (theta - 0.0495)^1.5 and "
           "4.93 (theta - 0.047)^1.6.", "", table(rows), ""]
-    for dim in sorted({r["_dim"] for r in rows}):
-        sub = [r for r in rows if r["_dim"] == dim]
+    for dim, coupling in sorted({(r["_dim"], r["_coupling"]) for r in rows}):
+        sub = [r for r in rows if r["_dim"] == dim and r["_coupling"] == coupling]
         th = [r["metrics"]["shields_number"] for r in sub]
         qs = [r["metrics"]["transport_rate_dimensionless"] for r in sub]
         c = critical_shields(th, qs)
         at_rest = [r["_label"] for r in sub if r["metrics"]["shields_number"] < 0.03]
         rest_ok = all(r["metrics"]["transport_rate_dimensionless"] < MOVING for r in sub
                       if r["metrics"]["shields_number"] < 0.03)
-        md += [f"## {dim}D", "",
+        wp = [r["metrics"]["transport_rate_dimensionless"] / r["reference"]["wong_parker_3_2"] for r in sub
+              if 0.08 <= r["metrics"]["shields_number"] <= 0.25 and r["reference"].get("wong_parker_3_2")]
+        md += [f"## {dim}D, coupling {coupling}", "",
+               f"- q* / Wong-Parker 3/2 at theta in [0.08, 0.25]: " + (", ".join(f"{x:.3g}" for x in wp) or "no point")
+               + (f" (within a factor 2: {sum(0.5 <= x <= 2.0 for x in wp)} of {len(wp)})" if wp else ""),
                f"- critical Shields number (q*^(2/3) linear in theta over the {c['points']} points with q* > {MOVING}, "
                f"extrapolated to q* = 0): " + (f"{c['critical_shields']:.4f} +- {c['critical_shields_uncertainty']:.4f}"
                                                if c["critical_shields"] is not None else "not enough points"),
@@ -116,14 +121,15 @@ def _plot(rows, path) -> Path:
     ax.plot(th, 4.93 * np.maximum(th - 0.047, 0) ** 1.6, "k:", label="Wong & Parker 1.6")
     ax.fill_between(th, 0.5 * 3.97 * np.maximum(th - 0.0495, 0) ** 1.5, 2 * 3.97 * np.maximum(th - 0.0495, 0) ** 1.5,
                     color="0.9", label="factor 2 of WP 3/2")
-    for dim, mk in ((2, "o"), (3, "s")):
-        sub = [r for r in rows if r["_dim"] == dim]
+    for (dim, coupling), mk in (((2, "mlj"), "o"), ((2, "unresolved"), "^"), ((3, "mlj"), "s"),
+                                ((3, "unresolved"), "D")):
+        sub = [r for r in rows if r["_dim"] == dim and r["_coupling"] == coupling]
         if not sub:
             continue
         x = [r["metrics"]["shields_number"] for r in sub]
         y = [max(r["metrics"]["transport_rate_dimensionless"], 1e-5) for r in sub]
         e = [r["metrics"].get("transport_rate_dimensionless_uncertainty") or 0 for r in sub]
-        ax.errorbar(x, y, yerr=e, fmt=mk, capsize=3, label=f"lmpsed {dim}D")
+        ax.errorbar(x, y, yerr=e, fmt=mk, capsize=3, label=f"lmpsed {dim}D {coupling}")
     ax.set_yscale("log")
     ax.set_ylim(1e-5, 3.0)
     ax.set_xlabel("Shields number theta")

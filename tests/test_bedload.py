@@ -250,7 +250,7 @@ def test_report_from_results(tmp_path):
             "reference": bedload.laws(th, 0.01, 2500.0, 1000.0, 9.81)}))
     md, png = write_report(tmp_path, tmp_path / "report")
     text = md.read_text()
-    assert "0.0495 +- 0.0000" in text and "all at rest (q* < 0.001): yes" in text
+    assert "0.0495 (2 points: no uncertainty)" in text and "all at rest (q* < 0.001): yes" in text
     assert png.exists()
 
 

@@ -98,8 +98,7 @@ def write_report(runs, out) -> list:
                f"- q* / Wong-Parker 3/2 at theta in [0.08, 0.25]: " + (", ".join(f"{x:.3g}" for x in wp) or "no point")
                + (f" (within a factor 2: {sum(0.5 <= x <= 2.0 for x in wp)} of {len(wp)})" if wp else ""),
                f"- critical Shields number (q*^(2/3) linear in theta over the {c['points']} points with q* > {MOVING}, "
-               f"extrapolated to q* = 0): " + (f"{c['critical_shields']:.4f} +- {c['critical_shields_uncertainty']:.4f}"
-                                               if c["critical_shields"] is not None else "not enough points"),
+               f"extrapolated to q* = 0): " + _critical_text(c),
                f"- points below theta = 0.03: {', '.join(at_rest) or 'none'}; all at rest (q* < {MOVING}): "
                f"{'yes' if rest_ok else 'no'}", ""]
     (out / "bedload_report.md").write_text("\n".join(md))
@@ -107,6 +106,14 @@ def write_report(runs, out) -> list:
     if rows:
         paths.append(_plot(rows, out / "bedload_report.png"))
     return paths
+
+
+def _critical_text(c: dict) -> str:
+    if c["critical_shields"] is None:
+        return "not enough points"
+    err = f" +- {c['critical_shields_uncertainty']:.4f}" if c["points"] > 2 else " (2 points: no uncertainty)"
+    warn = "" if c["critical_shields"] > 0 else "; not a threshold: q* grows more slowly than the 3/2 power"
+    return f"{c['critical_shields']:.4f}{err}{warn}"
 
 
 def _plot(rows, path) -> Path:

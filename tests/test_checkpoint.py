@@ -43,7 +43,7 @@ def _run(case, out, sets, np_=1, check=True):
 def _killed_after_checkpoint(case, out, sets, min_step=1):
     """Start the run with frequent checkpoints, SIGKILL it once a checkpoint past ``min_step`` exists."""
     proc = subprocess.Popen(lmpsed_cmd("run", case, "--out", out, "--quiet",
-                                       *_sets(sets + ["run.checkpoint_interval=0.3"])),
+                                       *_sets(sets + ["run.checkpoint_interval=0.1"])),
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         t0 = time.time()
@@ -51,7 +51,7 @@ def _killed_after_checkpoint(case, out, sets, min_step=1):
             ck = checkpoint.latest(out)
             if ck is not None and checkpoint.read_state(ck)["step"] >= min_step:
                 break
-            time.sleep(0.05)
+            time.sleep(0.01)
         assert proc.poll() is None, "the run ended before it could be killed"
     finally:
         proc.send_signal(signal.SIGKILL)

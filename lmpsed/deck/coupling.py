@@ -21,9 +21,9 @@ def coupling_part(system: System) -> Part:
 
 def _unresolved(system: System, part: Part) -> None:
     """Immersed grains (pair sph/dem/drag): pressure-gradient force and drag from the water around each grain, the
-    drag's reaction on the water (reaction drag, the style's default); nu for the grain Reynolds number is the water's (Morris viscosity) or 1e-6 m^2/s. Fixed
-    grains take no part (a base under the water's floor: with them in it, a 2D periodic flume over a base lost a particle
-    through its floor within 0.2 s, without them it ran)."""
+    drag's reaction on the water (reaction drag, the style's default); nu for the grain Reynolds number is the
+    water's (Morris viscosity) or 1e-6 m^2/s. Fixed grains take no part (a base under the water's floor: with them
+    in it, a 2D periodic flume over a base lost a particle through its floor within 0.2 s, without them it ran)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     part.pair_styles.append((60, "sph/dem/drag gradient corrected"))   # exact for a linear pressure field

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -90,6 +90,7 @@ class System:
     instruments: dict = field(default_factory=dict)  # the experiment's instruments (its deck part reads them)
     timestep_limits: dict = field(default_factory=dict)  # extra time-step candidates (name -> s)
     particle_walls: list = field(default_factory=list)   # boxes of fixed particles: {"name", "lo", "hi"}
+    frozen_counts: dict | None = None   # counts of a system without its particle arrays (without_arrays)
 
     @property
     def ntypes(self) -> int:
@@ -97,6 +98,8 @@ class System:
 
     @property
     def counts(self) -> dict:
+        if self.frozen_counts is not None:
+            return dict(self.frozen_counts)
         grains = (self.type >= FIRST_GRAIN) & (self.type != self.surface_type) & (self.type != self.inflow_type)
         out = {"fluid": int(np.sum(self.type == FLUID)), "boundary": int(np.sum(self.type == BOUNDARY)),
                "grains": int(np.sum(grains)), "total": int(len(self.type))}
@@ -107,6 +110,13 @@ class System:
         return out
 
     ARRAYS = ("x", "type", "diameter", "mass", "rho", "v")
+
+    def without_arrays(self) -> "System":
+        """A copy without the per-particle arrays (empty, ``counts`` kept): what the ranks other than the one that
+        built the system receive, since LAMMPS reads the particles from the data file itself."""
+        empty = {"x": np.zeros((0, 3)), "type": np.zeros(0, int), "diameter": np.zeros(0), "mass": np.zeros(0),
+                 "rho": np.zeros(0), "v": np.zeros((0, 3))}
+        return replace(self, **empty, frozen_counts=self.counts)
 
     def to_dict(self) -> dict:
         """Everything but the per-particle arrays, as JSON-ready data (:meth:`save`)."""
@@ -522,23 +532,58 @@ def _fluid_clearance(case: Case, system: System) -> float:
     return case.coupling.psi_eq * case.coupling.d_w0_over_h * smoothing_length(case)
 
 
+def _periodic_lengths(system: System) -> np.ndarray:
+    """The box length along each periodic axis, 0 along the others (shape (dimension,))."""
+    d = system.dimension
+    return np.array([(hi - lo) if p else 0.0 for lo, hi, p in
+                     zip(system.box_lo[:d], system.box_hi[:d], list(system.periodic)[:d])])
+
+
+def _within(system: System, candidates: np.ndarray, centers, radii, periodic: bool = True) -> np.ndarray:
+    """Mask over the particles: among ``candidates`` (indices), those closer than ``radii[k]`` (strictly) to some
+    ``centers[k]``, the distance taken to the nearest periodic image (``periodic``). A k-d tree over the candidates answers each
+    centre with the particles near it (O((n + m) log n), not every particle for every centre); the distance of
+    each answer is then computed as ``x - c`` wrapped to the nearest image, so that the set is the one of the
+    all-pairs comparison to the last bit."""
+    from scipy.spatial import cKDTree
+
+    d = system.dimension
+    out = np.zeros(len(system.x), bool)
+    centers = np.asarray(centers, float).reshape(-1, 3)[:, :d]
+    radii = np.broadcast_to(np.asarray(radii, float), (len(centers),))
+    if not len(candidates) or not len(centers):
+        return out
+    period = _periodic_lengths(system) if periodic else np.zeros(d)
+    lo = np.asarray(system.box_lo[:d], float)
+    pts = system.x[candidates, :d]
+    wrapped = np.where(period > 0, np.mod(pts - lo, np.where(period > 0, period, 1.0)), pts)
+    wrapped = np.where((period > 0) & (wrapped >= period), 0.0, wrapped)     # mod's round-up to L itself
+    tree = cKDTree(wrapped, boxsize=period if np.any(period > 0) else None)
+    q = np.where(period > 0, np.mod(centers - lo, np.where(period > 0, period, 1.0)), centers)
+    q = np.where((period > 0) & (q >= period), 0.0, q)
+    # a little more than r: the exact test below decides the particles on the sphere
+    near = tree.query_ball_point(q, radii * (1.0 + 1e-9) + 1e-12)
+    safe = np.where(period > 0, period, 1.0)
+    for c, r, idx in zip(centers, radii, near):
+        if not idx:
+            continue
+        idx = candidates[np.asarray(idx, int)]
+        dx = system.x[idx, :d] - c
+        dx -= period * np.round(dx / safe)    # the nearest periodic image
+        out[idx[np.sum(dx ** 2, axis=1) < r * r]] = True
+    return out
+
+
 def _remove_fluid_inside_grains(system: System, clearance: float = 0.0) -> None:
     """Drop the SPH fluid particles whose centres lie inside a grain (or within ``clearance`` of its surface): the
     grain displaces that water (without this, a grain placed in the water starts with fluid particles inside it,
     which the MLJ law expels violently and which add their mass to the water). Boundary particles are kept."""
     if not system.grains or not np.any(system.type == FLUID):
         return
-    d = system.dimension
-    inside = np.zeros(len(system.x), bool)
-    is_fluid = system.type == FLUID
-    period = np.array([(hi - lo) if p else 0.0 for lo, hi, p in
-                       zip(system.box_lo[:d], system.box_hi[:d], list(system.periodic)[:d])])
-    for g in system.grains:
-        for c in g.centers:
-            dx = system.x[:, :d] - c[:d]
-            dx -= period * np.round(dx / np.where(period > 0, period, 1.0))    # the nearest periodic image
-            r2 = np.sum(dx ** 2, axis=1)
-            inside |= is_fluid & (r2 < (g.radius + clearance) ** 2)
+    fluid = np.flatnonzero(system.type == FLUID)
+    centers = np.concatenate([np.asarray(g.centers, float).reshape(-1, 3) for g in system.grains])
+    radii = np.concatenate([np.full(len(g.centers), g.radius + clearance) for g in system.grains])
+    inside = _within(system, fluid, centers, radii)
     n = int(inside.sum())
     if n:
         keep = ~inside
@@ -614,22 +659,22 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
     gap = body_fitted_gap(case)
     g = vertical_gravity(case)
     up = d - 1
-    remove = np.zeros(len(system.x), bool)
-    new = []
+    balls, new = [], []
     for gs, c in [(gs, c) for gs in system.grains for c in gs.centers]:
         outer = gs.radius + gap + (n - 0.5) * ds
         block = next((b for b in blocks if np.all(c[:d] - outer >= np.asarray(b["lo"], float))
                       and np.all(c[:d] + outer <= np.asarray(b["hi"], float))), None)
         if block is None:
             continue        # not surrounded by water (e.g. held above the surface): the lattice is left as it is
-        r2 = np.sum((system.x[:, :d] - c[:d]) ** 2, axis=1)
-        remove |= (system.type == FLUID) & (r2 < outer ** 2)
+        balls.append((c, outer))
         # the shells lie inside the ball of radius `outer`, hence inside `block`
         pts = np.concatenate([_shell(gs.radius + gap + k * ds, ds, d, k) + c for k in range(n)])
         surf = block.get("surface") if block.get("surface") is not None else block["hi"][up]
         rho = (_hydrostatic(pts[:, up], surf, case.fluid.rest_density, der["tait_B"], g)
                if block.get("hydrostatic", True) else np.full(len(pts), case.fluid.rest_density))
         new.append((pts, rho))
+    remove = _within(system, np.flatnonzero(system.type == FLUID), [c for c, _ in balls], [r for _, r in balls],
+                     periodic=False)
     keep = ~remove
     _pad_velocity(system)
     for name in System.ARRAYS:

@@ -26,6 +26,7 @@ import signal
 import threading
 import time
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -59,19 +60,31 @@ def versions() -> dict:
 
 
 def prepare(case: Case, out: Path, source: str = "<case>", plugin: bool = True):
-    """Build the system and its deck; write the deck, the data file and the system (``system.json``,
-    ``system.npz``) into ``out`` (rank 0)."""
+    """Build the system and its deck on rank 0; write the deck, the data file and the system (``system.json``,
+    ``system.npz``) into ``out``. The other ranks receive the deck without its data file and the system without
+    its particle arrays (:meth:`~lmpsed.builder.System.without_arrays`): LAMMPS reads the particles from the file
+    and spreads them over the ranks itself, so no rank but the first ever holds them all. An error of the build
+    (a ValueError naming the field) is raised on every rank."""
     from .plugin import build
 
-    system = build_system(case)
-    plugin_path = str(build()) if (plugin and is_root()) else None
-    if plugin:
-        from .engine import world
-        plugin_path = world().bcast(plugin_path, root=0)
-    deck = make_deck(system, plugin_path, source=source, version=__version__)
+    comm = world()
+    system = deck = error = None
     if is_root():
-        deck.write(out)
-        system.save(out)
+        try:
+            system = build_system(case)
+            plugin_path = str(build()) if plugin else None
+            deck = make_deck(system, plugin_path, source=source, version=__version__)
+            deck.write(out)
+            system.save(out)
+        except Exception as exc:        # noqa: BLE001  (re-raised on every rank below)
+            error = exc
+    error = comm.bcast(error, root=0)
+    if error is not None:
+        raise error
+    light = comm.bcast((system.without_arrays(), replace(deck, data=None)) if is_root() and comm.Get_size() > 1
+                       else None, root=0)
+    if not is_root():
+        system, deck = light
     return system, deck
 
 
@@ -115,9 +128,16 @@ def resume_case(out: str | Path, progress: bool = True) -> dict:
     state = checkpoint.read_state(ckpt)
     results = json.loads((out / "results.json").read_text())
     case = case_from_dict(results["parameters"], source=str(out / "results.json"))
-    system = load_system(out)
-    plugin_path = world().bcast(str(build()) if is_root() else None, root=0)
-    deck = make_deck(system, plugin_path, source=results.get("source", "<case>"), version=__version__)
+    comm = world()
+    system = deck = None
+    if is_root():       # the particle arrays on rank 0 only (prepare)
+        system = load_system(out)
+        deck = make_deck(system, str(build()), source=results.get("source", "<case>"), version=__version__,
+                         data=False)
+    if comm.Get_size() > 1:
+        light = comm.bcast((system.without_arrays(), deck) if is_root() else None, root=0)
+        if not is_root():
+            system, deck = light
     h5 = SeriesFile(out / "timeseries.h5", keep=state["samples"])
     series = world().bcast(h5.load() if is_root() else None, root=0)
     checkpoint.truncate_dump(out / "dump.lammpstrj", state["step"])

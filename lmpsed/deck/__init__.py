@@ -47,7 +47,7 @@ class Deck:
     setup: str
     stages: list[Stage]
     dt: float
-    data: str                    # contents of the data file
+    data: str | None             # contents of the data file (None: a deck made without it, make_deck(data=False))
     variables: dict[str, str]    # time-series name -> LAMMPS equal-style variable name
     files: dict[str, str] = field(default_factory=dict)   # further input files (name -> contents)
     arrays: dict[str, str] = field(default_factory=dict)  # array series name -> compute ID (a global array)
@@ -77,6 +77,8 @@ class Deck:
         return cmds
 
     def write(self, folder: Path, name: str = "in.lmpsed") -> Path:
+        if self.data is None:
+            raise ValueError("this deck was made without its data file (make_deck(..., data=False)); it cannot be written")
         folder.mkdir(parents=True, exist_ok=True)
         (folder / DATA_FILE).write_text(self.data)
         for fname, text in self.files.items():
@@ -104,12 +106,17 @@ def data_file(system: System) -> str:
     lines += ["", "Atoms # hybrid", ""]
     vol = np.where(system.diameter > 0, _volume(system.diameter / 2, d), 1.0)
     dens = system.mass / vol
-    rows = [f"{i + 1} {t} {x[0]:.12g} {x[1]:.12g} {x[2]:.12g} {dia:.10g} {de:.12g} {r:.12g} 0 1"
-            for i, (t, x, dia, de, r) in enumerate(zip(system.type, system.x, system.diameter, dens, system.rho))]
+    # %-formatting of Python numbers (columns as lists): the same text as f"{x:.12g}", twice as fast
+    ids = range(1, n + 1)
+    x = np.asarray(system.x, float)
+    cols = [ids, np.asarray(system.type).tolist(), x[:, 0].tolist(), x[:, 1].tolist(), x[:, 2].tolist(),
+            np.asarray(system.diameter, float).tolist(), np.asarray(dens, float).tolist(),
+            np.asarray(system.rho, float).tolist()]
+    rows = ["%d %d %.12g %.12g %.12g %.10g %.12g %.12g 0 1" % row for row in zip(*cols)]
     v = np.asarray(system.v, float).reshape(-1, 3)
     if len(v) and np.any(v):    # hybrid sphere sph: id vx vy vz wx wy wz (fix sph sets vest = v at set-up)
-        rows += ["", "Velocities", ""] + [f"{i + 1} {u[0]:.12g} {u[1]:.12g} {u[2]:.12g} 0 0 0"
-                                          for i, u in enumerate(v)]
+        rows += ["", "Velocities", ""] + ["%d %.12g %.12g %.12g 0 0 0" % row
+                                          for row in zip(range(1, len(v) + 1), *(v[:, k].tolist() for k in range(3)))]
     return "\n".join(lines + rows) + "\n"
 
 
@@ -119,8 +126,10 @@ def _volume(r, d):
     return 4.0 / 3.0 * math.pi * r ** 3
 
 
-def make_deck(system: System, plugin_path: str | None = None, source: str = "<case>", version: str = "") -> Deck:
-    """The deck of ``system`` (module docstring); ``plugin_path`` names the lmpsed plugin for ``plugin load``."""
+def make_deck(system: System, plugin_path: str | None = None, source: str = "<case>", version: str = "",
+              data: bool = True) -> Deck:
+    """The deck of ``system`` (module docstring); ``plugin_path`` names the lmpsed plugin for ``plugin load``;
+    ``data = False``: without the data file's text (a resume reads the particles from its restart file)."""
     from .. import experiments
 
     dt = system.derived["timestep"]["dt"]
@@ -149,7 +158,7 @@ def make_deck(system: System, plugin_path: str | None = None, source: str = "<ca
         pair_style=pair_style, pair_coeffs="\n".join(coeffs), neighbor="\n".join(neighbor_lines(system, part)),
         dt=f"{dt:.10g}", fixes="\n".join(f for _, f in part.fixes), output="\n".join(outputs),
     )
-    return Deck(setup, stages(system, part.stages, dt), dt, data_file(system), variables, part.files,
+    return Deck(setup, stages(system, part.stages, dt), dt, data_file(system) if data else None, variables, part.files,
                 dict(part.arrays), system.run.output_interval)
 
 

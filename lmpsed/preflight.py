@@ -327,7 +327,17 @@ def summary(case, system) -> dict:
     return {"case": case.case.name, "dimension": case.dimension, "experiment": case.analysis.kind,
             "timestep": timestep_summary(case, system), "counts": counts, "run_time": case.run.time,
             "steps": total_steps(system), "memory": memory_estimate(system),
-            "warnings": measured_warnings(case, system)}
+            "neighbour_settings": neighbour_settings(system), "warnings": measured_warnings(case, system)}
+
+
+def neighbour_settings(system) -> list[str]:
+    """The deck's neighbour-list and load-balance lines (lmpsed.deck.neighbor_lines: skin, bin or multi,
+    rebuild checks, exclusions, the static and the dynamic balance), as the deck writes them."""
+    from .deck import make_deck
+
+    setup = make_deck(system, None, data=False).setup.splitlines()
+    keys = ("neighbor ", "neigh_modify ", "balance ", "fix             balance ")
+    return [" ".join(ln.split()) for ln in setup if ln.startswith(keys)]
 
 
 def _rss_mb() -> float:
@@ -424,6 +434,8 @@ def format_summary(d: dict) -> str:
                  + (f" x {m['list_copies']} lists (hybrid/overlay)" if m["list_copies"] > 1 else "")
                  + f" ({m['neighbours_full_per_particle']:.0f} neighbours per SPH particle); one rank, without "
                  "the Python process")
+    for k, ln in enumerate(d.get("neighbour_settings", [])):
+        lines.append(f"{'neighbours' if k == 0 else '':10s} {ln}")
     p = d.get("probe")
     if p:
         if "error" in p:

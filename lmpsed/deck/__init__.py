@@ -184,8 +184,13 @@ def _base_part(system: System) -> Part:
     return part
 
 
+BALANCE_EVERY = 100     # steps between the dynamic balance's checks (fix balance)
+BALANCE_THRESHOLD = 1.05   # it rebalances when the most loaded rank has 5% more than the mean
+
+
 def neighbor_lines(system: System, part: Part) -> list[str]:
-    """Skin and binning from the cut-offs, the parts' exclusions, and one static load balance.
+    """Skin and binning from the cut-offs, the parts' exclusions, one static load balance and, where the water
+    moves, a dynamic one.
 
     Binned lists are sized by the longest cut-off; when a grain's cut-off (fluid-grain D_w + r_s, or the granular
     contact 2 r_s) is much longer than the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid
@@ -193,15 +198,27 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     Domain decomposition: the default even grid splits the box, not the particles (AA3D on 2 ranks: the z cut
     leaves 46656 / 34273 atoms, and sph/delta's two communications inside the pair step make the light rank wait);
     one static shift balance by atom count before the first run gives the same results up to round-off and
-    5-22% (median 17%) more steps/s there (the AA3D speed benchmark, 200 steps). A no-op on one rank."""
+    5-22% (median 17%) more steps/s there (the AA3D speed benchmark, 200 steps). With water (a free surface
+    that moves: a dam break, a flume, a bed under water), ``fix balance`` every BALANCE_EVERY steps re-cuts the domains by
+    each particle's neighbour count (``weight neigh``: the pair work, deterministic, not the clock), since a
+    count balance gives the walls' particles (fluid neighbours only) the weight of a fluid particle: 2D dam
+    break, 35,450 particles, 2 ranks, E_2 = 0.79 by count, 0.89-0.94 by neighbours (benchmarks/bench_coupled.py,
+    docs/speed.md). Not with a rigid grain (fix rigid must come before a box-changing fix and is defined at
+    its release): there the static balance only. A no-op on one rank."""
     der, grains = system.derived, system.grains
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
     sph_cut = der.get("kernel_support", 0.0)
     mlj_cut = max((g.mlj.get("D_w", 0.0) + g.radius for g in grains if g.mlj), default=0.0)
     contact_cut = 2.0 * max((g.radius for g in grains), default=0.0)
     style = "multi" if sph_cut and max(mlj_cut, contact_cut) > 1.5 * sph_cut else "bin"
-    return ([f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"] + part.neighbor
-            + [f"balance         1.0 shift {'xyz' if system.dimension == 3 else 'xy'} 20 1.01"])
+    dims = "xyz" if system.dimension == 3 else "xy"
+    lines = ([f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"] + part.neighbor
+             + [f"balance         1.0 shift {dims} 20 1.01"])
+    rigid = bool(system.surface_type) and any(not g.fixed for g in grains)
+    if system.fluid is not None and not rigid:
+        lines.append(f"fix             balance all balance {BALANCE_EVERY} {BALANCE_THRESHOLD} shift {dims} 20 1.01 "
+                     "weight neigh 1.0")
+    return lines
 
 
 def stages(system: System, at: dict[float, list[str]], dt: float) -> list[Stage]:

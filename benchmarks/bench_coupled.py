@@ -1,0 +1,216 @@
+"""The project's coupled configurations against plain ``sph/taitwater`` on the same particles, and the 2-rank
+parallel efficiency of a free-surface case, in one command.
+
+    python benchmarks/bench_coupled.py [--repeat 2] [--only WORD ...] [--json]
+
+Each configuration is a case (a case file of the project, or the bed of ``bench_builder``'s kind): its deck is
+written by lmpsed, run through every stage's set-up (a grain held at first is released), and ``steps`` time
+steps are timed (``run N pre no post no`` after a short run-in). The baseline reads the same data file and runs
+plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's density, sound speed and support),
+``fix sph`` on all that moves, ``fix sph/stationary`` on the boundary particles, gravity, the same time step,
+skin and start-up balance. Ratio = time per step of the configuration / of the baseline, the fastest of
+``--repeat`` round-robin runs of each (the machine may be shared). One rank, one process.
+
+Parallel efficiency: the 2D dam break (``cases/dambreak/dambreak_2d.toml`` at ``fluid.spacing`` = 0.001 m,
+35,000 particles) and the 3D settling tank of AA3D_shift (201,568 particles, a free surface at the top), each
+run with the deck as it is on 1 and on 2 ranks (``mpirun``, this script's ``--worker`` mode):
+E_2 = t_1 / (2 t_2) per step.
+
+JSON (``--json``): ``{"configurations": {name: {"particles", "steps", "s_per_step", "plain_s_per_step",
+"ratio_to_plain"}}, "ratio_to_plain": {name: ratio}, "parallel": {case: {"particles", "s_per_step_1",
+"s_per_step_2", "efficiency"}}, "parallel_efficiency_2": {case: E_2}, "cpu": ..., "cores": ...}``.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
+def _bed_case() -> dict:
+    """A bed of 2,000 grains (a fixed base and a mobile layer, d = 0.01 m) under 0.1 m of water, MLJ coupling,
+    the fluid model of the bed-load cases (Morris viscosity, Fourtakas density diffusion), ds = d/2."""
+    from bench_builder import case_data
+
+    c = case_data(0.005)
+    L, W = 0.4, 0.25
+    c["case"]["name"] = "bench_bed_2000"
+    c["domain"] = {"lo": [0.0, 0.0, -0.01], "hi": [L, W, 0.16], "periodic": [True, True, False]}
+    c["fluid"].update(viscosity="morris", dynamic_viscosity=1e-3, density_diffusion=0.1,
+                      density_diffusion_variant="fourtakas",
+                      blocks=[{"lo": [0.0, 0.0, 0.0], "hi": [L, W, 0.1], "surface": 0.1}])
+    c["walls"][0]["water_column"] = 0.1
+    for g, (z0, z1) in zip(c["grains"], [(0.0, 0.01), (0.01, 0.02)]):
+        g.update(lo=[0.0, 0.0, z0], hi=[L, W, z1])
+    c["coupling"].update(d_w0_over_h=1.0 / 3.0, friction=0.1, friction_slope=0.1)
+    c["run"] = {"time": 1.0, "cfl": 0.0625}
+    return c
+
+
+CONFIGS = {
+    "AA3D_shift: fluid model + moving boundary-particle sphere": ("cases/settling/AA3D_shift.toml", [], 12),
+    "MLJ bed of 2,000 grains under water": (_bed_case, [], 20),
+    "periodic_A: periodic flume, drive, fixed-sphere bed": ("cases/channel/periodic_A.toml", [], 400),
+    "channel A: inflow, outflow sink, weir": ("cases/channel/A.toml", ["run.time=2.0"], 400),
+}
+PARALLEL = {
+    "dam break 2D": ("cases/dambreak/dambreak_2d.toml", ["fluid.spacing=0.001"], 300),
+    "AA3D_shift 3D tank": ("cases/settling/AA3D_shift.toml", [], 12),
+}
+
+
+def _case(spec, overrides):
+    from lmpsed.scenario import case_from_dict, load_case
+
+    if callable(spec):
+        from lmpsed.scenario import apply_overrides
+        return case_from_dict(apply_overrides(spec(), overrides))
+    return load_case(ROOT / spec, overrides)
+
+
+def _write(spec, overrides, folder: Path):
+    from lmpsed.runner import prepare
+
+    case = _case(spec, overrides)
+    system, deck = prepare(case, folder, source=str(spec) if not callable(spec) else "bench_coupled")
+    return case, system, deck
+
+
+def _timed(e, steps: int) -> float:
+    e.command("run 3")
+    t0 = time.perf_counter()
+    e.command(f"run {steps} pre no post no")
+    return (time.perf_counter() - t0) / steps
+
+
+def time_model(folder: Path, deck, steps: int) -> float:
+    from lmpsed.engine import Engine
+
+    with Engine(plugin=False) as e:
+        e.commands(deck.setup_in(folder))
+        for st in deck.stages:      # every stage's set-up (a held grain released), a step each
+            e.commands(deck.stage_commands_in(st, folder))
+            e.command("run 1")
+        return _timed(e, steps)
+
+
+def plain_deck(folder: Path, deck, system) -> str:
+    """Plain sph/taitwater on the particles of ``folder``'s data file (module docstring)."""
+    der = system.derived
+    keep = [ln for ln in deck.setup.splitlines()
+            if re.match(r"(units|dimension|boundary|atom_style|atom_modify|comm_modify|newton|mass|balance) ", ln)]
+    g = der["gravity_vector"]
+    gm = sum(c * c for c in g) ** 0.5
+    lines = [ln for ln in keep if not ln.startswith("balance")]
+    lines.insert(len([ln for ln in keep if not ln.startswith(("mass", "balance"))]),
+                 f"read_data {folder.resolve() / 'particles.data'}")
+    lines += ["group boundary type 2", "group moving subtract all boundary",
+              "pair_style sph/taitwater",
+              f"pair_coeff * * {der['rest_density']:.10g} {der['sound_speed']:.10g} {der['lammps_alpha']:.10g} "
+              f"{der['kernel_support']:.10g}",
+              f"neighbor {0.3 * der['spacing']:.6g} bin", "neigh_modify every 1 delay 0 check yes"]
+    lines += [ln for ln in keep if ln.startswith("balance")]
+    lines += [f"timestep {deck.dt:.10g}", "fix integrate moving sph", "fix wall boundary sph/stationary",
+              f"fix gravity moving gravity {gm:.10g} vector {g[0] / gm:.10g} {g[1] / gm:.10g} {g[2] / gm:.10g}",
+              "thermo 1000000", "thermo_modify lost error"]
+    if system.dimension == 2:
+        lines.append("fix plane all enforce2d")
+    return "\n".join(lines)
+
+
+def time_plain(folder: Path, deck, system, steps: int) -> float:
+    from lmpsed.engine import Engine
+
+    with Engine(plugin=True) as e:
+        e.commands(plain_deck(folder, deck, system))
+        return _timed(e, steps)
+
+
+def worker(name: str, steps: int, out: str) -> None:
+    """Under mpirun: time PARALLEL[name]'s deck on this many ranks (rank 0 writes ``out``)."""
+    from lmpsed.engine import is_root, world
+
+    spec, overrides, _ = PARALLEL[name]
+    tmp = world().bcast(tempfile.mkdtemp(prefix="bench_coupled_") if is_root() else None, root=0)
+    case, system, deck = _write(spec, overrides, Path(tmp))
+    t = time_model(Path(tmp), deck, steps)
+    if is_root():
+        Path(out).write_text(json.dumps({"s_per_step": t, "particles": system.counts["total"],
+                                         "ranks": world().Get_size()}))
+
+
+def parallel(name: str, repeat: int) -> dict:
+    from lmpsed._mpi import mpi_bin
+
+    _, _, steps = PARALLEL[name]
+    best = {}
+    for _ in range(repeat):
+        for np_ in (1, 2):
+            with tempfile.NamedTemporaryFile(suffix=".json") as f:
+                subprocess.run([mpi_bin("mpirun"), "-np", str(np_), sys.executable, __file__, "--worker", name,
+                                "--steps", str(steps), "--out", f.name], check=True, cwd=ROOT)
+                r = json.loads(Path(f.name).read_text())
+            best[np_] = min(best.get(np_, float("inf")), r["s_per_step"])
+            n = r["particles"]
+    return {"particles": n, "steps": steps, "s_per_step_1": best[1], "s_per_step_2": best[2],
+            "efficiency": best[1] / (2.0 * best[2])}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--only", nargs="+", default=None, help="configurations whose name contains one of these words")
+    ap.add_argument("--no-parallel", action="store_true", help="skip the 2-rank efficiency")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--steps", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--out", help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.worker:
+        worker(args.worker, args.steps, args.out)
+        return
+    configs = {k: v for k, v in CONFIGS.items() if not args.only or any(w in k for w in args.only)}
+    res = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        prepared = {}
+        for i, (name, (spec, ov, steps)) in enumerate(configs.items()):
+            folder = Path(tmp) / f"c{i}"
+            _, system, deck = _write(spec, ov, folder)
+            prepared[name] = (folder, system, deck, steps)
+            res[name] = {"particles": system.counts["total"], "steps": steps, "s_per_step": float("inf"),
+                         "plain_s_per_step": float("inf")}
+        for _ in range(args.repeat):      # round robin: configuration and its baseline side by side
+            for name, (folder, system, deck, steps) in prepared.items():
+                res[name]["s_per_step"] = min(res[name]["s_per_step"], time_model(folder, deck, steps))
+                res[name]["plain_s_per_step"] = min(res[name]["plain_s_per_step"],
+                                                    time_plain(folder, deck, system, steps))
+    for r in res.values():
+        r["ratio_to_plain"] = r["s_per_step"] / r["plain_s_per_step"]
+    par = {} if args.no_parallel else {name: parallel(name, args.repeat) for name in PARALLEL}
+    out = {"configurations": res, "ratio_to_plain": {k: round(v["ratio_to_plain"], 3) for k, v in res.items()},
+           "parallel": par, "parallel_efficiency_2": {k: round(v["efficiency"], 3) for k, v in par.items()},
+           "cpu": platform.processor() or platform.machine(), "cores": os.cpu_count()}
+    if args.json:
+        print(json.dumps(out, indent=1))
+        return
+    print(f"{'configuration':58s} {'particles':>9s} {'s/step':>9s} {'plain':>9s} {'ratio':>6s}")
+    for name, r in res.items():
+        print(f"{name:58s} {r['particles']:9d} {r['s_per_step']:9.4f} {r['plain_s_per_step']:9.4f} "
+              f"{r['ratio_to_plain']:6.2f}")
+    for name, r in par.items():
+        print(f"2-rank efficiency, {name} ({r['particles']} particles): 1 rank {r['s_per_step_1']:.4f} s/step, "
+              f"2 ranks {r['s_per_step_2']:.4f} s/step, E_2 = {r['efficiency']:.2f}")
+
+
+if __name__ == "__main__":
+    main()

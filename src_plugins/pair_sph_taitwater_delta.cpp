@@ -8,6 +8,9 @@
    single-pass variants (molteni, fourtakas; no limiter), computed in one
    traversal of the neighbour list instead of two. Results equal those of
    "hybrid/overlay sph/taitwater sph/delta ..." up to the summation order.
+   With the trailing keyword "morris" the viscous term is Morris' (1997)
+   physical viscosity of pair sph/taitwater/morris instead, and the
+   coefficient alpha is the dynamic viscosity mu [Pa s].
 ------------------------------------------------------------------------- */
 
 #include "pair_sph_taitwater_delta.h"
@@ -34,6 +37,7 @@ PairSPHTaitwaterDelta::PairSPHTaitwaterDelta(LAMMPS *lmp) : PairSPHDelta(lmp)
   rho0t = c0t = bt = prho = nullptr;
   visc = nullptr;
   nmaxp = 0;
+  morris = 0;
 }
 
 PairSPHTaitwaterDelta::~PairSPHTaitwaterDelta()
@@ -53,7 +57,8 @@ void PairSPHTaitwaterDelta::settings(int narg, char **arg)
 {
   if (narg == 0)
     error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: name the variant (molteni | fourtakas ...)");
-  PairSPHDelta::settings(narg, arg);
+  morris = (narg > 1 && strcmp(arg[narg - 1], "morris") == 0) ? 1 : 0;
+  PairSPHDelta::settings(narg - morris, arg);
   if (variant == ANTUONO || dissipative != 0)
     error->all(FLERR, "Pair sph/taitwater/delta has the single-pass variants molteni and fourtakas without "
                "'dissipative'; use hybrid/overlay sph/taitwater sph/delta for the others");
@@ -94,7 +99,7 @@ void PairSPHTaitwaterDelta::coeff(int narg, char **arg)
   const double delta_one = utils::numeric(FLERR, arg[6], false, lmp);
   if (rho0_one <= 0.0 || c0_one <= 0.0 || alpha_one < 0.0 || cut_one <= 0.0 || delta_one < 0.0)
     error->all(FLERR, "Incorrect args for pair_style sph/taitwater/delta coefficients: need rho0 > 0, c0 > 0, "
-               "alpha >= 0, h > 0, delta >= 0");
+               "alpha (morris: mu) >= 0, h > 0, delta >= 0");
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     rho0t[i] = rho0_one;
@@ -153,15 +158,20 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
     }
   }
 
-  if (variant == MOLTENI) loop<MOLTENI>();
-  else loop<FOURTAKAS>();
+  if (morris) {
+    if (variant == MOLTENI) loop<MOLTENI, 1>();
+    else loop<FOURTAKAS, 1>();
+  } else {
+    if (variant == MOLTENI) loop<MOLTENI, 0>();
+    else loop<FOURTAKAS, 0>();
+  }
 
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
 /* ---------------------------------------------------------------------- */
 
-template <int VARIANT> void PairSPHTaitwaterDelta::loop()
+template <int VARIANT, int MORRIS> void PairSPHTaitwaterDelta::loop()
 {
   double **x = atom->x;
   double **f = atom->f;
@@ -210,18 +220,32 @@ template <int VARIANT> void PairSPHTaitwaterDelta::loop()
       const double mj = mass[jtype];
       const double rhoj = rho[j];
 
-      // pressure and Monaghan's viscosity (approaching pairs), as sph/taitwater
-      const double dvdr = delx * (vxi - v[j][0]) + dely * (vyi - v[j][1]) + delz * (vzi - v[j][2]);
-      double fvisc = 0.0;
-      if (dvdr < 0.0) {
-        const double mu = h * dvdr / (rsq + 0.01 * h * h);
-        fvisc = -visci[jtype] * (ci + c0t[jtype]) * mu / (rhoi + rhoj);
+      const double velx = vxi - v[j][0];
+      const double vely = vyi - v[j][1];
+      const double velz = vzi - v[j][2];
+      const double dvdr = delx * velx + dely * vely + delz * velz;
+      double fpair, de, fvx = 0.0, fvy = 0.0, fvz = 0.0;
+      if (MORRIS) {
+        // pressure and Morris' viscosity, as sph/taitwater/morris: a force along the velocity difference
+        const double fvisc = 2.0 * visci[jtype] / (rhoi * rhoj) * mi * mj * wfd;
+        fpair = -mi * mj * (pi + prho[j]) * wfd;
+        de = -0.5 * (fpair * dvdr + fvisc * (velx * velx + vely * vely + velz * velz));
+        fvx = velx * fvisc;
+        fvy = vely * fvisc;
+        fvz = velz * fvisc;
+      } else {
+        // pressure and Monaghan's viscosity (approaching pairs), as sph/taitwater
+        double fvisc = 0.0;
+        if (dvdr < 0.0) {
+          const double mu = h * dvdr / (rsq + 0.01 * h * h);
+          fvisc = -visci[jtype] * (ci + c0t[jtype]) * mu / (rhoi + rhoj);
+        }
+        fpair = -mi * mj * (pi + prho[j] + fvisc) * wfd;
+        de = -0.5 * fpair * dvdr;
       }
-      const double fpair = -mi * mj * (pi + prho[j] + fvisc) * wfd;
-      const double de = -0.5 * fpair * dvdr;
-      fxi += delx * fpair;
-      fyi += dely * fpair;
-      fzi += delz * fpair;
+      fxi += delx * fpair + fvx;
+      fyi += dely * fpair + fvy;
+      fzi += delz * fpair + fvz;
       drhoi += mj * dvdr * wfd;
       desphi += de;
 
@@ -237,9 +261,9 @@ template <int VARIANT> void PairSPHTaitwaterDelta::loop()
       drhoi += di;
 
       if (newton_pair || j < nlocal) {
-        f[j][0] -= delx * fpair;
-        f[j][1] -= dely * fpair;
-        f[j][2] -= delz * fpair;
+        f[j][0] -= delx * fpair + fvx;
+        f[j][1] -= dely * fpair + fvy;
+        f[j][2] -= delz * fpair + fvz;
         desph[j] += de;
         drho[j] += mi * dvdr * wfd + dj;
       }

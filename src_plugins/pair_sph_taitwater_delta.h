@@ -31,12 +31,13 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   double *rho0t;      // per type: Tait reference density [kg/m^3]
   double *c0t;        // per type: speed of sound [m/s]
   double *bt;         // per type: Tait B = c0^2 rho0 / 7 [Pa]
-  double **visc;      // per type pair: Monaghan's alpha as in sph/taitwater [-]
+  double **visc;      // per type pair: Monaghan's alpha as in sph/taitwater [-] (morris: mu [Pa s])
   double *prho;       // per atom: p / rho^2 (owned and ghosts)
   int nmaxp;
+  int morris;         // 1: Morris' physical viscosity (sph/taitwater/morris) instead of Monaghan's
 
   void allocate_tait();
-  template <int VARIANT> void loop();
+  template <int VARIANT, int MORRIS> void loop();
 };
 
 }    // namespace LAMMPS_NS

@@ -1,7 +1,8 @@
 """pair sph/taitwater/delta (sph/taitwater and the single-pass density diffusion of sph/delta in one neighbour loop)
 gives the two overlaid styles' motion up to the summation order: 2D tank started off hydrostatic (so that it
 moves), 200 steps, with the term on all pairs and on fluid-fluid pairs only; a 3D cluster with random velocities
-(viscosity on); and the same on 1 and 2 ranks."""
+(viscosity on); the same with Morris' viscosity (keyword morris) against sph/taitwater/morris + sph/delta; and
+the same on 1 and 2 ranks."""
 import numpy as np
 import pytest
 
@@ -73,3 +74,39 @@ def test_refuses_two_pass_variants():
 @pytest.mark.mpi
 def test_one_vs_two_ranks(tmp_path):
     assert_rank_agreement(tmp_path, "", fused(VARIANTS[1]).replace("\n", ";"))
+
+
+MU = 0.05    # Pa s: Morris' viscosity large enough to move the 3D cluster's state well beyond round-off
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_3d_cluster_morris_equals_overlay(variant):
+    over = cluster_3d(f"pair_style hybrid/overlay sph/taitwater/morris sph/delta {variant}\n"
+                      f"pair_coeff * * sph/taitwater/morris {RHO0} {C0} {MU} {H}\n"
+                      f"pair_coeff * * sph/delta 0.1 {H} {C0}")
+    one = cluster_3d(f"pair_style sph/taitwater/delta {variant} morris\n"
+                     f"pair_coeff * * {RHO0} {C0} {MU} {H} 0.1")
+    for a, b in zip(over, one):     # x, v, rho, esph
+        scale = np.abs(a).max()
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * scale)
+    # Morris' term is not Monaghan's: the artificial-viscosity style with alpha = mu gives another motion
+    monaghan = cluster_3d(fused(variant).replace(f"{ALPHA} {H}", f"{MU} {H}"))
+    assert np.abs(monaghan[1] - one[1]).max() > 1e-6 * np.abs(one[1]).max()
+    assert np.abs(one[3]).max() > 0     # the viscous heating is on
+
+
+@pytest.mark.parametrize("variant", ["molteni", "fourtakas 0 -9.81 0 1000"])
+@pytest.mark.parametrize("fluid_only", [False, True])
+def test_tank_morris_equals_overlay(variant, fluid_only):
+    pairs = "1 1" if fluid_only else "* *"
+    over = run_tank_state("", f"pair_style hybrid/overlay sph/taitwater/morris sph/delta {variant}\n"
+                              f"pair_coeff * * sph/taitwater/morris {RHO0} {C0} {MU} {H}\n"
+                              f"pair_coeff {pairs} sph/delta 0.1 {H} {C0}")
+    lines = [f"pair_style sph/taitwater/delta {variant} morris"]
+    if fluid_only:
+        lines += [f"pair_coeff * * {RHO0} {C0} {MU} {H} 0.0", f"pair_coeff 1 1 {RHO0} {C0} {MU} {H} 0.1"]
+    else:
+        lines += [f"pair_coeff * * {RHO0} {C0} {MU} {H} 0.1"]
+    one = run_tank_state("", "\n".join(lines))
+    for name, a, b in zip(("x", "v", "rho"), over, one):
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max(), err_msg=name)

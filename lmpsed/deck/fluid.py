@@ -22,10 +22,11 @@ def diffusion_variant(system: System) -> str:
 
 
 def single_pass_diffusion(system: System) -> bool:
-    """True where pair sph/taitwater/delta replaces sph/taitwater + sph/delta: artificial viscosity, and a
-    density diffusion without limiter in a variant of one pass (molteni, fourtakas)."""
+    """True where pair sph/taitwater/delta replaces sph/taitwater (or sph/taitwater/morris) + sph/delta: a density
+    diffusion without limiter in a variant of one pass (molteni, fourtakas), with artificial or Morris'
+    viscosity."""
     f = system.fluid
-    return (f is not None and f.viscosity == "artificial" and f.density_diffusion > 0
+    return (f is not None and f.viscosity in ("artificial", "morris") and f.density_diffusion > 0
             and f.density_diffusion_limiter == "none" and f.density_diffusion_variant in ("molteni", "fourtakas"))
 
 
@@ -75,9 +76,12 @@ def _pairs(system: System, part: Part) -> None:
     support = f"{der['kernel_support']:.10g}"
     pairs = sph_pairs(system)
     if single_pass_diffusion(system):
-        # sph/taitwater and the single-pass density diffusion in one neighbour loop (1.37x faster in AA3D)
-        tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {der['lammps_alpha']:.10g} {support}"
-        part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}"))
+        # sph/taitwater (or /morris) and the single-pass density diffusion in one neighbour loop (1.37x faster
+        # in AA3D; Morris' viscosity: pair_sph_taitwater_delta.md)
+        morris = f.viscosity == "morris"
+        visc = f.dynamic_viscosity if morris else der["lammps_alpha"]
+        tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {visc:.10g} {support}"
+        part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}" + (" morris" if morris else "")))
         part.pair_coeffs += [(10, f"{tp} sph/taitwater/delta {tait} 0") for tp in pairs]
         # the diffusion between fluid particles only, as sph/delta
         part.pair_coeffs.append((10, f"{FLUID} {FLUID} sph/taitwater/delta {tait} {f.density_diffusion:.10g}"))

@@ -60,8 +60,10 @@ def _bed_case() -> dict:
 CONFIGS = {
     "AA3D_shift: fluid model + moving boundary-particle sphere": ("cases/settling/AA3D_shift.toml", [], 12),
     "MLJ bed of 2,000 grains under water": (_bed_case, [], 20),
-    "periodic_A: periodic flume, drive, fixed-sphere bed": ("cases/channel/periodic_A.toml", [], 400),
-    "channel A: inflow, outflow sink, weir": ("cases/channel/A.toml", ["run.time=2.0"], 400),
+    # the open-channel model at 4x the files' resolution (at ds = 0.01 m, 560 particles, per-step overheads rule)
+    "periodic_A at ds/4: periodic flume, drive, fixed-sphere bed": ("cases/channel/periodic_A.toml",
+                                                                     ["fluid.spacing=0.0025"], 200),
+    "stream_2d at ds/4: inlet buffer and sink": ("cases/channel/stream_2d.toml", ["fluid.spacing=0.0025"], 200),
 }
 PARALLEL = {
     "dam break 2D": ("cases/dambreak/dambreak_2d.toml", ["fluid.spacing=0.001"], 300),
@@ -120,9 +122,10 @@ def plain_deck(folder: Path, deck, system) -> str:
               f"{der['kernel_support']:.10g}",
               f"neighbor {0.3 * der['spacing']:.6g} bin", "neigh_modify every 1 delay 0 check yes"]
     lines += [ln for ln in keep if ln.startswith("balance")]
-    lines += [f"timestep {deck.dt:.10g}", "fix integrate moving sph", "fix wall boundary sph/stationary",
-              f"fix gravity moving gravity {gm:.10g} vector {g[0] / gm:.10g} {g[1] / gm:.10g} {g[2] / gm:.10g}",
-              "thermo 1000000", "thermo_modify lost error"]
+    lines += [f"timestep {deck.dt:.10g}", "fix integrate moving sph", "fix wall boundary sph/stationary"]
+    if gm > 0:
+        lines.append(f"fix gravity moving gravity {gm:.10g} vector {g[0] / gm:.10g} {g[1] / gm:.10g} {g[2] / gm:.10g}")
+    lines += ["thermo 1000000", "thermo_modify lost ignore"]
     if system.dimension == 2:
         lines.append("fix plane all enforce2d")
     return "\n".join(lines)

@@ -49,8 +49,11 @@ def _killed_after_checkpoint(case, out, sets, min_step=1):
         t0 = time.time()
         while time.time() - t0 < 300 and proc.poll() is None:
             ck = checkpoint.latest(out)
-            if ck is not None and checkpoint.read_state(ck)["step"] >= min_step:
-                break
+            try:    # the running writer may rotate the folder between latest() and the read: look again
+                if ck is not None and checkpoint.read_state(ck)["step"] >= min_step:
+                    break
+            except FileNotFoundError:
+                pass
             time.sleep(0.01)
         assert proc.poll() is None, "the run ended before it could be killed"
     finally:

@@ -12,9 +12,10 @@ skin and start-up balance. Ratio = time per step of the configuration / of the b
 ``--repeat`` round-robin runs of each (the machine may be shared). One rank, one process.
 
 Parallel efficiency: the 2D dam break (``cases/dambreak/dambreak_2d.toml`` at ``fluid.spacing`` = 0.001 m,
-35,000 particles) and the 3D settling tank of AA3D_shift (201,568 particles, a free surface at the top), each
-run with the deck as it is on 1 and on 2 ranks (``mpirun``, this script's ``--worker`` mode):
-E_2 = t_1 / (2 t_2) per step.
+35,000 particles), a 3D dam break (the same fluid model, column 0.1 x 0.1 x 0.2 m in a 0.4 x 0.1 m tank,
+ds = 4 mm) and the 3D settling tank of AA3D_shift (201,568 particles, a free surface at the top), each
+run with the deck as it is on 1 and on 2 ranks (``mpirun``, this script's ``--worker`` mode), timed after the
+deck's dynamic balance has cut once (where it has one): E_2 = t_1 / (2 t_2) per step.
 
 JSON (``--json``): ``{"configurations": {name: {"particles", "steps", "s_per_step", "plain_s_per_step",
 "ratio_to_plain"}}, "ratio_to_plain": {name: ratio}, "parallel": {case: {"particles", "s_per_step_1",
@@ -57,6 +58,24 @@ def _bed_case() -> dict:
     return c
 
 
+def _dambreak_3d() -> dict:
+    """A 3D dam break: a water column 0.1 x 0.1 x 0.2 m in the corner of a tank 0.4 x 0.1 m (walls: 3 layers of
+    fixed particles), ds = 4 mm, the fluid model of ``cases/dambreak/dambreak_2d.toml``."""
+    import tomllib
+
+    c = tomllib.loads((ROOT / "cases/dambreak/dambreak_2d.toml").read_text())
+    ds, w = 0.004, 0.012
+    c["case"].update(name="bench_dambreak_3d", dimension=3, description="3D dam break (benchmark)")
+    c["domain"] = {"lo": [-0.02, -0.02, -0.02], "hi": [0.42, 0.12, 0.32]}
+    c["fluid"]["spacing"] = ds
+    c["fluid"]["blocks"] = [{"lo": [0.0, 0.0, 0.0], "hi": [0.1, 0.1, 0.2], "hydrostatic": True}]
+    boxes = [([-w, -w, -w], [0.4 + w, 0.1 + w, 0.0]),            # bottom, spanning the corners
+             ([-w, -w, 0.0], [0.0, 0.1 + w, 0.3]), ([0.4, -w, 0.0], [0.4 + w, 0.1 + w, 0.3]),   # x walls
+             ([0.0, -w, 0.0], [0.4, 0.0, 0.3]), ([0.0, 0.1, 0.0], [0.4, 0.1 + w, 0.3])]          # y walls
+    c["walls"] = [{"kind": "particles", "region": {"style": "block", "lo": lo, "hi": hi}} for lo, hi in boxes]
+    return c
+
+
 CONFIGS = {
     "AA3D_shift: fluid model + moving boundary-particle sphere": ("cases/settling/AA3D_shift.toml", [], 12),
     "MLJ bed of 2,000 grains under water": (_bed_case, [], 20),
@@ -67,6 +86,7 @@ CONFIGS = {
 }
 PARALLEL = {
     "dam break 2D": ("cases/dambreak/dambreak_2d.toml", ["fluid.spacing=0.001"], 300),
+    "dam break 3D": (_dambreak_3d, [], 40),
     "AA3D_shift 3D tank": ("cases/settling/AA3D_shift.toml", [], 12),
 }
 
@@ -95,7 +115,10 @@ def _timed(e, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
-def time_model(folder: Path, deck, steps: int) -> float:
+def time_model(folder: Path, deck, steps: int, balanced: bool = False) -> float:
+    """Time per step of the deck in ``folder``; ``balanced``: after the dynamic balance's first re-cut (the
+    deck's ``fix balance``, if it has one, acts every BALANCE_EVERY steps)."""
+    from lmpsed.deck import BALANCE_EVERY
     from lmpsed.engine import Engine
 
     with Engine(plugin=False) as e:
@@ -103,6 +126,8 @@ def time_model(folder: Path, deck, steps: int) -> float:
         for st in deck.stages:      # every stage's set-up (a held grain released), a step each
             e.commands(deck.stage_commands_in(st, folder))
             e.command("run 1")
+        if balanced and "fix             balance" in deck.setup:
+            e.command(f"run {BALANCE_EVERY + 10}")
         return _timed(e, steps)
 
 
@@ -146,7 +171,7 @@ def worker(name: str, steps: int, out: str) -> None:
     spec, overrides, _ = PARALLEL[name]
     tmp = world().bcast(tempfile.mkdtemp(prefix="bench_coupled_") if is_root() else None, root=0)
     case, system, deck = _write(spec, overrides, Path(tmp))
-    t = time_model(Path(tmp), deck, steps)
+    t = time_model(Path(tmp), deck, steps, balanced=True)
     if is_root():
         Path(out).write_text(json.dumps({"s_per_step": t, "particles": system.counts["total"],
                                          "ranks": world().Get_size()}))

@@ -186,6 +186,7 @@ def _base_part(system: System) -> Part:
 
 BALANCE_EVERY = 100     # steps between the dynamic balance's checks (fix balance)
 BALANCE_THRESHOLD = 1.05   # it rebalances when the most loaded rank has 5% more than the mean
+BALANCE_NEIGH_FACTOR = 0.8   # weight neigh f: the share of a particle's cost that grows with its neighbours
 
 
 def neighbor_lines(system: System, part: Part) -> list[str]:
@@ -199,11 +200,13 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     leaves 46656 / 34273 atoms, and sph/delta's two communications inside the pair step make the light rank wait);
     one static shift balance by atom count before the first run gives the same results up to round-off and
     5-22% (median 17%) more steps/s there (the AA3D speed benchmark, 200 steps). With water (a free surface
-    that moves: a dam break, a flume, a bed under water), ``fix balance`` every BALANCE_EVERY steps re-cuts the domains by
-    each particle's neighbour count (``weight neigh``: the pair work, deterministic, not the clock), since a
-    count balance gives the walls' particles (fluid neighbours only) the weight of a fluid particle: 2D dam
-    break, 35,450 particles, 2 ranks, E_2 = 0.79 by count, 0.89-0.94 by neighbours (benchmarks/bench_coupled.py,
-    docs/speed.md). Not with a rigid grain (fix rigid must come before a box-changing fix and is defined at
+    that moves: a dam break, a flume, a bed under water), ``fix balance`` every BALANCE_EVERY steps re-cuts the domains
+    by a weight of each particle of 1 - f + f n / <n> (``weight neigh f``, n its neighbour count: a cost per
+    particle for integration, binning, list building and communication plus one per pair; deterministic, not
+    the clock), since a count balance gives the walls' particles (fluid neighbours only) the weight of a fluid
+    particle. f = BALANCE_NEIGH_FACTOR; 2 ranks (benchmarks/bench_coupled.py, docs/speed.md): 2D dam break,
+    35,450 particles, E_2 = 0.79 by count, 0.89-0.94 by neighbours; 3D dam break, 100,058 particles (69 % wall
+    particles), 0.54 by count, 0.82 with f = 1, 0.88 with f = 0.8. Not with a rigid grain (fix rigid must come before a box-changing fix and is defined at
     its release): there the static balance only. A no-op on one rank."""
     der, grains = system.derived, system.grains
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
@@ -217,7 +220,7 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     rigid = bool(system.surface_type) and any(not g.fixed for g in grains)
     if system.fluid is not None and not rigid:
         lines.append(f"fix             balance all balance {BALANCE_EVERY} {BALANCE_THRESHOLD} shift {dims} 20 1.01 "
-                     "weight neigh 1.0")
+                     f"weight neigh {BALANCE_NEIGH_FACTOR}")
     return lines
 
 

@@ -25,7 +25,7 @@ def fused(variant, fluid_only=False):
 def assert_same_state(a, b):
     for name, p, q in zip(("x", "v", "rho"), a, b):
         scale = np.abs(p).max()
-        np.testing.assert_allclose(q, p, rtol=0, atol=1e-9 * scale, err_msg=name)
+        np.testing.assert_allclose(q, p, rtol=0, atol=1e-12 * scale, err_msg=name)
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
@@ -59,7 +59,7 @@ def test_3d_cluster_equals_overlay(variant):
     one = cluster_3d(fused(variant))
     assert_same_state(over[:3], one[:3])
     assert np.abs(over[3]).max() > 0   # the viscosity's heating is on
-    np.testing.assert_allclose(one[3], over[3], rtol=0, atol=1e-9 * np.abs(over[3]).max())
+    np.testing.assert_allclose(one[3], over[3], rtol=0, atol=1e-12 * np.abs(over[3]).max())
 
 
 def test_refuses_two_pass_variants():

@@ -156,22 +156,9 @@ e.close()
 
 def run_ranks(tmp_path, nprocs, overlay, extra):
     """Run the 2D tank with the given overlay on `nprocs` ranks; return its (x, rho) sorted by id."""
-    import os
-    import subprocess
-    import sys
-    from pathlib import Path
+    from conftest import run_script_on_ranks
 
-    script = tmp_path / "mpi_tank.py"
-    script.write_text(MPI_SCRIPT.format(testdir=str(Path(__file__).resolve().parent)))
-    out = tmp_path / f"out{nprocs}.npz"
-    py = sys.executable
-    mpirun = str(Path(py).parent / "mpirun")
-    cmd = [py, str(script), overlay, extra, str(out)]
-    if nprocs > 1:
-        cmd = [mpirun, "-np", str(nprocs)] + cmd
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=dict(os.environ))
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    d = np.load(out)
+    d = run_script_on_ranks(tmp_path, MPI_SCRIPT, "tank", nprocs, overlay, extra, timeout=120)
     return d["x"], d["rho"]
 
 

@@ -4,10 +4,6 @@ system against a numpy transcription of the formulas, exact momentum conservatio
 style beside sph/taitwater and granular in hybrid/overlay, and 1-vs-2-rank agreement."""
 import ctypes
 import math
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,6 +11,7 @@ import pytest
 from test_sph_common import lucy_dwdr, lucy_w
 
 from lmpsed.engine import Engine
+from conftest import run_script_on_ranks
 
 H = 0.03         # kernel support [m]
 DS = 0.01        # lattice spacing [m]
@@ -374,16 +371,7 @@ if rank() == 0:
 
 
 def run_ranks(tmp_path, nprocs):
-    script = tmp_path / "drag_mpi.py"
-    script.write_text(MPI_SCRIPT.format(testdir=str(Path(__file__).resolve().parent)))
-    out = tmp_path / f"drag{nprocs}.npz"
-    cmd = [sys.executable, str(script), str(out)]
-    if nprocs > 1:
-        cmd = [str(Path(sys.executable).parent / "mpirun"), "-np", str(nprocs)] + cmd
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300,
-                          env=dict(os.environ, OMP_NUM_THREADS="1"))
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return dict(np.load(out))
+    return run_script_on_ranks(tmp_path, MPI_SCRIPT, "drag", nprocs, timeout=300)
 
 
 @pytest.mark.mpi

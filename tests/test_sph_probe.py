@@ -3,10 +3,6 @@ periodic 2D and 3D lattice, rho and Tait p, the kernel sum S_p, points outside t
 random particles against a brute-force NumPy sum (line, grid, file; groups and per-type masses), the grid's
 row order, fix ave/time, bad input, and 1-vs-2-rank agreement."""
 import ctypes
-import os
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +10,7 @@ from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY
 
 from lmpsed.engine import Engine, LammpsError
 from test_sph_common import RHO0, lucy_w, tait_p
+from conftest import run_script_on_ranks
 
 C0 = 20.0
 DS = 0.01
@@ -391,16 +388,7 @@ if rank() == 0:
 
 
 def run_ranks(tmp_path, nprocs):
-    script = tmp_path / "probe_mpi.py"
-    script.write_text(MPI_SCRIPT.format(testdir=str(Path(__file__).resolve().parent)))
-    out = tmp_path / f"probe{nprocs}.npz"
-    cmd = [sys.executable, str(script), str(out)]
-    if nprocs > 1:
-        cmd = [str(Path(sys.executable).parent / "mpirun"), "-np", str(nprocs)] + cmd
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120,
-                          env=dict(os.environ, OMP_NUM_THREADS="1"))
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    return dict(np.load(out))
+    return run_script_on_ranks(tmp_path, MPI_SCRIPT, "probe", nprocs, timeout=120)
 
 
 @pytest.mark.mpi

@@ -22,7 +22,10 @@
    Only the type pairs set by pair_coeff enter either pass. Keyword
    gradient corrected: G_i A_i^-1 instead of G_i, with the renormalisation
    A_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij (exact for a linear velocity
-   field also where the kernel support is truncated).
+   field also where the kernel support is truncated). Keyword forces no:
+   the gradient pass and nu_t only, for pair sph/taitwater/delta ... eddy,
+   which adds the eddy viscosity in its own loop (listed after this style
+   in hybrid/overlay).
 ------------------------------------------------------------------------- */
 
 #include "pair_sph_mixing_length.h"
@@ -75,6 +78,8 @@ PairSPHMixingLength::PairSPHMixingLength(LAMMPS *lmp) : Pair(lmp)
   for (int k = 0; k < 15; k++) cidx[k] = k;
   comm_forward = 1;
   comm_reverse = 9;
+  forces = 1;
+  ncompute = 0.0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -387,7 +392,8 @@ void PairSPHMixingLength::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   grow_work();
   gradient_pass();
-  force_pass();
+  ncompute += 1.0;
+  if (forces) force_pass();
   // viscous forces do not contribute to the virial (as in the LAMMPS SPH styles)
 }
 
@@ -416,9 +422,10 @@ void PairSPHMixingLength::allocate()
 
 void PairSPHMixingLength::settings(int narg, char **arg)
 {
-  const char *usage = "sph/mixing_length kappa K axis x|y|z bed YB depth H [gradient plain|corrected]";
+  const char *usage = "sph/mixing_length kappa K axis x|y|z bed YB depth H [gradient plain|corrected] [forces yes|no]";
   kappa = 0.41;
   corrected = 0;
+  forces = 1;
   axis = (domain->dimension == 2) ? 1 : 2;
   int have_bed = 0, have_depth = 0;
   int iarg = 0;
@@ -444,6 +451,8 @@ void PairSPHMixingLength::settings(int narg, char **arg)
       else
         error->all(FLERR, "Illegal pair_style sph/mixing_length command: gradient {} (expected plain or "
                    "corrected)", arg[iarg + 1]);
+    } else if (strcmp(arg[iarg], "forces") == 0) {
+      forces = utils::logical(FLERR, arg[iarg + 1], false, lmp);
     } else if (strcmp(arg[iarg], "bed") == 0) {
       ybed = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       have_bed = 1;
@@ -557,6 +566,8 @@ void *PairSPHMixingLength::extract(const char *str, int &dim)
   if (strcmp(str, "kappa") == 0) return (void *) &kappa;
   if (strcmp(str, "depth") == 0) return (void *) &depth;
   if (strcmp(str, "bed") == 0) return (void *) &ybed;
+  if (strcmp(str, "compute_count") == 0) return (void *) &ncompute;
+  if (strcmp(str, "forces") == 0) return (void *) &forces;
   dim = 2;
   if (strcmp(str, "cut") == 0) return (void *) cut;
   return nullptr;

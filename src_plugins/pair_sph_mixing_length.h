@@ -42,6 +42,8 @@ class PairSPHMixingLength : public Pair {
   double depth;       // flow depth H [m]
   double numax;       // max of nu_t over all atoms at the last compute [m^2/s]
   int corrected;      // 1: G renormalised with the inverse of A_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij
+  int forces;         // 0: gradient and nu_t only (pair sph/taitwater/delta ... eddy applies the forces)
+  double ncompute;    // computes so far (read by sph/taitwater/delta ... eddy: this style must come first)
 
   double **cut;       // kernel support h [m] per type pair (0: pair not set)
   int **active;       // 1 where pair_coeff set the type pair

@@ -10,7 +10,11 @@
    "hybrid/overlay sph/taitwater sph/delta ..." up to the summation order.
    With the trailing keyword "morris" the viscous term is Morris' (1997)
    physical viscosity of pair sph/taitwater/morris instead, and the
-   coefficient alpha is the dynamic viscosity mu [Pa s].
+   coefficient alpha is the dynamic viscosity mu [Pa s]. With "eddy" the
+   eddy viscosity nu_t of pair sph/mixing_length (listed before this style
+   with "forces no") is added in the same loop, in its Morris form
+   m_i m_j (rho_i nu_i + rho_j nu_j) / (rho_i rho_j) on the pairs it is set
+   for, instead of in a pass of its own.
 ------------------------------------------------------------------------- */
 
 #include "pair_sph_taitwater_delta.h"
@@ -37,7 +41,10 @@ PairSPHTaitwaterDelta::PairSPHTaitwaterDelta(LAMMPS *lmp) : PairSPHDelta(lmp)
   rho0t = c0t = bt = prho = nullptr;
   visc = nullptr;
   nmaxp = 0;
-  morris = 0;
+  morris = eddy = 0;
+  eddy_seen = 0.0;
+  nut = nullptr;
+  ecut = nullptr;
 }
 
 PairSPHTaitwaterDelta::~PairSPHTaitwaterDelta()
@@ -57,8 +64,13 @@ void PairSPHTaitwaterDelta::settings(int narg, char **arg)
 {
   if (narg == 0)
     error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: name the variant (molteni | fourtakas ...)");
-  morris = (narg > 1 && strcmp(arg[narg - 1], "morris") == 0) ? 1 : 0;
-  PairSPHDelta::settings(narg - morris, arg);
+  morris = eddy = 0;
+  while (narg > 1 && (strcmp(arg[narg - 1], "morris") == 0 || strcmp(arg[narg - 1], "eddy") == 0)) {
+    if (strcmp(arg[narg - 1], "morris") == 0) morris = 1;
+    else eddy = 1;
+    narg--;
+  }
+  PairSPHDelta::settings(narg, arg);
   if (variant == ANTUONO || dissipative != 0)
     error->all(FLERR, "Pair sph/taitwater/delta has the single-pass variants molteni and fourtakas without "
                "'dissipative'; use hybrid/overlay sph/taitwater sph/delta for the others");
@@ -158,20 +170,65 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
     }
   }
 
+  if (eddy) eddy_setup();
   if (morris) {
-    if (variant == MOLTENI) loop<MOLTENI, 1>();
-    else loop<FOURTAKAS, 1>();
+    if (eddy) {
+      if (variant == MOLTENI) loop<MOLTENI, 1, 1>();
+      else loop<FOURTAKAS, 1, 1>();
+    } else {
+      if (variant == MOLTENI) loop<MOLTENI, 1, 0>();
+      else loop<FOURTAKAS, 1, 0>();
+    }
   } else {
-    if (variant == MOLTENI) loop<MOLTENI, 0>();
-    else loop<FOURTAKAS, 0>();
+    if (eddy) {
+      if (variant == MOLTENI) loop<MOLTENI, 0, 1>();
+      else loop<FOURTAKAS, 0, 1>();
+    } else {
+      if (variant == MOLTENI) loop<MOLTENI, 0, 0>();
+      else loop<FOURTAKAS, 0, 0>();
+    }
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
+/* ----------------------------------------------------------------------
+   eddy: nu_t and the pairs of pair sph/mixing_length, which must have
+   computed (its gradient pass, forces no) before this style in this step
+------------------------------------------------------------------------- */
+
+void PairSPHTaitwaterDelta::eddy_setup()
+{
+  Pair *ml = force->pair_match("sph/mixing_length", 1, 0);
+  if (!ml)
+    error->all(FLERR, "Pair sph/taitwater/delta eddy needs one pair sph/mixing_length (forces no) in the same "
+               "hybrid/overlay");
+  int dim = 0;
+  const auto *count = (const double *) ml->extract("compute_count", dim);
+  const auto *forces = (const int *) ml->extract("forces", dim);
+  if (!count || !forces) error->all(FLERR, "Pair sph/taitwater/delta eddy: pair sph/mixing_length gives no state");
+  if (*forces)
+    error->all(FLERR, "Pair sph/taitwater/delta eddy: give pair sph/mixing_length 'forces no' (the eddy "
+               "viscosity would be applied twice)");
+  if (!(*count > eddy_seen))
+    error->all(FLERR, "Pair sph/taitwater/delta eddy: pair sph/mixing_length must come before "
+               "sph/taitwater/delta in pair_style hybrid/overlay (its nu_t of this step is needed first)");
+  eddy_seen = *count;
+  int ncol = 0;
+  nut = (double *) ml->extract_peratom("nu_t", ncol);
+  ecut = (double **) ml->extract("cut", dim);
+  if (!nut || !ecut) error->all(FLERR, "Pair sph/taitwater/delta eddy: pair sph/mixing_length gives no nu_t");
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; i++)
+    for (int j = 1; j <= n; j++)
+      if (ecut[i][j] > 0.0 && (setflag[MIN(i, j)][MAX(i, j)] == 0 || ecut[i][j] != cut[i][j]))
+        error->all(FLERR, "Pair sph/taitwater/delta eddy: pair sph/mixing_length's support of types {} {} ({}) "
+                   "is not this style's", i, j, ecut[i][j]);
+}
+
 /* ---------------------------------------------------------------------- */
 
-template <int VARIANT, int MORRIS> void PairSPHTaitwaterDelta::loop()
+template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
 {
   double **x = atom->x;
   double **f = atom->f;
@@ -203,6 +260,8 @@ template <int VARIANT, int MORRIS> void PairSPHTaitwaterDelta::loop()
     const double *agami = agam[itype];
     const double *deltai = delta[itype];
     const double *visci = visc[itype];
+    const double *ecuti = EDDY ? ecut[itype] : nullptr;
+    const double nui = EDDY ? nut[i] : 0.0;
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
@@ -224,7 +283,7 @@ template <int VARIANT, int MORRIS> void PairSPHTaitwaterDelta::loop()
       const double vely = vyi - v[j][1];
       const double velz = vzi - v[j][2];
       const double dvdr = delx * velx + dely * vely + delz * velz;
-      double fpair, de, fvx = 0.0, fvy = 0.0, fvz = 0.0;
+      double fpair, de, fvx = 0.0, fvy = 0.0, fvz = 0.0;   // (de: += the eddy heating below)
       if (MORRIS) {
         // pressure and Morris' viscosity, as sph/taitwater/morris: a force along the velocity difference
         const double fvisc = 2.0 * visci[jtype] / (rhoi * rhoj) * mi * mj * wfd;
@@ -242,6 +301,15 @@ template <int VARIANT, int MORRIS> void PairSPHTaitwaterDelta::loop()
         }
         fpair = -mi * mj * (pi + prho[j] + fvisc) * wfd;
         de = -0.5 * fpair * dvdr;
+      }
+      if (EDDY && ecuti[jtype] > 0.0 && rsq > 0.0 && (nui != 0.0 || nut[j] != 0.0)) {
+        // the mixing-length eddy viscosity, as sph/mixing_length: m_i nu_i V_j + m_j nu_j V_i = m_i m_j
+        // (mu_i + mu_j) / (rho_i rho_j) with mu = rho nu_t
+        const double fe = (mi * nui * vol[j] + mj * nut[j] * voli) * wfd;
+        fvx += velx * fe;
+        fvy += vely * fe;
+        fvz += velz * fe;
+        de += -0.5 * fe * (velx * velx + vely * vely + velz * velz);
       }
       fxi += delx * fpair + fvx;
       fyi += dely * fpair + fvy;

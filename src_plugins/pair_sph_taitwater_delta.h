@@ -35,9 +35,14 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   double *prho;       // per atom: p / rho^2 (owned and ghosts)
   int nmaxp;
   int morris;         // 1: Morris' physical viscosity (sph/taitwater/morris) instead of Monaghan's
+  int eddy;           // 1: add pair sph/mixing_length's eddy viscosity in this loop
+  double eddy_seen;   // sph/mixing_length's compute count at this style's last compute
+  double *nut;        // its per-atom nu_t (owned and ghosts) [m^2/s]
+  double **ecut;      // its support per type pair (0: no eddy viscosity) [m]
 
   void allocate_tait();
-  template <int VARIANT, int MORRIS> void loop();
+  void eddy_setup();
+  template <int VARIANT, int MORRIS, int EDDY> void loop();
 };
 
 }    // namespace LAMMPS_NS

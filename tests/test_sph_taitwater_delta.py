@@ -110,3 +110,39 @@ def test_tank_morris_equals_overlay(variant, fluid_only):
     one = run_tank_state("", "\n".join(lines))
     for name, a, b in zip(("x", "v", "rho"), over, one):
         np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max(), err_msg=name)
+
+
+ML = "sph/mixing_length kappa 0.41 axis z bed -0.03 depth 0.1"   # the cluster (|z| < 0.02) inside 0 < y < H
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("morris", [True, False])
+def test_3d_cluster_eddy_equals_overlay(variant, morris):
+    """The eddy viscosity of sph/mixing_length added in the fused loop (keyword eddy; the mixing length with
+    forces no, listed first) equals the overlay of the two styles (the mixing length applying its forces)."""
+    visc, word = (MU, " morris") if morris else (ALPHA, "")
+    base = f"sph/taitwater/delta {variant}{word}"
+    over = cluster_3d(f"pair_style hybrid/overlay {base} {ML}\n"
+                      f"pair_coeff * * sph/taitwater/delta {RHO0} {C0} {visc} {H} 0.1\n"
+                      f"pair_coeff * * sph/mixing_length {H}")
+    one = cluster_3d(f"pair_style hybrid/overlay {ML} forces no {base} eddy\n"
+                     f"pair_coeff * * sph/taitwater/delta {RHO0} {C0} {visc} {H} 0.1\n"
+                     f"pair_coeff * * sph/mixing_length {H}")
+    for a, b in zip(over, one):     # x, v, rho, esph
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max())
+    # the eddy viscosity matters at this tolerance: without it the motion differs
+    plain = cluster_3d(f"pair_style {base}\npair_coeff * * {RHO0} {C0} {visc} {H} 0.1")
+    assert np.abs(plain[1] - one[1]).max() > 1e-6 * np.abs(one[1]).max()
+
+
+@pytest.mark.parametrize("lines,match", [
+    (f"pair_style hybrid/overlay sph/taitwater/delta molteni eddy {ML} forces no", "must come before"),
+    (f"pair_style hybrid/overlay {ML} sph/taitwater/delta molteni eddy", "forces no"),
+    ("pair_style sph/taitwater/delta molteni eddy", "needs one pair sph/mixing_length"),
+])
+def test_eddy_refuses_a_wrong_set_up(lines, match):
+    from lmpsed.engine import LammpsError
+    coeffs = f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0.1" if "hybrid" not in lines else (
+        f"pair_coeff * * sph/taitwater/delta {RHO0} {C0} {ALPHA} {H} 0.1\npair_coeff * * sph/mixing_length {H}")
+    with pytest.raises(LammpsError, match=match):
+        cluster_3d(f"{lines}\n{coeffs}")

@@ -30,6 +30,10 @@ def single_pass_diffusion(system: System) -> bool:
             and f.density_diffusion_limiter == "none" and f.density_diffusion_variant in ("molteni", "fourtakas"))
 
 
+def _mixing_length(system: System) -> bool:
+    return getattr(system.fluid, "turbulence", "none") == "mixing_length"
+
+
 def sph_pairs(system: System) -> list[str]:
     """The SPH type pairs: fluid and wall particles, the grain surface particles with both (S S sets the type's
     rho0, c and B, which sph/taitwater stores per I type; S-S pairs are excluded) and the inlet buffers' type."""
@@ -81,7 +85,8 @@ def _pairs(system: System, part: Part) -> None:
         morris = f.viscosity == "morris"
         visc = f.dynamic_viscosity if morris else der["lammps_alpha"]
         tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {visc:.10g} {support}"
-        part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}" + (" morris" if morris else "")))
+        words = (" morris" if morris else "") + (" eddy" if _mixing_length(system) else "")
+        part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}{words}"))
         part.pair_coeffs += [(10, f"{tp} sph/taitwater/delta {tait} 0") for tp in pairs]
         # the diffusion between fluid particles only, as sph/delta
         part.pair_coeffs.append((10, f"{FLUID} {FLUID} sph/taitwater/delta {tait} {f.density_diffusion:.10g}"))
@@ -106,11 +111,18 @@ def _pairs(system: System, part: Part) -> None:
         model, coef = viscous_model(system)
         part.pair_styles.append((30, f"sph/noslip integrate_boundary {model}"))
         part.pair_coeffs.append((30, f"{FLUID} {BOUNDARY} sph/noslip {coef} {support}"))
-    if getattr(f, "turbulence", "none") == "mixing_length":   # the eddy viscosity between fluid particles
+    if _mixing_length(system):   # the eddy viscosity between fluid particles
         axis = "y" if system.dimension == 2 else "z"
-        part.pair_styles.append((35, f"sph/mixing_length kappa {f.turbulence_kappa:.10g} axis {axis} "
-                                     f"bed {f.turbulence_bed:.10g} depth {f.turbulence_depth:.10g}"))
-        part.pair_coeffs.append((35, f"{FLUID} {FLUID} sph/mixing_length {support}"))
+        ml = (f"sph/mixing_length kappa {f.turbulence_kappa:.10g} axis {axis} "
+              f"bed {f.turbulence_bed:.10g} depth {f.turbulence_depth:.10g}")
+        if single_pass_diffusion(system):
+            # its gradient pass first (nu_t), its forces in the fused loop (sph/taitwater/delta ... eddy): one
+            # pass fewer (pair_sph_taitwater_delta.md)
+            part.pair_styles.append((5, ml + " forces no"))
+            part.pair_coeffs.append((5, f"{FLUID} {FLUID} sph/mixing_length {support}"))
+        else:
+            part.pair_styles.append((35, ml))
+            part.pair_coeffs.append((35, f"{FLUID} {FLUID} sph/mixing_length {support}"))
     split = split_args(system)
     if split:   # the pairs without the hydrostatic pressure (pair sph/split)
         part.pair_styles.append((20, f"sph/split {split}"))

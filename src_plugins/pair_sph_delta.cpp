@@ -175,11 +175,13 @@ void PairSPHDelta::gradient_loop()
     const double *cutsqi = cutsq[itype];
     const double *cuti = cut[itype];
     const double *kfaci = kfac[itype];
+    const double *deltai = delta[itype];
     double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0, a5 = 0.0, b0 = 0.0, b1 = 0.0, b2 = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
+      if (gradient_delta_pairs && deltai[jtype] == 0.0) continue;
       const double delx = xi - x[j][0];
       const double dely = yi - x[j][1];
       const double delz = zi - x[j][2];

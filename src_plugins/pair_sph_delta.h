@@ -43,6 +43,8 @@ class PairSPHDelta : public Pair {
   double power_pos, power_neg;   // GLOBAL: their elastic-energy rates on this processor [W]
   double lambda;                 // GLOBAL: the factor of the last step
   int commstage;                 // 0: reverse comm of renorm (ANTUONO), 1: of dpos, dneg
+  int gradient_delta_pairs = 0;  // 1: the ANTUONO gradient over the pairs with delta != 0 only (the fused style,
+                                 // whose list also holds the pairs without diffusion)
   double tait_p(double r, double c0) const
   {
     const double b = c0 * c0 * rho0ref / gamma;

@@ -41,7 +41,7 @@ PairSPHTaitwaterDelta::PairSPHTaitwaterDelta(LAMMPS *lmp) : PairSPHDelta(lmp)
   rho0t = c0t = bt = prho = nullptr;
   visc = nullptr;
   nmaxp = 0;
-  morris = eddy = 0;
+  morris = eddy = split = 0;
   eddy_seen = 0.0;
   nut = nullptr;
   ecut = nullptr;
@@ -64,16 +64,40 @@ void PairSPHTaitwaterDelta::settings(int narg, char **arg)
 {
   if (narg == 0)
     error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: name the variant (molteni | fourtakas ...)");
-  morris = eddy = 0;
+  morris = eddy = split = 0;
+  for (int k = 1; k < narg; k++)
+    if (strcmp(arg[k], "split") == 0) {    // split zs rho0 c0 gx gy gz [background pb]: as pair sph/split
+      const int n = narg - k - 1;
+      if (n != 6 && !(n == 8 && strcmp(arg[k + 7], "background") == 0))
+        error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: split zs rho0 c0 gx gy gz "
+                   "[background pb]");
+      double g[3];
+      for (int c = 0; c < 3; c++) g[c] = utils::numeric(FLERR, arg[k + 4 + c], false, lmp);
+      const double rho0s = utils::numeric(FLERR, arg[k + 2], false, lmp);
+      const double c0s = utils::numeric(FLERR, arg[k + 3], false, lmp);
+      if (rho0s <= 0.0 || c0s <= 0.0 || (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0))
+        error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: split needs rho0 > 0, c0 > 0 and "
+                   "a gravity vector");
+      column.set(utils::numeric(FLERR, arg[k + 1], false, lmp), rho0s, c0s, g);
+      if (n == 8) {
+        const double pb = utils::numeric(FLERR, arg[k + 8], false, lmp);
+        if (pb < 0.0) error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: background pb < 0");
+        column.set_background(pb);
+      }
+      split = 1;
+      narg = k;
+      break;
+    }
   while (narg > 1 && (strcmp(arg[narg - 1], "morris") == 0 || strcmp(arg[narg - 1], "eddy") == 0)) {
     if (strcmp(arg[narg - 1], "morris") == 0) morris = 1;
     else eddy = 1;
     narg--;
   }
   PairSPHDelta::settings(narg, arg);
-  if (variant == ANTUONO || dissipative != 0)
-    error->all(FLERR, "Pair sph/taitwater/delta has the single-pass variants molteni and fourtakas without "
-               "'dissipative'; use hybrid/overlay sph/taitwater sph/delta for the others");
+  if (dissipative != 0)
+    error->all(FLERR, "Pair sph/taitwater/delta has the variants molteni, fourtakas and antuono without "
+               "'dissipative'; use hybrid/overlay sph/taitwater sph/delta for the limiters");
+  gradient_delta_pairs = 1;    // antuono: the density gradient over the diffusion's pairs, as sph/delta's list
 }
 
 /* ---------------------------------------------------------------------- */
@@ -147,8 +171,12 @@ double PairSPHTaitwaterDelta::init_one(int i, int j)
 void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  grow_work();
-  volumes();
+  if (variant == ANTUONO) {
+    gradient_pass();    // the renormalised density gradient of owned atoms and ghosts (grow_work, volumes)
+  } else {
+    grow_work();
+    volumes();
+  }
 
   // p / rho^2 of every owned and ghost atom once per step (Tait, gamma = 7)
   double *rho = atom->rho;
@@ -164,32 +192,31 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
     if (rho0t[t] > 0.0 && rho[k] > 0.0) {
       const double s = rho[k] / rho0t[t];
       const double s3 = s * s * s;
-      prho[k] = bt[t] * (s3 * s3 * s - 1.0) / (rho[k] * rho[k]);
+      // split: the pairs act with p - p_R (p_R the column's pressure, as pair sph/split removes it)
+      const double p = bt[t] * (s3 * s3 * s - 1.0) - (split ? column.removed(atom->x[k]) : 0.0);
+      prho[k] = p / (rho[k] * rho[k]);
     } else {
       prho[k] = 0.0;
     }
   }
 
   if (eddy) eddy_setup();
-  if (morris) {
-    if (eddy) {
-      if (variant == MOLTENI) loop<MOLTENI, 1, 1>();
-      else loop<FOURTAKAS, 1, 1>();
-    } else {
-      if (variant == MOLTENI) loop<MOLTENI, 1, 0>();
-      else loop<FOURTAKAS, 1, 0>();
-    }
-  } else {
-    if (eddy) {
-      if (variant == MOLTENI) loop<MOLTENI, 0, 1>();
-      else loop<FOURTAKAS, 0, 1>();
-    } else {
-      if (variant == MOLTENI) loop<MOLTENI, 0, 0>();
-      else loop<FOURTAKAS, 0, 0>();
-    }
-  }
+  if (variant == MOLTENI) dispatch<MOLTENI>();
+  else if (variant == FOURTAKAS) dispatch<FOURTAKAS>();
+  else dispatch<ANTUONO>();
 
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+template <int VARIANT> void PairSPHTaitwaterDelta::dispatch()
+{
+  if (morris) {
+    if (eddy) loop<VARIANT, 1, 1>();
+    else loop<VARIANT, 1, 0>();
+  } else {
+    if (eddy) loop<VARIANT, 0, 1>();
+    else loop<VARIANT, 0, 0>();
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -261,6 +288,9 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
     const double *deltai = delta[itype];
     const double *visci = visc[itype];
     const double *ecuti = EDDY ? ecut[itype] : nullptr;
+    const double gxi = (VARIANT == ANTUONO) ? grad[i][0] : 0.0;
+    const double gyi = (VARIANT == ANTUONO) ? grad[i][1] : 0.0;
+    const double gzi = (VARIANT == ANTUONO) ? grad[i][2] : 0.0;
     const double nui = EDDY ? nut[i] : 0.0;
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
 
@@ -321,7 +351,13 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
       double di = 0.0, dj = 0.0;
       if (deltai[jtype] != 0.0 && rsq > 0.0) {
         double si, sj;
-        single_pass_flux<VARIANT>(wfd, rhoj - rhoi, delx, dely, delz, agami[jtype], si, sj);
+        if (VARIANT == ANTUONO) {    // as sph/delta: the renormalised gradients of both atoms
+          const double gsum = (gxi + grad[j][0]) * delx + (gyi + grad[j][1]) * dely + (gzi + grad[j][2]) * delz;
+          si = wfd * (-2.0 * (rhoj - rhoi) - gsum);
+          sj = -si;
+        } else {
+          single_pass_flux<VARIANT>(wfd, rhoj - rhoi, delx, dely, delz, agami[jtype], si, sj);
+        }
         const double coef = coefi[jtype];
         di = coef * vol[j] * si;
         dj = coef * voli * sj;

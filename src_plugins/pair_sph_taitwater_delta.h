@@ -14,6 +14,7 @@ PairStyle(sph/taitwater/delta,PairSPHTaitwaterDelta);
 #define LMP_PAIR_SPH_TAITWATER_DELTA_H
 
 #include "pair_sph_delta.h"
+#include "sph_common.h"
 
 namespace LAMMPS_NS {
 
@@ -36,12 +37,15 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   int nmaxp;
   int morris;         // 1: Morris' physical viscosity (sph/taitwater/morris) instead of Monaghan's
   int eddy;           // 1: add pair sph/mixing_length's eddy viscosity in this loop
+  int split;          // 1: the pairs act with p - p_R (pair sph/split's column, keyword split)
+  sph_common::Column column;   // split: the still column whose pressure p_R is taken out
   double eddy_seen;   // sph/mixing_length's compute count at this style's last compute
   double *nut;        // its per-atom nu_t (owned and ghosts) [m^2/s]
   double **ecut;      // its support per type pair (0: no eddy viscosity) [m]
 
   void allocate_tait();
   void eddy_setup();
+  template <int VARIANT> void dispatch();
   template <int VARIANT, int MORRIS, int EDDY> void loop();
 };
 

@@ -62,9 +62,9 @@ def test_3d_cluster_equals_overlay(variant):
     np.testing.assert_allclose(one[3], over[3], rtol=0, atol=1e-12 * np.abs(over[3]).max())
 
 
-def test_refuses_two_pass_variants():
+def test_refuses_the_limiters():
     from lmpsed.engine import LammpsError
-    for variant in ("", "antuono", "molteni dissipative"):
+    for variant in ("", "molteni dissipative pair", "antuono dissipative global"):
         with Engine() as e:
             few_particles(e, [(0.0, 0.0)], [RHO0])
             with pytest.raises(LammpsError, match="sph/taitwater/delta"):
@@ -146,3 +146,51 @@ def test_eddy_refuses_a_wrong_set_up(lines, match):
         f"pair_coeff * * sph/taitwater/delta {RHO0} {C0} {ALPHA} {H} 0.1\npair_coeff * * sph/mixing_length {H}")
     with pytest.raises(LammpsError, match=match):
         cluster_3d(f"{lines}\n{coeffs}")
+
+
+# -- antuono (a gradient pass first) and the hydrostatic split in the fused loop ----------------------------
+SPLIT = "0.1 1000 14 0 -9.81 0"     # tank_2d's water level, rho0, c0 and gravity (pair sph/split's arguments)
+
+
+@pytest.mark.parametrize("fluid_only", [False, True])
+def test_tank_antuono_equals_overlay(fluid_only):
+    pairs = "1 1" if fluid_only else "* *"
+    over = run_tank_state("sph/delta antuono", f"pair_coeff {pairs} sph/delta 0.1 {H} {C0}")
+    one = run_tank_state("", fused("antuono", fluid_only))
+    assert_same_state(over, one)
+    plain = run_tank_state()
+    assert np.abs(plain[2] - over[2]).max() > 1e-6 * np.abs(over[2]).max()
+
+
+def test_3d_cluster_antuono_equals_overlay():
+    over = cluster_3d(f"pair_style hybrid/overlay sph/taitwater sph/delta antuono\n"
+                      f"pair_coeff * * sph/taitwater {RHO0} {C0} {ALPHA} {H}\n"
+                      f"pair_coeff * * sph/delta 0.1 {H} {C0}")
+    one = cluster_3d(fused("antuono"))
+    for a, b in zip(over, one):
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max())
+
+
+@pytest.mark.parametrize("variant", VARIANTS + ["antuono"])
+@pytest.mark.parametrize("background", ["", " background 300"])
+def test_tank_split_equals_overlay(variant, background):
+    """The hydrostatic split (keyword split: p - p_R in the fused pressure term) equals hybrid/overlay
+    sph/taitwater sph/split sph/delta; the tank starts hydrostatic, so p_R carries most of the pressure."""
+    def state(lines):
+        from lmpsed.engine import Engine
+        from test_sph_common import tank_2d
+        with Engine() as e:
+            tank_2d(e, extra=lines, hydrostatic=True, dt=1.0e-4)
+            e.command("run 200")
+            return by_id(e, "x").copy(), by_id(e, "v").copy(), by_id(e, "rho").copy()
+    over = state(f"pair_style hybrid/overlay sph/taitwater sph/split {SPLIT}{background} sph/delta {variant}\n"
+                 f"pair_coeff * * sph/taitwater {RHO0} {C0} {ALPHA} {H}\n"
+                 f"pair_coeff * * sph/split {H}\npair_coeff 1 1 sph/delta 0.1 {H} {C0}")
+    one = state(f"pair_style sph/taitwater/delta {variant} split {SPLIT}{background}\n"
+                f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0.0\npair_coeff 1 1 {RHO0} {C0} {ALPHA} {H} 0.1")
+    for name, a, b in zip(("x", "v", "rho"), over, one):
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max(), err_msg=name)
+    # the split matters: without it (and without fix sph/hydrostatic) the water moves otherwise
+    nosplit = state(f"pair_style sph/taitwater/delta {variant}\n"
+                    f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0.0\npair_coeff 1 1 {RHO0} {C0} {ALPHA} {H} 0.1")
+    assert np.abs(nosplit[1] - one[1]).max() > 1e-3 * np.abs(one[1]).max()

@@ -21,13 +21,14 @@ def diffusion_variant(system: System) -> str:
     return variant
 
 
-def single_pass_diffusion(system: System) -> bool:
-    """True where pair sph/taitwater/delta replaces sph/taitwater (or sph/taitwater/morris) + sph/delta: a density
-    diffusion without limiter in a variant of one pass (molteni, fourtakas), with artificial or Morris'
-    viscosity."""
+def single_pass_diffusion(system: System) -> bool:    # (the name: the fused loop's first variants)
+    """True where pair sph/taitwater/delta replaces sph/taitwater (or sph/taitwater/morris) + sph/delta (+ sph/split,
+    + the mixing length's forces): a density diffusion without limiter (molteni, fourtakas, or antuono with its
+    gradient pass first), with artificial or Morris' viscosity."""
     f = system.fluid
     return (f is not None and f.viscosity in ("artificial", "morris") and f.density_diffusion > 0
-            and f.density_diffusion_limiter == "none" and f.density_diffusion_variant in ("molteni", "fourtakas"))
+            and f.density_diffusion_limiter == "none"
+            and f.density_diffusion_variant in ("molteni", "fourtakas", "antuono"))
 
 
 def _mixing_length(system: System) -> bool:
@@ -86,6 +87,8 @@ def _pairs(system: System, part: Part) -> None:
         visc = f.dynamic_viscosity if morris else der["lammps_alpha"]
         tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {visc:.10g} {support}"
         words = (" morris" if morris else "") + (" eddy" if _mixing_length(system) else "")
+        if split_args(system):      # the pairs with p - p_R, in the same loop (as pair sph/split)
+            words += f" split {split_args(system)}"
         part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}{words}"))
         part.pair_coeffs += [(10, f"{tp} sph/taitwater/delta {tait} 0") for tp in pairs]
         # the diffusion between fluid particles only, as sph/delta
@@ -124,7 +127,7 @@ def _pairs(system: System, part: Part) -> None:
             part.pair_styles.append((35, ml))
             part.pair_coeffs.append((35, f"{FLUID} {FLUID} sph/mixing_length {support}"))
     split = split_args(system)
-    if split:   # the pairs without the hydrostatic pressure (pair sph/split)
+    if split and not single_pass_diffusion(system):   # the pairs without the hydrostatic pressure (pair sph/split)
         part.pair_styles.append((20, f"sph/split {split}"))
         part.pair_coeffs += [(20, f"{tp} sph/split {support}") for tp in pairs]   # the same pairs
     if f.artificial_stress > 0:

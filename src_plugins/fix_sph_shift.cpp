@@ -207,6 +207,10 @@ void FixSPHShift::post_force(int /*vflag*/)
   const double cutsq = cut * cut;
   const double w0 = lucy_w(0.0, cut, dim);
   const double iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
+  // the kernel's constant factors once (no division in the pair loop)
+  const double icut = 1.0 / cut;
+  const double wnorm = lucy_w_r(0.0, cut, dim);
+  const double kwfd = lucy_wfd(0.0, cut, dim) / (cut * cut);
 
   // reference velocity: the group's largest speed (the same on every rank)
   double u = uref;
@@ -245,10 +249,12 @@ void FixSPHShift::post_force(int /*vflag*/)
       if (rsq >= cutsq) continue;
       const double vj = mass[type[j]] / rho[j];
       const double r = sqrt(rsq);
-      const double w = lucy_w_r(r, cut, dim);
+      const double qr = r * icut, ur = 1.0 - qr;
+      const double w = wnorm * (1.0 + 3.0 * qr) * ur * ur * ur;    // lucy_w_r(r, cut, dim)
       lam += vj * w;
       const double q = w * iwds;
-      const double f = vj * (1.0 + ANTICLUMP_R * q * q * q * q) * lucy_wfd(r, cut, dim);
+      const double uc = cut - r;
+      const double f = vj * (1.0 + ANTICLUMP_R * q * q * q * q) * (kwfd * uc * uc);    // lucy_wfd(r, cut, dim)
       gx += f * delx;
       gy += f * dely;
       gz += f * delz;

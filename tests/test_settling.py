@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, lmpsed_cmd
-from lmpsed.dumps import read_dump_frame
+from lmpsed.dumps import read_dump_frames
 from lmpsed.experiments.settling import steady_window, wake_rings
 
 CASE = ROOT / "cases" / "settling" / "A.toml"
@@ -126,23 +126,29 @@ def test_report_lists_an_ensemble_as_one_row(run_a, tmp_path):
 @pytest.mark.parametrize("shifting", [0, 2])
 def test_particle_shifting_closes_the_void_behind_the_body(tmp_path, shifting):
     """Case A with the hydrostatic split and no background pressure (cases/settling/A_split.toml with
-    fluid.hydrostatic_split_background = 0): at t = 0.9 s (0.4 s after release) the first ring of water behind
-    the cylinder, [r_s, r_s + ds), is empty and the cylinder falls at 0.46 m/s with the void on its back; with
-    particle shifting (fluid.shifting = 2, fix sph/shift) the ring holds 6 particles (as many as ahead of the body)
-    and the cylinder is at 0.66 m/s, its terminal velocity (measured, benchmarks/settling_wake.py,
-    docs/settling.md). Bounds: <= 2 particles and < 0.55 m/s without, >= 4 and > 0.6 m/s with."""
+    fluid.hydrostatic_split_background = 0): 0.3-0.4 s after release the first ring of water behind the cylinder,
+    [r_s, r_s + ds), is empty and the cylinder falls at 0.46 m/s with the void on its back; with particle
+    shifting (fluid.shifting = 2, fix sph/shift) the ring holds about as many particles as ahead of the body and
+    the cylinder is at 0.66 m/s, its terminal velocity (measured, benchmarks/settling_wake.py, docs/settling.md).
+    The ring's count in one frame scatters (2-7 in the shifted run from frame to frame, 0-2 in the other; a
+    round-off change of the shift moved one frame's 4 to 3), so the test takes its mean over the frames of
+    [0.8, 0.9] s (6 frames, 0.02 s apart): measured 4.2 and 0.3. Bounds: mean behind <= 1 and w < 0.55 m/s at
+    0.9 s without, mean >= 3 (half the 6 ahead of the body) and w > 0.6 m/s with."""
     sets = ["fluid.hydrostatic_split_background=0", f"fluid.shifting={shifting}", "run.time=0.9",
             "output.dump_every=256"]
     cmd = lmpsed_cmd("run", ROOT / "cases" / "settling" / "A_split.toml", "--out", tmp_path, "--quiet",
                      *[a for s in sets for a in ("--set", s)])
     subprocess.run(cmd, check=True, capture_output=True)
-    wake = wake_rings(*read_dump_frame(tmp_path / "dump.lammpstrj"), radius=0.015)
-    behind = wake["rings"][0]["behind"]           # [r_s, r_s + ds)
-    w = -wake["velocity_y"]
+    dt = json.loads((tmp_path / "results.json").read_text())["derived"]["timestep"]["dt"]
+    frames = [wake_rings(cols, a, radius=0.015)
+              for step, _, _, cols, a in read_dump_frames(tmp_path / "dump.lammpstrj") if step * dt >= 0.8 - 1e-9]
+    assert len(frames) >= 5
+    behind = float(np.mean([f["rings"][0]["behind"] for f in frames]))     # [r_s, r_s + ds)
+    w = -frames[-1]["velocity_y"]
     if shifting:
-        assert behind >= 4 and w > 0.6
+        assert behind >= 3 and w > 0.6
     else:
-        assert behind <= 2 and w < 0.55
+        assert behind <= 1 and w < 0.55
 
 
 def test_report_names_the_overrides_of_a_run():

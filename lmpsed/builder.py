@@ -555,15 +555,16 @@ def _within(system: System, candidates: np.ndarray, centers, radii, periodic: bo
         return out
     period = _periodic_lengths(system) if periodic else np.zeros(d)
     lo = np.asarray(system.box_lo[:d], float)
-    pts = system.x[candidates, :d]
-    wrapped = np.where(period > 0, np.mod(pts - lo, np.where(period > 0, period, 1.0)), pts)
-    wrapped = np.where((period > 0) & (wrapped >= period), 0.0, wrapped)     # mod's round-up to L itself
-    tree = cKDTree(wrapped, boxsize=period if np.any(period > 0) else None)
-    q = np.where(period > 0, np.mod(centers - lo, np.where(period > 0, period, 1.0)), centers)
-    q = np.where((period > 0) & (q >= period), 0.0, q)
+    per = period > 0
+    safe = np.where(per, period, 1.0)
+
+    def wrap(p):    # into [0, L) along the periodic axes (the tree's box); mod's round-up to L itself -> 0
+        w = np.where(per, np.mod(p - lo, safe), p)
+        return np.where(per & (w >= period), 0.0, w)
+
+    tree = cKDTree(wrap(system.x[candidates, :d]), boxsize=period if np.any(per) else None)
     # a little more than r: the exact test below decides the particles on the sphere
-    near = tree.query_ball_point(q, radii * (1.0 + 1e-9) + 1e-12)
-    safe = np.where(period > 0, period, 1.0)
+    near = tree.query_ball_point(wrap(centers), radii * (1.0 + 1e-9) + 1e-12)
     for c, r, idx in zip(centers, radii, near):
         if not idx:
             continue

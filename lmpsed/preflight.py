@@ -146,13 +146,13 @@ def timestep_summary(case, system) -> dict:
 # -- memory -----------------------------------------------------------------------------------------
 def _plugin_bytes(system) -> dict:
     """Per-atom arrays of the plugin styles the deck uses (src_plugins: pair sph/delta, fix sph/shift, ...)."""
-    from .deck.fluid import single_pass_diffusion
+    from .deck.fluid import fused_fluid_loop
 
     f = system.fluid
     out = {}
     if f is None:
         return out
-    if f.density_diffusion > 0 and not single_pass_diffusion(system):
+    if f.density_diffusion > 0 and not fused_fluid_loop(system):
         out["pair sph/delta (vol, renorm 3x3, grad, dpos, dneg)"] = 120
     if f.shifting > 0:
         out["fix sph/shift (dr, lambda, gradc)"] = 56

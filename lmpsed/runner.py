@@ -81,11 +81,16 @@ def prepare(case: Case, out: Path, source: str = "<case>", plugin: bool = True):
     error = comm.bcast(error, root=0)
     if error is not None:
         raise error
-    light = comm.bcast((system.without_arrays(), replace(deck, data=None)) if is_root() and comm.Get_size() > 1
-                       else None, root=0)
-    if not is_root():
-        system, deck = light
-    return system, deck
+    return _from_root(comm, system, deck)
+
+
+def _from_root(comm, system, deck):
+    """Rank 0's system and deck on every rank: the others get the system without its particle arrays and the deck
+    without its data file (LAMMPS reads the particles itself)."""
+    if comm.Get_size() == 1:
+        return system, deck
+    light = comm.bcast((system.without_arrays(), replace(deck, data=None)) if is_root() else None, root=0)
+    return (system, deck) if is_root() else light
 
 
 class RunInterrupted(RuntimeError):
@@ -134,10 +139,7 @@ def resume_case(out: str | Path, progress: bool = True) -> dict:
         system = load_system(out)
         deck = make_deck(system, str(build()), source=results.get("source", "<case>"), version=__version__,
                          data=False)
-    if comm.Get_size() > 1:
-        light = comm.bcast((system.without_arrays(), deck) if is_root() else None, root=0)
-        if not is_root():
-            system, deck = light
+    system, deck = _from_root(comm, system, deck)
     h5 = SeriesFile(out / "timeseries.h5", keep=state["samples"])
     series = world().bcast(h5.load() if is_root() else None, root=0)
     checkpoint.truncate_dump(out / "dump.lammpstrj", state["step"])

@@ -240,9 +240,7 @@ template <int VARIANT> void PairSPHDelta::diffusion_loop()
     const int jnum = numneigh[i];
     const double vi = vol[i];
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2], rhoi = rho[i];
-    const double gxi = (VARIANT == ANTUONO) ? grad[i][0] : 0.0;
-    const double gyi = (VARIANT == ANTUONO) ? grad[i][1] : 0.0;
-    const double gzi = (VARIANT == ANTUONO) ? grad[i][2] : 0.0;
+    const double *gi = (VARIANT == ANTUONO) ? grad[i] : nullptr;
     const double *cutsqi = cutsq[itype];
     const double *cuti = cut[itype];
     const double *deltai = delta[itype];
@@ -267,9 +265,7 @@ template <int VARIANT> void PairSPHDelta::diffusion_loop()
       const double drhoij = rho[j] - rhoi;
       double si, sj;
       if (VARIANT == ANTUONO) {
-        const double gsum = (gxi + grad[j][0]) * delx + (gyi + grad[j][1]) * dely + (gzi + grad[j][2]) * delz;
-        si = wfd * (-2.0 * drhoij - gsum);
-        sj = -si;
+        antuono_flux(wfd, drhoij, delx, dely, delz, gi, grad[j], si, sj);
       } else {
         single_pass_flux<VARIANT>(wfd, drhoij, delx, dely, delz, agami[jtype], si, sj);
       }

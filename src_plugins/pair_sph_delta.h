@@ -94,6 +94,15 @@ class PairSPHDelta : public Pair {
     sj = -2.0 * wfd * (-drhoij - rho0ref * fij);
   }
 
+  // psi_ij . grad_i W_ij of ANTUONO for one pair (and -that for j): gi, gj the renormalised density gradients
+  void antuono_flux(double wfd, double drhoij, double delx, double dely, double delz, const double *gi,
+                    const double *gj, double &si, double &sj) const
+  {
+    const double gsum = (gi[0] + gj[0]) * delx + (gi[1] + gj[1]) * dely + (gi[2] + gj[2]) * delz;
+    si = wfd * (-2.0 * drhoij - gsum);
+    sj = -si;
+  }
+
   double **cut;       // kernel support radius h [m]
   double **delta;     // delta coefficient [-]
   double **csound;    // c0 [m/s]

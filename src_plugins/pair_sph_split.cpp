@@ -124,23 +124,10 @@ void PairSPHSplit::allocate()
 
 void PairSPHSplit::settings(int narg, char **arg)
 {
-  if (narg != 6 && !(narg == 8 && strcmp(arg[6], "background") == 0))
-    error->all(FLERR, "Illegal pair_style sph/split command: sph/split zs rho0 c0 gx gy gz [background pb]");
-  const double zs = utils::numeric(FLERR, arg[0], false, lmp);
-  const double rho0 = utils::numeric(FLERR, arg[1], false, lmp);
-  const double c0 = utils::numeric(FLERR, arg[2], false, lmp);
-  double g[3];
-  for (int k = 0; k < 3; k++) g[k] = utils::numeric(FLERR, arg[3 + k], false, lmp);
-  if (rho0 <= 0.0 || c0 <= 0.0)
-    error->all(FLERR, "Illegal pair_style sph/split command: rho0 and c0 must be > 0");
-  if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0)
-    error->all(FLERR, "Illegal pair_style sph/split command: gravity vector must not be zero");
-  column.set(zs, rho0, c0, g);
-  if (narg == 8) {
-    const double pb = utils::numeric(FLERR, arg[7], false, lmp);
-    if (pb < 0.0) error->all(FLERR, "Illegal pair_style sph/split command: background pressure must be >= 0");
-    column.set_background(pb);
-  }
+  const std::string problem = column.read(lmp, narg, arg);
+  if (!problem.empty())
+    error->all(FLERR, "Illegal pair_style sph/split command: {} (sph/split zs rho0 c0 gx gy gz [background pb])",
+               problem);
 }
 
 /* ----------------------------------------------------------------------

@@ -5,8 +5,9 @@
    thermal-energy rate of pair sph/taitwater (Tait equation of state,
    gamma = 7; Monaghan's viscosity on approaching pairs; Lucy kernel)
    together with the density-diffusion term of pair sph/delta in its
-   single-pass variants (molteni, fourtakas; no limiter), computed in one
-   traversal of the neighbour list instead of two. Results equal those of
+   variants molteni, fourtakas and antuono (its gradient pass first; no
+   limiter), computed in one traversal of the neighbour list; keyword split
+   takes the column pressure of pair sph/split out of the pairs. Results equal those of
    "hybrid/overlay sph/taitwater sph/delta ..." up to the summation order.
    With the trailing keyword "morris" the viscous term is Morris' (1997)
    physical viscosity of pair sph/taitwater/morris instead, and the
@@ -67,23 +68,10 @@ void PairSPHTaitwaterDelta::settings(int narg, char **arg)
   morris = eddy = split = 0;
   for (int k = 1; k < narg; k++)
     if (strcmp(arg[k], "split") == 0) {    // split zs rho0 c0 gx gy gz [background pb]: as pair sph/split
-      const int n = narg - k - 1;
-      if (n != 6 && !(n == 8 && strcmp(arg[k + 7], "background") == 0))
-        error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: split zs rho0 c0 gx gy gz "
-                   "[background pb]");
-      double g[3];
-      for (int c = 0; c < 3; c++) g[c] = utils::numeric(FLERR, arg[k + 4 + c], false, lmp);
-      const double rho0s = utils::numeric(FLERR, arg[k + 2], false, lmp);
-      const double c0s = utils::numeric(FLERR, arg[k + 3], false, lmp);
-      if (rho0s <= 0.0 || c0s <= 0.0 || (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0))
-        error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: split needs rho0 > 0, c0 > 0 and "
-                   "a gravity vector");
-      column.set(utils::numeric(FLERR, arg[k + 1], false, lmp), rho0s, c0s, g);
-      if (n == 8) {
-        const double pb = utils::numeric(FLERR, arg[k + 8], false, lmp);
-        if (pb < 0.0) error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: background pb < 0");
-        column.set_background(pb);
-      }
+      const std::string problem = column.read(lmp, narg - k - 1, arg + k + 1);
+      if (!problem.empty())
+        error->all(FLERR, "Illegal pair_style sph/taitwater/delta command: split {} (split zs rho0 c0 gx gy gz "
+                   "[background pb])", problem);
       split = 1;
       narg = k;
       break;
@@ -288,9 +276,7 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
     const double *deltai = delta[itype];
     const double *visci = visc[itype];
     const double *ecuti = EDDY ? ecut[itype] : nullptr;
-    const double gxi = (VARIANT == ANTUONO) ? grad[i][0] : 0.0;
-    const double gyi = (VARIANT == ANTUONO) ? grad[i][1] : 0.0;
-    const double gzi = (VARIANT == ANTUONO) ? grad[i][2] : 0.0;
+    const double *gi = (VARIANT == ANTUONO) ? grad[i] : nullptr;
     const double nui = EDDY ? nut[i] : 0.0;
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
 
@@ -352,9 +338,7 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
       if (deltai[jtype] != 0.0 && rsq > 0.0) {
         double si, sj;
         if (VARIANT == ANTUONO) {    // as sph/delta: the renormalised gradients of both atoms
-          const double gsum = (gxi + grad[j][0]) * delx + (gyi + grad[j][1]) * dely + (gzi + grad[j][2]) * delz;
-          si = wfd * (-2.0 * (rhoj - rhoi) - gsum);
-          sj = -si;
+          antuono_flux(wfd, rhoj - rhoi, delx, dely, delz, gi, grad[j], si, sj);
         } else {
           single_pass_flux<VARIANT>(wfd, rhoj - rhoi, delx, dely, delz, agami[jtype], si, sj);
         }

@@ -23,7 +23,11 @@
 #ifndef LMP_SPH_COMMON_H
 #define LMP_SPH_COMMON_H
 
+#include "utils.h"
+
 #include <cmath>
+#include <cstring>
+#include <string>
 #include <utility>
 
 namespace LAMMPS_NS {
@@ -47,6 +51,25 @@ struct Column {
   double pb = 0.0;               // background pressure kept in the pairs [Pa] (0: the whole column removed)
 
   void set_background(double pb_) { pb = pb_; }
+  // the split styles' arguments "zs rho0 c0 gx gy gz [background pb]" (n words); "" or what is wrong with them
+  std::string read(LAMMPS *lmp, int n, char **arg)
+  {
+    if (n != 6 && !(n == 8 && strcmp(arg[6], "background") == 0)) return "wrong number of arguments";
+    const double zs_ = utils::numeric(FLERR, arg[0], false, lmp);
+    const double rho0_ = utils::numeric(FLERR, arg[1], false, lmp);
+    const double c0_ = utils::numeric(FLERR, arg[2], false, lmp);
+    double g[3];
+    for (int k = 0; k < 3; k++) g[k] = utils::numeric(FLERR, arg[3 + k], false, lmp);
+    if (rho0_ <= 0.0 || c0_ <= 0.0) return "rho0 and c0 must be > 0";
+    if (g[0] == 0.0 && g[1] == 0.0 && g[2] == 0.0) return "gravity vector must not be zero";
+    set(zs_, rho0_, c0_, g);
+    if (n == 8) {
+      const double pb_ = utils::numeric(FLERR, arg[7], false, lmp);
+      if (pb_ < 0.0) return "background pressure must be >= 0";
+      set_background(pb_);
+    }
+    return "";
+  }
   double depth(const double *x) const { return zs - (x[0] * up[0] + x[1] * up[1] + x[2] * up[2]); }
   double pressure_at_depth(double d) const { return (d > 0.0) ? B * (std::pow(1.0 + a * d, 7.0 / 6.0) - 1.0) : 0.0; }
   double pressure(const double *x) const { return pressure_at_depth(depth(x)); }

@@ -200,14 +200,15 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     leaves 46656 / 34273 atoms, and sph/delta's two communications inside the pair step make the light rank wait);
     one static shift balance by atom count before the first run gives the same results up to round-off and
     5-22% (median 17%) more steps/s there (the AA3D speed benchmark, 200 steps). With water (a free surface
-    that moves: a dam break, a flume, a bed under water), ``fix balance`` every BALANCE_EVERY steps re-cuts the domains
-    by a weight of each particle of 1 - f + f n / <n> (``weight neigh f``, n its neighbour count: a cost per
+    that moves: a dam break, a flume, a bed under water), ``fix balance`` every BALANCE_EVERY steps re-cuts the
+    domains by a weight of each particle of 1 - f + f n / <n> (``weight neigh f``, n its neighbour count: a cost per
     particle for integration, binning, list building and communication plus one per pair; deterministic, not
     the clock), since a count balance gives the walls' particles (fluid neighbours only) the weight of a fluid
     particle. f = BALANCE_NEIGH_FACTOR; 2 ranks (benchmarks/bench_coupled.py, docs/speed.md): 2D dam break,
     35,450 particles, E_2 = 0.79 by count, 0.89-0.94 by neighbours; 3D dam break, 100,058 particles (69 % wall
-    particles), 0.54 by count, 0.82 with f = 1, 0.88 with f = 0.8. Not with a rigid grain (fix rigid must come before a box-changing fix and is defined at
-    its release): there the static balance only. A no-op on one rank."""
+    particles), 0.54 by count, 0.82 with f = 1, 0.88 with f = 0.8. Not with a rigid grain (fix rigid must come
+    before a box-changing fix and is defined at its release): there the static balance only. A no-op on one
+    rank."""
     der, grains = system.derived, system.grains
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
     sph_cut = der.get("kernel_support", 0.0)

@@ -21,7 +21,7 @@ def diffusion_variant(system: System) -> str:
     return variant
 
 
-def single_pass_diffusion(system: System) -> bool:    # (the name: the fused loop's first variants)
+def fused_fluid_loop(system: System) -> bool:
     """True where pair sph/taitwater/delta replaces sph/taitwater (or sph/taitwater/morris) + sph/delta (+ sph/split,
     + the mixing length's forces): a density diffusion without limiter (molteni, fourtakas, or antuono with its
     gradient pass first), with artificial or Morris' viscosity."""
@@ -80,15 +80,16 @@ def _pairs(system: System, part: Part) -> None:
     f, der = system.fluid, system.derived
     support = f"{der['kernel_support']:.10g}"
     pairs = sph_pairs(system)
-    if single_pass_diffusion(system):
+    fused, split = fused_fluid_loop(system), split_args(system)
+    if fused:
         # sph/taitwater (or /morris) and the single-pass density diffusion in one neighbour loop (1.37x faster
         # in AA3D; Morris' viscosity: pair_sph_taitwater_delta.md)
         morris = f.viscosity == "morris"
         visc = f.dynamic_viscosity if morris else der["lammps_alpha"]
         tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {visc:.10g} {support}"
         words = (" morris" if morris else "") + (" eddy" if _mixing_length(system) else "")
-        if split_args(system):      # the pairs with p - p_R, in the same loop (as pair sph/split)
-            words += f" split {split_args(system)}"
+        if split:      # the pairs with p - p_R, in the same loop (as pair sph/split)
+            words += f" split {split}"
         part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}{words}"))
         part.pair_coeffs += [(10, f"{tp} sph/taitwater/delta {tait} 0") for tp in pairs]
         # the diffusion between fluid particles only, as sph/delta
@@ -116,18 +117,14 @@ def _pairs(system: System, part: Part) -> None:
         part.pair_coeffs.append((30, f"{FLUID} {BOUNDARY} sph/noslip {coef} {support}"))
     if _mixing_length(system):   # the eddy viscosity between fluid particles
         axis = "y" if system.dimension == 2 else "z"
-        ml = (f"sph/mixing_length kappa {f.turbulence_kappa:.10g} axis {axis} "
-              f"bed {f.turbulence_bed:.10g} depth {f.turbulence_depth:.10g}")
-        if single_pass_diffusion(system):
-            # its gradient pass first (nu_t), its forces in the fused loop (sph/taitwater/delta ... eddy): one
-            # pass fewer (pair_sph_taitwater_delta.md)
-            part.pair_styles.append((5, ml + " forces no"))
-            part.pair_coeffs.append((5, f"{FLUID} {FLUID} sph/mixing_length {support}"))
-        else:
-            part.pair_styles.append((35, ml))
-            part.pair_coeffs.append((35, f"{FLUID} {FLUID} sph/mixing_length {support}"))
-    split = split_args(system)
-    if split and not single_pass_diffusion(system):   # the pairs without the hydrostatic pressure (pair sph/split)
+        # fused: its gradient pass first (nu_t), its forces in the fused loop (sph/taitwater/delta ... eddy), one
+        # pass fewer (pair_sph_taitwater_delta.md)
+        order = 5 if fused else 35
+        part.pair_styles.append((order, f"sph/mixing_length kappa {f.turbulence_kappa:.10g} axis {axis} "
+                                        f"bed {f.turbulence_bed:.10g} depth {f.turbulence_depth:.10g}"
+                                        + (" forces no" if fused else "")))
+        part.pair_coeffs.append((order, f"{FLUID} {FLUID} sph/mixing_length {support}"))
+    if split and not fused:   # the pairs without the hydrostatic pressure (pair sph/split)
         part.pair_styles.append((20, f"sph/split {split}"))
         part.pair_coeffs += [(20, f"{tp} sph/split {support}") for tp in pairs]   # the same pairs
     if f.artificial_stress > 0:

@@ -186,7 +186,7 @@ def _base_part(system: System) -> Part:
 
 BALANCE_EVERY = 100     # steps between the dynamic balance's checks (fix balance)
 BALANCE_THRESHOLD = 1.05   # it rebalances when the most loaded rank has 5% more than the mean
-BALANCE_NEIGH_FACTOR = 0.8   # weight neigh f: the share of a particle's cost that grows with its neighbours
+BALANCE_NEIGH_FACTOR = 0.8   # weight neigh f: the most loaded rank's weight scaled by f (a speed setting)
 
 
 def neighbor_lines(system: System, part: Part) -> list[str]:
@@ -201,10 +201,11 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     one static shift balance by atom count before the first run gives the same results up to round-off and
     5-22% (median 17%) more steps/s there (the AA3D speed benchmark, 200 steps). With water (a free surface
     that moves: a dam break, a flume, a bed under water), ``fix balance`` every BALANCE_EVERY steps re-cuts the
-    domains by a weight of each particle of 1 - f + f n / <n> (``weight neigh f``, n its neighbour count: a cost per
-    particle for integration, binning, list building and communication plus one per pair; deterministic, not
-    the clock), since a count balance gives the walls' particles (fluid neighbours only) the weight of a fluid
-    particle. f = BALANCE_NEIGH_FACTOR; 2 ranks (benchmarks/bench_coupled.py, docs/speed.md): 2D dam break,
+    domains by ``weight neigh f`` (LAMMPS' imbalance_neigh: every particle of a rank weighs that rank's half-list
+    pairs per particle, and the highest of these weights is scaled to f times itself, so f < 1 narrows the spread
+    between the ranks; the neighbour count is the pair work and deterministic, not the clock), since a count
+    balance gives the walls' particles (fluid neighbours only) the weight of a fluid particle; before the first
+    neighbour list LAMMPS warns once "Balance weight neigh skipped" and cuts by count. f = BALANCE_NEIGH_FACTOR; 2 ranks (benchmarks/bench_coupled.py, docs/speed.md): 2D dam break,
     35,450 particles, E_2 = 0.79 by count, 0.89-0.94 by neighbours; 3D dam break, 100,058 particles (69 % wall
     particles), 0.54 by count, 0.82 with f = 1, 0.88 with f = 0.8. Not with a rigid grain (fix rigid must come
     before a box-changing fix and is defined at its release): there the static balance only. A no-op on one

@@ -628,6 +628,21 @@ def surface_points(radius: float, ds: float, dim: int, depth: float) -> np.ndarr
     return np.concatenate(pts) if pts else np.zeros((0, 3))
 
 
+def surface_volume(radius: float, ds: float, dim: int, depth: float) -> float:
+    """The volume [m^dim] that the particles of :func:`surface_points` stand for: shell k (radius r_k = radius -
+    (k + 1/2) ds) the exact annulus r_k +- ds/2 (2 pi r_k ds in 2D, 4 pi r_k^2 ds + pi ds^3 / 3 in 3D), the centre
+    point the disc or ball left inside the last shell; a body whose shells stop at the kernel support (hollow)
+    stands for the ball minus its hollow core, which no fluid particle reaches."""
+    ball = (lambda r: math.pi * r * r) if dim == 2 else (lambda r: 4.0 / 3.0 * math.pi * r ** 3)
+    k = 0
+    while (k + 0.5) * ds < depth:
+        r = radius - (k + 0.5) * ds
+        if r < 0.5 * ds * (1.0 - 1e-9):
+            return ball(radius) if r > -0.5 * ds else ball(radius) - ball(radius - k * ds)
+        k += 1
+    return ball(radius) - ball(max(radius - k * ds, 0.0))
+
+
 def body_fitted_gap(case: Case) -> float:
     """Distance [m] of the first body-fitted fluid shell from a grain's surface: ds/2 for boundary particles (the
     water's half spacing meets the surface particles' half spacing), the MLJ law's equilibrium gap
@@ -693,20 +708,34 @@ def _body_fitted_fluid(case: Case, system: System, blocks: list) -> None:
 
 def _add_grain_surfaces(case: Case, system: System) -> None:
     """coupling.method = "boundary_particles": append each grain's surface particles (one extra LAMMPS type,
-    fluid particle mass, hydrostatic density at their depth) and record their atom IDs."""
+    hydrostatic density at their depth) and record their atom IDs. Their mass (one per type: the SPH pair styles
+    read it) is rho_0 V_rep / N, the volume the shells stand for (:func:`surface_volume`) over their number, not the
+    fluid particles' rho_0 ds^dim: in water at rest the pressure on a body of boundary particles adds up to
+    rho_f g times the sum of their volumes m / rho (measured, 2D, r_s = 3 ds: 28 particles for pi r_s^2 = 28.27
+    ds^2 gave an upthrust 0.074 N/m low, rho_f g times the missing 0.27 ds^2 is 0.076), and the shells' rounding
+    round(2 pi r_k / ds) leaves their count 1-3 % off the body's volume. With several grain sizes the mass is the
+    one that makes their total volume exact; each size's remaining volume error is in
+    ``derived["surface_volume_error"]``."""
     d, ds = case.dimension, case.fluid.spacing
     der = system.derived
     system.surface_type = FIRST_GRAIN + len(system.grains)
     g = vertical_gravity(case)
     surface = der.get("water_surface")
-    for gs in system.grains:
-        shell = surface_points(gs.radius, ds, d, der["kernel_support"])
+    shells = [surface_points(gs.radius, ds, d, der["kernel_support"]) for gs in system.grains]
+    volumes = [surface_volume(gs.radius, ds, d, der["kernel_support"]) for gs in system.grains]
+    count = sum(len(sh) * len(gs.centers) for sh, gs in zip(shells, system.grains))
+    volume = sum(v * len(gs.centers) for v, gs in zip(volumes, system.grains))
+    mass = case.fluid.rest_density * volume / count if count else der["particle_mass"]
+    der["surface_particle_mass"] = mass
+    der["surface_volume_error"] = [len(sh) * mass / case.fluid.rest_density / v - 1.0 if len(sh) else 0.0
+                                   for sh, v in zip(shells, volumes)]
+    for gs, shell in zip(system.grains, shells):
         pts = np.concatenate([shell + c for c in gs.centers])     # (several centres: a fixed lattice or bed)
         first = len(system.x) + 1
         system.x = np.vstack([system.x, pts])
         system.type = np.concatenate([system.type, np.full(len(pts), system.surface_type)])
         system.diameter = np.concatenate([system.diameter, np.zeros(len(pts))])
-        system.mass = np.concatenate([system.mass, np.full(len(pts), der["particle_mass"])])
+        system.mass = np.concatenate([system.mass, np.full(len(pts), mass)])
         z = pts[:, d - 1]
         rho = (_hydrostatic(z, surface, case.fluid.rest_density, der["tait_B"], g) if surface is not None
                else np.full(len(pts), case.fluid.rest_density))

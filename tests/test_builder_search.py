@@ -1,6 +1,8 @@
 """The builder's spatial search (k-d tree) selects exactly the particles the all-pairs comparison selects, with
 periodic images; the data file's fast formatting writes the same text as per-value f-strings; a system without
-its arrays keeps its counts."""
+its arrays keeps its counts; the boundary-particle grain's surface particles stand for its volume."""
+import math
+
 import numpy as np
 import pytest
 
@@ -86,3 +88,42 @@ def test_within_leaves_out_the_sphere_itself():
     x = np.array([[0.5, 0.25, 0.5], [0.75, 0.25, 0.5], [0.25, 0.25, 0.5], [0.5, 0.25, 0.25 + 2 ** -20]])
     s = _system(x, (True, False, False))
     assert _within(s, np.arange(4), [[0.5, 0.25, 0.5]], [0.25]).tolist() == [True, False, False, True]
+
+
+
+@pytest.mark.parametrize("dim, r_ds, expected", [
+    (2, 3.0, math.pi * 9.0),                       # shells at 2.5, 1.5, 0.5 ds: the disc filled
+    (2, 6.0, math.pi * (36.0 - 9.0)),              # 5.5, 4.5, 3.5 ds, then the kernel support: a core of 3 ds
+    (2, 4.3, math.pi * (4.3 ** 2 - 1.3 ** 2)),     # 3.8, 2.8, 1.8 ds: core 1.3 ds
+    (3, 1.5, 4.0 / 3.0 * math.pi * 1.5 ** 3),      # a shell at 1 ds and the centre point
+    (3, 3.0, 4.0 / 3.0 * math.pi * 27.0),
+    (3, 6.0, 4.0 / 3.0 * math.pi * (216.0 - 27.0))])
+def test_surface_particles_stand_for_the_grains_volume(dim, r_ds, expected):
+    """Boundary-particle grains (kernel support 3 ds): the volume the shells stand for is the ball's, or the
+    ball less the core deeper than the support (no fluid particle reaches it), by hand; the particles lie in
+    that region and their count is its volume to the shells' rounding."""
+    from lmpsed.builder import surface_points, surface_volume
+    ds = 0.005
+    r = r_ds * ds
+    vol = surface_volume(r, ds, dim, 3.0 * ds)
+    assert vol == pytest.approx(expected * ds ** dim, rel=1e-12)
+    pts = surface_points(r, ds, dim, 3.0 * ds)
+    assert np.all(np.linalg.norm(pts, axis=1) < r)
+    assert abs(len(pts) * ds ** dim / vol - 1.0) < 0.12
+
+
+def test_surface_particle_mass_makes_the_grain_volume_exact():
+    """In the built system N m_S / rho_0 equals pi r_s^2 exactly (the fluid particles' rho_0 ds^2 would leave
+    28 ds^2 for 28.27 ds^2 at r_s = 3 ds), and the deck declares that mass for the surface type."""
+    from pathlib import Path
+    from lmpsed.builder import build_system
+    from lmpsed.deck import make_deck
+    from lmpsed.scenario import load_case
+    case = load_case(Path(__file__).resolve().parents[1] / "cases/demo/buoyancy_2d.toml")
+    system = build_system(case)
+    S = system.surface_type
+    m = system.mass[system.type == S]
+    assert len(m) == 28 and np.allclose(m, m[0])
+    assert len(m) * m[0] / case.fluid.rest_density == pytest.approx(math.pi * 0.015 ** 2, rel=1e-12)
+    assert abs(system.derived["surface_volume_error"][0]) < 1e-12
+    assert f"mass {S} {m[0]:.12g}" in make_deck(system).setup

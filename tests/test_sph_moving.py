@@ -147,7 +147,7 @@ def _lmpsed(*args, np_=1):
 
 def test_boundary_particle_grain_feels_its_submerged_weight(tmp_path):
     """Buoyancy case A (2D, ds = 0.005 m, rho_s = 2800): load cell within 1.5% of the submerged weight with
-    no calibrated parameter (measured +0.60%, i.e. the buoyancy within 0.5%; the MLJ law needs psi_eq
+    no calibrated parameter (measured +0.23 %, +0.60 % before the surface particles' volume was made exact; the MLJ law needs psi_eq
     calibrated per density and ds). The water around the grain is body-fitted: 3 rings at r_s + (k + 1/2) ds
     with one particle per ds^2 of their annulus, pi (0.03^2 - 0.015^2) / ds^2 = 84.8 -> 22 + 28 + 35."""
     _lmpsed("run", BUOY, "--out", tmp_path, "--set", "coupling.method=boundary_particles")

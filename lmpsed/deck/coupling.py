@@ -39,7 +39,8 @@ def _surface_particles(system: System, part: Part) -> None:
     for g in system.grains:
         part.groups.append((30, f"group grain{g.index}_surface id {g.surface[0]}:{g.surface[1]}"))
         part.groups.append((30, f"group grain{g.index}_body union grain{g.index} grain{g.index}_surface"))
-    part.masses.append(f"mass {S} {der['particle_mass']:.12g}")    # the SPH sums read the per-type mass
+    # the SPH sums read the per-type mass: the volume the shells stand for, over their number (builder)
+    part.masses.append(f"mass {S} {der.get('surface_particle_mass', der['particle_mass']):.12g}")
     # surface particles: no pairs within a body, none with the grain centres (granular only)
     part.neighbor.append(f"neigh_modify    exclude type {S} {S}")
     for g in system.grains:

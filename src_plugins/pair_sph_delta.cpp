@@ -71,7 +71,7 @@ PairSPHDelta::PairSPHDelta(LAMMPS *lmp) : Pair(lmp)
   cut = delta = csound = kfac = dcoef = agam = nullptr;
   nmax = 0;
   renorm = grad = nullptr;
-  dpos = dneg = vol = nullptr;
+  dpos = dneg = ewt = vol = nullptr;
   commstage = 0;
   lambda = 1.0;
   power_pos = power_neg = 0.0;
@@ -97,6 +97,7 @@ PairSPHDelta::~PairSPHDelta()
   memory->destroy(grad);
   memory->destroy(dpos);
   memory->destroy(dneg);
+  memory->destroy(ewt);
   memory->destroy(vol);
 }
 
@@ -116,6 +117,7 @@ void PairSPHDelta::grow_work()
     memory->create(grad, nmax, 3, "pair:sph/delta:grad");
     memory->create(dpos, nmax, "pair:sph/delta:dpos");
     memory->create(dneg, nmax, "pair:sph/delta:dneg");
+    memory->create(ewt, nmax, "pair:sph/delta:ewt");
   }
 }
 
@@ -331,6 +333,10 @@ void PairSPHDelta::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
 
   if (variant == ANTUONO) gradient_pass();
+  if (dissipative == GLOBAL) {
+    global_loop();
+    return;
+  }
   if (dissipative == 0) {
     if (variant != ANTUONO) {
       grow_work();
@@ -355,13 +361,6 @@ void PairSPHDelta::compute(int eflag, int vflag)
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-
-  power_pos = power_neg = 0.0;
-  if (dissipative == GLOBAL) {
-    grow_work();
-    const int nall = nlocal + atom->nghost;
-    for (int i = 0; i < nall; i++) dpos[i] = dneg[i] = 0.0;
-  }
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -415,43 +414,114 @@ void PairSPHDelta::compute(int eflag, int vflag)
         if (s * drhoij <= 0.0) s = 0.0;
         si = s;
         sj = -s;
-      } else if (dissipative == GLOBAL) {
-        // the pair's rate of change of the Tait elastic energy sum_k m_k e(rho_k), de/drho = p/rho^2;
-        // pairs that raise it are collected apart and scaled down below if they outweigh the others
-        const double pi = tait_p(rho[i], c0), pj = tait_p(rho[j], c0);
-        const double di = coef * vj * si, dj = coef * vi * sj;
-        const double power = mass[itype] * pi / (rho[i] * rho[i]) * di + mass[jtype] * pj / (rho[j] * rho[j]) * dj;
-        double *acc = dneg;
-        if (power > 0.0) {
-          acc = dpos;
-          power_pos += power;
-        } else {
-          power_neg += power;
-        }
-        acc[i] += di;
-        if (newton_pair || j < nlocal) acc[j] += dj;
-        continue;
       }
 
       drho[i] += coef * vj * si;
       if (newton_pair || j < nlocal) drho[j] += coef * vi * sj;
     }
   }
+}
 
-  if (dissipative == GLOBAL) {
-    // lambda = the largest factor <= 1 on the energy-raising pairs for which the term, summed over all
-    // pairs of all processors, does not raise the elastic energy: sum_neg + lambda sum_pos <= 0
-    if (newton_pair) {
-      commstage = 1;
-      comm->reverse_comm(this, 2);
-      commstage = 0;
+/* ----------------------------------------------------------------------
+   dissipative global (fourtakas): the pair loop of diffusion_loop<FOURTAKAS>
+   (its per-type tables and volumes), each pair's rate of change of the Tait
+   elastic energy sum_k m_k e(rho_k), de/drho = p/rho^2, from the per-atom
+   weight m p / (rho^2 c0^2) times the pair's c0^2; the energy-raising pairs
+   collected apart and scaled by lambda as in compute()
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::global_loop()
+{
+  double **x = atom->x;
+  double *rho = atom->rho;
+  double *drho = atom->drho;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  grow_work();
+  volumes();
+  const double b1 = rho0ref / gamma;     // tait_p / c0^2
+  for (int i = 0; i < nall; i++) {
+    dpos[i] = dneg[i] = 0.0;
+    const double xr = rho[i] / rho0ref;
+    double t;
+    if (gamma == 7.0) {
+      const double x3 = xr * xr * xr;
+      t = x3 * x3 * xr - 1.0;
+    } else {
+      t = pow(xr, gamma) - 1.0;
     }
-    double local[2] = {power_pos, power_neg}, all[2];
-    MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
-    lambda = (all[0] > 0.0) ? fmin(1.0, -all[1] / all[0]) : 1.0;
-    if (lambda < 0.0) lambda = 0.0;
-    for (int i = 0; i < nlocal; i++) drho[i] += dneg[i] + lambda * dpos[i];
+    ewt[i] = vol[i] / rho[i] * b1 * t;
   }
+  double ppos = 0.0, pneg = 0.0;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const double vi = vol[i], ewi = ewt[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], rhoi = rho[i];
+    const double *cutsqi = cutsq[itype];
+    const double *cuti = cut[itype];
+    const double *deltai = delta[itype];
+    const double *kfaci = kfac[itype];
+    const double *coefi = dcoef[itype];
+    const double *agami = agam[itype];
+    const double *csi = csound[itype];
+    double posi = 0.0, negi = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      if (deltai[jtype] == 0.0) continue;
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
+
+      const double u = cuti[jtype] - sqrt(rsq);
+      const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, dim)
+      double si, sj;
+      single_pass_flux<FOURTAKAS>(wfd, rho[j] - rhoi, delx, dely, delz, agami[jtype], si, sj);
+      const double di = coefi[jtype] * vol[j] * si, dj = coefi[jtype] * vi * sj;
+      const double c0 = csi[jtype];
+      const double power = c0 * c0 * (ewi * di + ewt[j] * dj);
+      if (power > 0.0) {
+        ppos += power;
+        posi += di;
+        if (newton_pair || j < nlocal) dpos[j] += dj;
+      } else {
+        pneg += power;
+        negi += di;
+        if (newton_pair || j < nlocal) dneg[j] += dj;
+      }
+    }
+    dpos[i] += posi;
+    dneg[i] += negi;
+  }
+
+  power_pos = ppos;
+  power_neg = pneg;
+  // lambda = the largest factor <= 1 on the energy-raising pairs for which the term, summed over all
+  // pairs of all processors, does not raise the elastic energy: sum_neg + lambda sum_pos <= 0
+  if (newton_pair) {
+    commstage = 1;
+    comm->reverse_comm(this, 2);
+    commstage = 0;
+  }
+  double local[2] = {power_pos, power_neg}, all[2];
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  lambda = (all[0] > 0.0) ? fmin(1.0, -all[1] / all[0]) : 1.0;
+  if (lambda < 0.0) lambda = 0.0;
+  for (int i = 0; i < nlocal; i++) drho[i] += dneg[i] + lambda * dpos[i];
 }
 
 /* ---------------------------------------------------------------------- */
@@ -631,5 +701,5 @@ void PairSPHDelta::unpack_reverse_comm(int n, int *list, double *buf)
 
 double PairSPHDelta::memory_usage()
 {
-  return Pair::memory_usage() + 15.0 * nmax * sizeof(double);
+  return Pair::memory_usage() + 16.0 * nmax * sizeof(double);
 }

@@ -40,11 +40,13 @@ class PairSPHDelta : public Pair {
   int variant;        // MOLTENI, ANTUONO or FOURTAKAS
   int dissipative;    // 0, PAIRWISE (sign-limited antisymmetric flux) or GLOBAL (energy-raising pairs scaled)
   double *dpos, *dneg;           // GLOBAL: per atom, the contributions of energy-raising / other pairs
+  double *ewt;                   // GLOBAL: per atom (owned and ghosts), m p / (rho^2 c0^2), the Tait energy's weight
   double power_pos, power_neg;   // GLOBAL: their elastic-energy rates on this processor [W]
   double lambda;                 // GLOBAL: the factor of the last step
   int commstage;                 // 0: reverse comm of renorm (ANTUONO), 1: of dpos, dneg
   int gradient_delta_pairs = 0;  // 1: the ANTUONO gradient over the pairs with delta != 0 only (the fused style,
                                  // whose list also holds the pairs without diffusion)
+  void global_loop();
   double tait_p(double r, double c0) const
   {
     const double b = c0 * c0 * rho0ref / gamma;

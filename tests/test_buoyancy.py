@@ -160,3 +160,51 @@ def test_case_a_2d_ds001_heavy_sphere_reading_is_settled(tmp_path):
     assert m["averaging_window"] == [15.0, 20.0]
     assert abs(m["error_pct"]) <= 1.0, m
     assert abs(m["load_cell_drift_pct"]) <= 2.0, m
+
+
+# -- the resolved coupling (issue 26): boundary particles, nothing calibrated ------------------------------------
+def test_resolved_case_files_are_the_generators(tmp_path):
+    """cases/buoyancy/resolved/ is what write_resolved_case_files() writes: every case-A density in 2D (3
+    resolutions) and 3D (2), B and C; boundary particles, no MLJ field, the settled protocol."""
+    paths = B.write_resolved_case_files(tmp_path)
+    assert len(paths) == 12 + 8 + 8
+    for p in paths:
+        assert (CASES / "resolved" / p.name).read_text() == p.read_text(), p.name
+        case = load_case(p)
+        assert case.coupling.method == "boundary_particles" and case.run.time == 20.0
+        assert tuple(case.analysis.window) == (15.0, 20.0)
+        assert case.fluid.density_diffusion_variant == "fourtakas" and case.fluid.density_diffusion_limiter == "global"
+
+
+def test_compressed_water_reference_is_archimedes_in_tait_water():
+    """The model's water is weakly compressible: at the sphere's depth (0.05 m, c_s = 14 m/s) Tait (4.39) gives
+    rho = rho_0 (1 + rho_0 g 0.05 / B)^(1/7), B = c_s^2 rho_0 / 7, i.e. 0.25 % denser, and the exact submerged
+    weight in that fluid is (rho_s - rho) g pi r_s^2: 2.5 % of F_g* for rho_s = 900."""
+    case = load_case(CASES / "resolved" / "A2d_rho900_ds0.01.toml")
+    ref = B.case_reference(case, build_system(case))
+    b = 14.0 ** 2 * B.RHO_F / 7.0
+    rho = B.RHO_F * (1.0 + B.RHO_F * 9.81 * 0.05 / b) ** (1.0 / 7.0)
+    assert ref["fluid_density_at_sphere"] == pytest.approx(rho, rel=1e-9)
+    assert rho / B.RHO_F - 1.0 == pytest.approx(9.81 * 0.05 / 14.0 ** 2, rel=1e-2)   # to first order in g depth / c_s^2
+    assert ref["submerged_weight_compressed"] == pytest.approx((900.0 - rho) * 9.81 * math.pi * 0.015 ** 2, rel=1e-9)
+    assert ref["submerged_weight_compressed"] / ref["submerged_weight_exact"] - 1.0 == pytest.approx(0.0255, abs=1e-3)
+
+
+def test_resolved_coupling_light_sphere_buoyancy(tmp_path):
+    """Default-suite run (about 20-40 s wall): a light sphere (rho_s = 500) at the coarse resolution ds = 0.01 m
+    (D/ds = 3), its surface of boundary particles, nothing calibrated, the settled protocol (20 s, window
+    [15, 20] s). Band from the resolution, not from a run: the upthrust is resolved to half a fluid particle's
+    weight, |F_lc - F_g*| <= rho_f g ds^2 / 2 = 0.49 N/m (14 % of F_g* = -3.45 N/m; a sphere whose surface does not
+    couple reads +6.9 N/m off, one surface shell less about 3 N/m). Settled: the force's standard deviation in
+    the window below 1 % of rho_f g V (the light spheres' load cell rang at 57 Hz with a growing amplitude
+    without density diffusion) and its drift below 5 % of F_g*. Measured: +0.12 N/m (+3.5 %), std 0.007 N/m."""
+    out = tmp_path / "res"
+    subprocess.run(lmpsed_cmd("run", CASES / "resolved" / "A2d_rho500_ds0.01.toml", "--out", out, "--quiet"),
+                   check=True, capture_output=True)
+    m = json.loads((out / "results.json").read_text())["metrics"]
+    buoyancy = B.RHO_F * 9.81 * math.pi * 0.015 ** 2
+    assert m["submerged_weight_exact"] == pytest.approx(-3.4547, abs=1e-3)
+    assert abs(m["delta_F"]) <= 0.5 * B.RHO_F * 9.81 * 0.01 ** 2, m
+    assert m["load_cell_force"] < 0.0                       # it is held down: it would rise
+    assert m["load_cell_force_std"] <= 0.01 * buoyancy, m
+    assert abs(m["load_cell_drift_pct"]) <= 5.0, m

@@ -13,6 +13,8 @@ Layout of the runs folder (written by ``benchmarks/buoyancy_calibrate.py`` and `
   (``benchmarks/buoyancy_settle.py``): is the calibrated reading settled?
 * ``calibrate20/<name>/calibration.json``: calibrations on settled readings (20 s, window [15, 20] s,
   ``lmpsed calibrate --max-drift``)
+* ``resolved/<name>/results.json``: ``cases/buoyancy/resolved/<name>.toml``, the boundary-particle coupling with
+  nothing calibrated in the settled protocol (``benchmarks/buoyancy_resolved.py``)
 """
 from __future__ import annotations
 
@@ -121,9 +123,66 @@ def collect(runs: Path) -> dict:
         cal = _load(runs / "calibrate" / r["name"] / "calibration.json")
         if cal:
             trials[r["name"]] = cal["trials"]
-    return {"A": rows_a, "BC": rows_bc, "rule": transferred_rule(runs), "trials": trials,
+    resolved = []
+    for c in B.resolved_configurations():
+        name = B.case_name(c["case"], c["dim"], c["rho_s"], c["ds"])
+        res = _load(runs / "resolved" / name / "results.json") or {}
+        m = res.get("metrics") or {}
+        if m:
+            resolved.append({"name": name, **c, "status": res.get("status"), "nprocs": res.get("nprocs"),
+                             "particles": (res.get("particles") or {}).get("total"),
+                             **{k: m.get(k) for k in RESOLVED_METRICS}})
+    return {"A": rows_a, "BC": rows_bc, "resolved": resolved, "rule": transferred_rule(runs), "trials": trials,
             "transfer": [t for _, t in sorted(transfer.items())],
             "speed": _load(runs / "speed" / "speed.json")}
+
+
+RESOLVED_METRICS = ("submerged_weight_exact", "load_cell_force", "error_pct", "error_pct_compressed", "delta_F",
+                    "ratio", "ratio_dry_below", "load_cell_force_std", "load_cell_drift_pct",
+                    "fluid_potential_energy_drift", "wall_time_s", "averaging_window")
+
+
+def _exact_ratio(r: dict) -> float:
+    """F_lc / F_g* when buoyancy is exact: 1 with fluid all around (case C, 3D B: its pocket is open through the
+    cusps); 2D B's pocket between three touching circles is closed, so no fluid below the contacts."""
+    return r["ratio_dry_below"] if r["case"] == "B" and r["dim"] == 2 and r.get("ratio_dry_below") else 1.0
+
+
+def resolved_markdown(rows: list) -> list[str]:
+    """The resolved coupling's section: every run of ``resolved/``, and how many meet the bounds of issue 26
+    (case A within 1 % at ds <= 0.005 in 2D, within 2 % in 3D at ds = 0.005; B and C: ratio within 2 % of 1)."""
+    if not rows:
+        return []
+    L = ["", "## Resolved coupling: boundary particles, nothing calibrated, settled (cases/buoyancy/resolved/)", "",
+         "The sphere's surface of SPH boundary particles moving with it as one rigid body (no force-law parameter), "
+         "delta-SPH (Fourtakas, delta = 0.1, global limiter), 20 s simulated, load cell averaged over [15, 20] s. "
+         "error: against F_g* = (rho_s - rho_f) g V with rho_f = 998.21; 'compressed': against the exact submerged "
+         "weight in the model's weakly compressible water (Tait density at the sphere's depth, 0.25 % above rho_f "
+         "at c_s = 14 m/s). dF = F_lc - F_g* [N/m in 2D, N in 3D]; std and drift in the window (drift in % of "
+         "F_g*); dPE: the still water's potential energy change across the window [J/m, J] (a creeping level).", "",
+         "| case | dim | rho_s | ds [m] | D/ds | particles | F_g* | F_lc | error % | error % compressed | dF | "
+         "std | drift % | dPE | ratio | dry-below ratio | ranks | wall [s] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        L.append(f"| {r['case']} | {r['dim']} | {r['rho_s']} | {r['ds']:g} | {0.03 / r['ds']:.0f} | "
+                 f"{_fmt(r['particles'], '{}')} | {_fmt(r['submerged_weight_exact'], '{:+.4f}')} | "
+                 f"{_fmt(r['load_cell_force'], '{:+.4f}')} | {_fmt(r['error_pct'], '{:+.2f}')} | "
+                 f"{_fmt(r['error_pct_compressed'], '{:+.2f}')} | {_fmt(r['delta_F'], '{:+.4f}')} | "
+                 f"{_fmt(r['load_cell_force_std'], '{:.4f}')} | {_fmt(r['load_cell_drift_pct'], '{:+.2f}')} | "
+                 f"{_fmt(r['fluid_potential_energy_drift'], '{:+.4f}')} | {_fmt(r['ratio'], '{:.3f}')} | "
+                 f"{_fmt(r['ratio_dry_below'], '{:.3f}')} | {_fmt(r['nprocs'], '{}')} | "
+                 f"{_fmt(r['wall_time_s'], '{:.0f}')} |")
+    a2 = [r for r in rows if r["case"] == "A" and r["dim"] == 2 and r["ds"] <= 0.005 and r["error_pct"] is not None]
+    a3 = [r for r in rows if r["case"] == "A" and r["dim"] == 3 and r["ds"] == 0.005 and r["error_pct"] is not None]
+    bc = [r for r in rows if r["case"] != "A" and r["ratio"] is not None]
+    L += ["", f"Case A 2D at ds <= 0.005: {sum(abs(r['error_pct']) <= 1 for r in a2)} of {len(a2)} run within 1 % "
+              f"(bound of issue 26), {sum(abs(r['error_pct']) <= 2 for r in a2)} within 2 %; against the compressed "
+              f"water's weight {sum(abs(r['error_pct_compressed']) <= 1 for r in a2)} within 1 %. "
+              f"3D at ds = 0.005: {sum(abs(r['error_pct']) <= 2 for r in a3)} of {len(a3)} run within 2 %. "
+              f"B and C: {sum(abs(r['ratio'] / _exact_ratio(r) - 1) <= 0.02 for r in bc)} of {len(bc)} run within "
+              "2 % of their exact ratio (C and 3D B: 1, fluid all around; 2D B: the closed pocket below the "
+              "contacts dry, 'dry-below ratio')."]
+    return L
 
 
 def markdown(data: dict) -> str:
@@ -199,6 +258,7 @@ def markdown(data: dict) -> str:
         L += ["", "Calibrated on settled readings (20 s, window [15, 20] s, trials still drifting by more than "
                   f"{'/'.join(f'{d:g}' for d in drifts) or '?'} % of F_g* rejected): "
                   f"{sum(abs(r['settled_cal_error']) <= 1 for r in okc)} of {len(okc)} within 1 %."]
+    L += resolved_markdown(data.get("resolved", []))
     L += ["", "## Cases B and C (Tab. 5-5)", "",
           "Ratio F_lc / F_g*; 'dry below contacts' is the exact load when no fluid reaches the sphere below its "
           "contacts with the supports (weight plus the hydrostatic pressure on the wetted cap only, the "
@@ -223,7 +283,7 @@ def plot(data: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(1, 4, figsize=(20, 4.5))
+    fig, ax = plt.subplots(1, 5, figsize=(25, 4.5))
     marks = {500: "o", 700: "s", 900: "^", 2800: "D"}
     for dim, col in ((2, "C0"), (3, "C3")):
         for rho, mk in marks.items():
@@ -271,6 +331,18 @@ def plot(data: dict, path: Path) -> None:
     ax[3].axhspan(-1, 1, color="0.85")
     ax[3].set(xlabel="psi_eq", ylabel="error [%]", title="every calibration trial (case A)", ylim=(-40, 40))
     ax[3].legend(fontsize=5, ncol=2)
+    res = [r for r in data.get("resolved", []) if r["case"] == "A" and r["error_pct"] is not None]
+    for dim, ls in ((2, "-"), (3, "--")):
+        for rho, mk in marks.items():
+            rs = sorted((r for r in res if r["dim"] == dim and r["rho_s"] == rho), key=lambda r: -r["ds"])
+            if rs:
+                ax[4].plot([2 * B.RADIUS / r["ds"] for r in rs], [r["error_pct"] for r in rs], mk + ls,
+                           label=f"{dim}D rho {rho}")
+    ax[4].axhspan(-1, 1, color="0.85")
+    ax[4].axhline(0, color="k", lw=0.6)
+    ax[4].set(xscale="log", xlabel="D / ds", ylabel="error [%]", title="resolved coupling, settled (nothing calibrated)")
+    if res:
+        ax[4].legend(fontsize=6, ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

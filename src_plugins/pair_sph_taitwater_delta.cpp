@@ -5,8 +5,9 @@
    thermal-energy rate of pair sph/taitwater (Tait equation of state,
    gamma = 7; Monaghan's viscosity on approaching pairs; Lucy kernel)
    together with the density-diffusion term of pair sph/delta in its
-   variants molteni, fourtakas and antuono (its gradient pass first; no
-   limiter), computed in one traversal of the neighbour list; keyword split
+   variants molteni, fourtakas (also with its limiter "dissipative global")
+   and antuono (its gradient pass first), computed in one traversal of the
+   neighbour list; keyword split
    takes the column pressure of pair sph/split out of the pairs. Results equal those of
    "hybrid/overlay sph/taitwater sph/delta ..." up to the summation order.
    With the trailing keyword "morris" the viscous term is Morris' (1997)
@@ -21,6 +22,7 @@
 #include "pair_sph_taitwater_delta.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
@@ -82,9 +84,9 @@ void PairSPHTaitwaterDelta::settings(int narg, char **arg)
     narg--;
   }
   PairSPHDelta::settings(narg, arg);
-  if (dissipative != 0)
-    error->all(FLERR, "Pair sph/taitwater/delta has the variants molteni, fourtakas and antuono without "
-               "'dissipative'; use hybrid/overlay sph/taitwater sph/delta for the limiters");
+  if (dissipative != 0 && dissipative != GLOBAL)
+    error->all(FLERR, "Pair sph/taitwater/delta has the variants molteni, fourtakas (also 'dissipative global') "
+               "and antuono; use hybrid/overlay sph/taitwater sph/delta for 'dissipative pair'");
   gradient_delta_pairs = 1;    // antuono: the density gradient over the diffusion's pairs, as sph/delta's list
 }
 
@@ -187,6 +189,23 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
       prho[k] = 0.0;
     }
   }
+  if (dissipative == GLOBAL) {
+    // the limiter's per-atom weight m p / (rho^2 c0^2) with sph/delta's Tait pressure (rho0ref, gamma), as
+    // PairSPHDelta::global_loop, and its two accumulators
+    const double b1 = rho0ref / gamma;
+    for (int k = 0; k < nall; k++) {
+      dpos[k] = dneg[k] = 0.0;
+      const double xr = rho[k] / rho0ref;
+      double t;
+      if (gamma == 7.0) {
+        const double x3 = xr * xr * xr;
+        t = x3 * x3 * xr - 1.0;
+      } else {
+        t = pow(xr, gamma) - 1.0;
+      }
+      ewt[k] = vol[k] / rho[k] * b1 * t;
+    }
+  }
 
   if (eddy) eddy_setup();
   if (variant == MOLTENI) dispatch<MOLTENI>();
@@ -198,13 +217,46 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
 
 template <int VARIANT> void PairSPHTaitwaterDelta::dispatch()
 {
-  if (morris) {
-    if (eddy) loop<VARIANT, 1, 1>();
-    else loop<VARIANT, 1, 0>();
-  } else {
-    if (eddy) loop<VARIANT, 0, 1>();
-    else loop<VARIANT, 0, 0>();
+  if (VARIANT == FOURTAKAS && dissipative == GLOBAL) {
+    if (morris) {
+      if (eddy) loop<VARIANT, 1, 1, 1>();
+      else loop<VARIANT, 1, 0, 1>();
+    } else {
+      if (eddy) loop<VARIANT, 0, 1, 1>();
+      else loop<VARIANT, 0, 0, 1>();
+    }
+    return;
   }
+  if (morris) {
+    if (eddy) loop<VARIANT, 1, 1, 0>();
+    else loop<VARIANT, 1, 0, 0>();
+  } else {
+    if (eddy) loop<VARIANT, 0, 1, 0>();
+    else loop<VARIANT, 0, 0, 0>();
+  }
+}
+
+/* ----------------------------------------------------------------------
+   dissipative global: the diffusion of the energy-raising pairs (dpos) scaled
+   by lambda, as PairSPHDelta::global_loop, after the reverse communication
+------------------------------------------------------------------------- */
+
+void PairSPHTaitwaterDelta::limit_finish(double ppos, double pneg)
+{
+  if (force->newton_pair) {
+    commstage = 1;
+    comm->reverse_comm(this, 2);
+    commstage = 0;
+  }
+  double local[2] = {ppos, pneg}, all[2];
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  power_pos = ppos;
+  power_neg = pneg;
+  lambda = (all[0] > 0.0) ? fmin(1.0, -all[1] / all[0]) : 1.0;
+  if (lambda < 0.0) lambda = 0.0;
+  double *drho = atom->drho;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) drho[i] += dneg[i] + lambda * dpos[i];
 }
 
 /* ----------------------------------------------------------------------
@@ -243,7 +295,7 @@ void PairSPHTaitwaterDelta::eddy_setup()
 
 /* ---------------------------------------------------------------------- */
 
-template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
+template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDelta::loop()
 {
   double **x = atom->x;
   double **f = atom->f;
@@ -259,6 +311,7 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  double ppos = 0.0, pneg = 0.0;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -278,7 +331,9 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
     const double *ecuti = EDDY ? ecut[itype] : nullptr;
     const double *gi = (VARIANT == ANTUONO) ? grad[i] : nullptr;
     const double nui = EDDY ? nut[i] : 0.0;
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0;
+    const double ewi = LIMIT ? ewt[i] : 0.0;
+    const double *csi = csound[itype];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0, posi = 0.0, negi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -345,6 +400,21 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
         const double coef = coefi[jtype];
         di = coef * vol[j] * si;
         dj = coef * voli * sj;
+        if (LIMIT) {
+          // the pair's rate of change of the Tait elastic energy: energy-raising pairs kept apart
+          const double c0 = csi[jtype];
+          const double power = c0 * c0 * (ewi * di + ewt[j] * dj);
+          if (power > 0.0) {
+            ppos += power;
+            posi += di;
+            if (newton_pair || j < nlocal) dpos[j] += dj;
+          } else {
+            pneg += power;
+            negi += di;
+            if (newton_pair || j < nlocal) dneg[j] += dj;
+          }
+          di = dj = 0.0;
+        }
       }
       drhoi += di;
 
@@ -362,7 +432,12 @@ template <int VARIANT, int MORRIS, int EDDY> void PairSPHTaitwaterDelta::loop()
     f[i][2] += fzi;
     drho[i] += drhoi;
     desph[i] += desphi;
+    if (LIMIT) {
+      dpos[i] += posi;
+      dneg[i] += negi;
+    }
   }
+  if (LIMIT) limit_finish(ppos, pneg);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -46,7 +46,8 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   void allocate_tait();
   void eddy_setup();
   template <int VARIANT> void dispatch();
-  template <int VARIANT, int MORRIS, int EDDY> void loop();
+  template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void loop();
+  void limit_finish(double ppos, double pneg);
 };
 
 }    // namespace LAMMPS_NS

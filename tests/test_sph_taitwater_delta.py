@@ -64,7 +64,8 @@ def test_3d_cluster_equals_overlay(variant):
 
 def test_refuses_the_limiters():
     from lmpsed.engine import LammpsError
-    for variant in ("", "molteni dissipative pair", "antuono dissipative global"):
+    for variant in ("", "molteni dissipative pair", "antuono dissipative global",
+                    "fourtakas 0 -9.81 0 1000 dissipative pair"):
         with Engine() as e:
             few_particles(e, [(0.0, 0.0)], [RHO0])
             with pytest.raises(LammpsError, match="sph/taitwater/delta"):
@@ -194,3 +195,38 @@ def test_tank_split_equals_overlay(variant, background):
     nosplit = state(f"pair_style sph/taitwater/delta {variant}\n"
                     f"pair_coeff * * {RHO0} {C0} {ALPHA} {H} 0.0\npair_coeff 1 1 {RHO0} {C0} {ALPHA} {H} 0.1")
     assert np.abs(nosplit[1] - one[1]).max() > 1e-3 * np.abs(one[1]).max()
+
+
+# -- Fourtakas with its global limiter (dissipative global) in the fused loop ---------------------------------
+GLOBAL = "fourtakas 0 -9.81 0 1000 dissipative global"
+
+
+@pytest.mark.parametrize("fluid_only", [False, True])
+@pytest.mark.parametrize("morris", [False, True])
+def test_tank_global_limiter_equals_overlay(fluid_only, morris):
+    """dissipative global in the fused loop (the energy-raising pairs' diffusion scaled by one factor after the
+    loop) equals hybrid/overlay sph/taitwater[/morris] sph/delta ... dissipative global; and the limiter acts
+    here (the state differs from the unlimited variant's)."""
+    pairs = "1 1" if fluid_only else "* *"
+    visc, word, style = (MU, " morris", "sph/taitwater/morris") if morris else (ALPHA, "", "sph/taitwater")
+    over = run_tank_state("", f"pair_style hybrid/overlay {style} sph/delta {GLOBAL}\n"
+                              f"pair_coeff * * {style} {RHO0} {C0} {visc} {H}\n"
+                              f"pair_coeff {pairs} sph/delta 0.1 {H} {C0}")
+    one = run_tank_state("", fused(GLOBAL + word, fluid_only).replace(f"{ALPHA} {H}", f"{visc} {H}"))
+    assert_same_state(over, one)
+    unlimited = run_tank_state("", fused(VARIANTS[1] + word, fluid_only).replace(f"{ALPHA} {H}", f"{visc} {H}"))
+    assert np.abs(unlimited[2] - one[2]).max() > 1e-9 * np.abs(one[2]).max()
+
+
+def test_3d_cluster_global_limiter_equals_overlay():
+    over = cluster_3d(f"pair_style hybrid/overlay sph/taitwater sph/delta {GLOBAL}\n"
+                      f"pair_coeff * * sph/taitwater {RHO0} {C0} {ALPHA} {H}\n"
+                      f"pair_coeff * * sph/delta 0.1 {H} {C0}")
+    one = cluster_3d(fused(GLOBAL))
+    for a, b in zip(over, one):
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max())
+
+
+@pytest.mark.mpi
+def test_global_limiter_one_vs_two_ranks(tmp_path):
+    assert_rank_agreement(tmp_path, "", fused(GLOBAL).replace("\n", ";"))

@@ -24,11 +24,12 @@ def diffusion_variant(system: System) -> str:
 def fused_fluid_loop(system: System) -> bool:
     """True where pair sph/taitwater/delta replaces sph/taitwater (or sph/taitwater/morris) + sph/delta (+ sph/split,
     + the mixing length's forces): a density diffusion without limiter (molteni, fourtakas, or antuono with its
-    gradient pass first), with artificial or Morris' viscosity."""
+    gradient pass first) or fourtakas with the global limiter, with artificial or Morris' viscosity."""
     f = system.fluid
     return (f is not None and f.viscosity in ("artificial", "morris") and f.density_diffusion > 0
-            and f.density_diffusion_limiter == "none"
-            and f.density_diffusion_variant in ("molteni", "fourtakas", "antuono"))
+            and f.density_diffusion_variant in ("molteni", "fourtakas", "antuono")
+            and (f.density_diffusion_limiter == "none"
+                 or (f.density_diffusion_limiter == "global" and f.density_diffusion_variant == "fourtakas")))
 
 
 def _mixing_length(system: System) -> bool:
@@ -87,7 +88,8 @@ def _pairs(system: System, part: Part) -> None:
         morris = f.viscosity == "morris"
         visc = f.dynamic_viscosity if morris else der["lammps_alpha"]
         tait = f"{f.rest_density:.10g} {f.sound_speed:.10g} {visc:.10g} {support}"
-        words = (" morris" if morris else "") + (" eddy" if _mixing_length(system) else "")
+        words = (" dissipative global" if f.density_diffusion_limiter == "global" else "") + \
+            (" morris" if morris else "") + (" eddy" if _mixing_length(system) else "")
         if split:      # the pairs with p - p_R, in the same loop (as pair sph/split)
             words += f" split {split}"
         part.pair_styles.append((10, f"sph/taitwater/delta {diffusion_variant(system)}{words}"))

@@ -427,17 +427,15 @@ void PairSPHDelta::compute(int eflag, int vflag)
    (its per-type tables and volumes), each pair's rate of change of the Tait
    elastic energy sum_k m_k e(rho_k), de/drho = p/rho^2, from the per-atom
    weight m p / (rho^2 c0^2) times the pair's c0^2; the energy-raising pairs
-   collected apart and scaled by lambda as in compute()
+   collected apart and scaled by lambda (limit_finish)
 ------------------------------------------------------------------------- */
 
 void PairSPHDelta::global_loop()
 {
   double **x = atom->x;
   double *rho = atom->rho;
-  double *drho = atom->drho;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const int inum = list->inum;
   int *ilist = list->ilist;
@@ -446,19 +444,7 @@ void PairSPHDelta::global_loop()
 
   grow_work();
   volumes();
-  const double b1 = rho0ref / gamma;     // tait_p / c0^2
-  for (int i = 0; i < nall; i++) {
-    dpos[i] = dneg[i] = 0.0;
-    const double xr = rho[i] / rho0ref;
-    double t;
-    if (gamma == 7.0) {
-      const double x3 = xr * xr * xr;
-      t = x3 * x3 * xr - 1.0;
-    } else {
-      t = pow(xr, gamma) - 1.0;
-    }
-    ewt[i] = vol[i] / rho[i] * b1 * t;
-  }
+  limit_weights();
   double ppos = 0.0, pneg = 0.0;
 
   for (int ii = 0; ii < inum; ii++) {
@@ -491,36 +477,63 @@ void PairSPHDelta::global_loop()
       const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, dim)
       double si, sj;
       single_pass_flux<FOURTAKAS>(wfd, rho[j] - rhoi, delx, dely, delz, agami[jtype], si, sj);
-      const double di = coefi[jtype] * vol[j] * si, dj = coefi[jtype] * vi * sj;
-      const double c0 = csi[jtype];
-      const double power = c0 * c0 * (ewi * di + ewt[j] * dj);
-      if (power > 0.0) {
-        ppos += power;
-        posi += di;
-        if (newton_pair || j < nlocal) dpos[j] += dj;
-      } else {
-        pneg += power;
-        negi += di;
-        if (newton_pair || j < nlocal) dneg[j] += dj;
-      }
+      limit_pair(csi[jtype], ewi, j, coefi[jtype] * vol[j] * si, coefi[jtype] * vi * sj,
+                 newton_pair || j < nlocal, ppos, pneg, posi, negi);
     }
     dpos[i] += posi;
     dneg[i] += negi;
   }
 
+  limit_finish(ppos, pneg);
+}
+
+/* ----------------------------------------------------------------------
+   GLOBAL: the per-atom weight m p / (rho^2 c0^2) of the Tait elastic
+   energy (rho0ref, gamma) of owned and ghost atoms (vol set), and the two
+   accumulators zeroed
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::limit_weights()
+{
+  double *rho = atom->rho;
+  const int nall = atom->nlocal + atom->nghost;
+  const double b1 = rho0ref / gamma;     // tait_p / c0^2
+  for (int i = 0; i < nall; i++) {
+    dpos[i] = dneg[i] = 0.0;
+    const double xr = rho[i] / rho0ref;
+    double t;
+    if (gamma == 7.0) {
+      const double x3 = xr * xr * xr;
+      t = x3 * x3 * xr - 1.0;
+    } else {
+      t = pow(xr, gamma) - 1.0;
+    }
+    ewt[i] = vol[i] / rho[i] * b1 * t;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   GLOBAL: lambda = the largest factor <= 1 on the energy-raising pairs for
+   which the term, summed over all pairs of all processors, does not raise
+   the elastic energy: sum_neg + lambda sum_pos <= 0; then drho of the owned
+   atoms (after the reverse communication of dpos, dneg)
+------------------------------------------------------------------------- */
+
+void PairSPHDelta::limit_finish(double ppos, double pneg)
+{
   power_pos = ppos;
   power_neg = pneg;
-  // lambda = the largest factor <= 1 on the energy-raising pairs for which the term, summed over all
-  // pairs of all processors, does not raise the elastic energy: sum_neg + lambda sum_pos <= 0
-  if (newton_pair) {
+  if (force->newton_pair) {
     commstage = 1;
     comm->reverse_comm(this, 2);
     commstage = 0;
   }
-  double local[2] = {power_pos, power_neg}, all[2];
+  double local[2] = {ppos, pneg}, all[2];
   MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
   lambda = (all[0] > 0.0) ? fmin(1.0, -all[1] / all[0]) : 1.0;
   if (lambda < 0.0) lambda = 0.0;
+  double *drho = atom->drho;
+  const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++) drho[i] += dneg[i] + lambda * dpos[i];
 }
 

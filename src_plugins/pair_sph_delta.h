@@ -47,6 +47,24 @@ class PairSPHDelta : public Pair {
   int gradient_delta_pairs = 0;  // 1: the ANTUONO gradient over the pairs with delta != 0 only (the fused style,
                                  // whose list also holds the pairs without diffusion)
   void global_loop();
+  // GLOBAL: one pair's diffusion di (to i) and dj (to j, where to_j) filed by the sign of its rate of change of
+  // the Tait elastic energy, c0^2 (ewt_i di + ewt_j dj): the energy-raising ones into posi / dpos and ppos
+  void limit_pair(double c0, double ewi, int j, double di, double dj, bool to_j, double &ppos, double &pneg,
+                  double &posi, double &negi) const
+  {
+    const double power = c0 * c0 * (ewi * di + ewt[j] * dj);
+    if (power > 0.0) {
+      ppos += power;
+      posi += di;
+      if (to_j) dpos[j] += dj;
+    } else {
+      pneg += power;
+      negi += di;
+      if (to_j) dneg[j] += dj;
+    }
+  }
+  void limit_weights();                       // GLOBAL: ewt of owned and ghost atoms, dpos = dneg = 0
+  void limit_finish(double ppos, double pneg);  // GLOBAL: lambda from all ranks, drho += dneg + lambda dpos
   double tait_p(double r, double c0) const
   {
     const double b = c0 * c0 * rho0ref / gamma;

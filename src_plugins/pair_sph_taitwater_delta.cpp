@@ -22,7 +22,6 @@
 #include "pair_sph_taitwater_delta.h"
 
 #include "atom.h"
-#include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
@@ -189,23 +188,7 @@ void PairSPHTaitwaterDelta::compute(int eflag, int vflag)
       prho[k] = 0.0;
     }
   }
-  if (dissipative == GLOBAL) {
-    // the limiter's per-atom weight m p / (rho^2 c0^2) with sph/delta's Tait pressure (rho0ref, gamma), as
-    // PairSPHDelta::global_loop, and its two accumulators
-    const double b1 = rho0ref / gamma;
-    for (int k = 0; k < nall; k++) {
-      dpos[k] = dneg[k] = 0.0;
-      const double xr = rho[k] / rho0ref;
-      double t;
-      if (gamma == 7.0) {
-        const double x3 = xr * xr * xr;
-        t = x3 * x3 * xr - 1.0;
-      } else {
-        t = pow(xr, gamma) - 1.0;
-      }
-      ewt[k] = vol[k] / rho[k] * b1 * t;
-    }
-  }
+  if (dissipative == GLOBAL) limit_weights();   // the limiter's per-atom weights, as PairSPHDelta::global_loop
 
   if (eddy) eddy_setup();
   if (variant == MOLTENI) dispatch<MOLTENI>();
@@ -234,29 +217,6 @@ template <int VARIANT> void PairSPHTaitwaterDelta::dispatch()
     if (eddy) loop<VARIANT, 0, 1, 0>();
     else loop<VARIANT, 0, 0, 0>();
   }
-}
-
-/* ----------------------------------------------------------------------
-   dissipative global: the diffusion of the energy-raising pairs (dpos) scaled
-   by lambda, as PairSPHDelta::global_loop, after the reverse communication
-------------------------------------------------------------------------- */
-
-void PairSPHTaitwaterDelta::limit_finish(double ppos, double pneg)
-{
-  if (force->newton_pair) {
-    commstage = 1;
-    comm->reverse_comm(this, 2);
-    commstage = 0;
-  }
-  double local[2] = {ppos, pneg}, all[2];
-  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, world);
-  power_pos = ppos;
-  power_neg = pneg;
-  lambda = (all[0] > 0.0) ? fmin(1.0, -all[1] / all[0]) : 1.0;
-  if (lambda < 0.0) lambda = 0.0;
-  double *drho = atom->drho;
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) drho[i] += dneg[i] + lambda * dpos[i];
 }
 
 /* ----------------------------------------------------------------------
@@ -400,19 +360,8 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
         const double coef = coefi[jtype];
         di = coef * vol[j] * si;
         dj = coef * voli * sj;
-        if (LIMIT) {
-          // the pair's rate of change of the Tait elastic energy: energy-raising pairs kept apart
-          const double c0 = csi[jtype];
-          const double power = c0 * c0 * (ewi * di + ewt[j] * dj);
-          if (power > 0.0) {
-            ppos += power;
-            posi += di;
-            if (newton_pair || j < nlocal) dpos[j] += dj;
-          } else {
-            pneg += power;
-            negi += di;
-            if (newton_pair || j < nlocal) dneg[j] += dj;
-          }
+        if (LIMIT) {    // the energy-raising pairs kept apart, scaled after the loop (limit_finish)
+          limit_pair(csi[jtype], ewi, j, di, dj, newton_pair || j < nlocal, ppos, pneg, posi, negi);
           di = dj = 0.0;
         }
       }

@@ -47,7 +47,6 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   void eddy_setup();
   template <int VARIANT> void dispatch();
   template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void loop();
-  void limit_finish(double ppos, double pneg);
 };
 
 }    // namespace LAMMPS_NS

@@ -609,38 +609,39 @@ def _shell(r: float, ds: float, dim: int, k: int) -> np.ndarray:
     return r * np.stack([rho * np.cos(phi), rho * np.sin(phi), z], axis=1)
 
 
+def _surface_shells(radius: float, ds: float, depth: float) -> tuple[list[float], float | None]:
+    """The shells of a boundary-particle body: radii r_k = radius - (k + 1/2) ds while (k + 1/2) ds < ``depth``,
+    and the radius of the disc or ball left inside the last one when it gets one centre point (None: no centre
+    point; the body is hollow below the last shell, or filled by it)."""
+    radii, k = [], 0
+    while (k + 0.5) * ds < depth:
+        r = radius - (k + 0.5) * ds
+        if r < 0.5 * ds * (1.0 - 1e-9):        # (r = ds/2 exactly: a disc/ball of radius ds is left, a shell)
+            return radii, (radius - k * ds if r > -0.5 * ds else None)
+        radii.append(r)
+        k += 1
+    return radii, None
+
+
 def surface_points(radius: float, ds: float, dim: int, depth: float) -> np.ndarray:
     """Boundary particles resolving a sphere (3D) or disc (2D) of ``radius`` centred at the origin: shells at
     r_k = radius - (k + 1/2) ds, k = 0, 1, ..., as long as (k + 1/2) ds < ``depth`` (the kernel support: deeper
     particles have no fluid neighbour), each with round(area / ds^(dim-1)) points (:func:`_shell`), and one
     point at the centre where the innermost shell would have a radius below ds/2. Each particle then stands
     for a volume ~ ds^dim, as a fluid particle does. Shape (n, 3)."""
-    pts = []
-    k = 0
-    while (k + 0.5) * ds < depth:
-        r = radius - (k + 0.5) * ds
-        if r < 0.5 * ds * (1.0 - 1e-9):        # (r = ds/2 exactly: a disc/ball of radius ds is left, a shell)
-            if r > -0.5 * ds:
-                pts.append(np.zeros((1, 3)))
-            break
-        pts.append(_shell(r, ds, dim, k))
-        k += 1
+    radii, centre = _surface_shells(radius, ds, depth)
+    pts = [_shell(r, ds, dim, k) for k, r in enumerate(radii)] + ([np.zeros((1, 3))] if centre is not None else [])
     return np.concatenate(pts) if pts else np.zeros((0, 3))
 
 
 def surface_volume(radius: float, ds: float, dim: int, depth: float) -> float:
-    """The volume [m^dim] that the particles of :func:`surface_points` stand for: shell k (radius r_k = radius -
-    (k + 1/2) ds) the exact annulus r_k +- ds/2 (2 pi r_k ds in 2D, 4 pi r_k^2 ds + pi ds^3 / 3 in 3D), the centre
-    point the disc or ball left inside the last shell; a body whose shells stop at the kernel support (hollow)
-    stands for the ball minus its hollow core, which no fluid particle reaches."""
+    """The volume [m^dim] that the particles of :func:`surface_points` stand for: shell k the exact annulus
+    r_k +- ds/2, the centre point the disc or ball left inside the last shell; a body whose shells stop at the
+    kernel support (hollow) stands for the ball minus its hollow core, which no fluid particle reaches."""
     ball = (lambda r: math.pi * r * r) if dim == 2 else (lambda r: 4.0 / 3.0 * math.pi * r ** 3)
-    k = 0
-    while (k + 0.5) * ds < depth:
-        r = radius - (k + 0.5) * ds
-        if r < 0.5 * ds * (1.0 - 1e-9):
-            return ball(radius) if r > -0.5 * ds else ball(radius) - ball(radius - k * ds)
-        k += 1
-    return ball(radius) - ball(max(radius - k * ds, 0.0))
+    radii, centre = _surface_shells(radius, ds, depth)
+    core = 0.0 if centre is not None else max(radius - len(radii) * ds, 0.0)
+    return ball(radius) - ball(core)
 
 
 def body_fitted_gap(case: Case) -> float:
@@ -710,8 +711,8 @@ def _add_grain_surfaces(case: Case, system: System) -> None:
     """coupling.method = "boundary_particles": append each grain's surface particles (one extra LAMMPS type,
     hydrostatic density at their depth) and record their atom IDs. Their mass (one per type: the SPH pair styles
     read it) is rho_0 V_rep / N, the volume the shells stand for (:func:`surface_volume`) over their number, not the
-    fluid particles' rho_0 ds^dim: in water at rest the pressure on a body of boundary particles adds up to
-    rho_f g times the sum of their volumes m / rho (measured, 2D, r_s = 3 ds: 28 particles for pi r_s^2 = 28.27
+    fluid particles' rho_0 ds^dim: in hydrostatic water at the start the pressure on a body of boundary
+    particles adds up to rho_f g times the sum of their volumes m / rho (measured, 2D, r_s = 3 ds: 28 particles for pi r_s^2 = 28.27
     ds^2 gave an upthrust 0.074 N/m low, rho_f g times the missing 0.27 ds^2 is 0.076), and the shells' rounding
     round(2 pi r_k / ds) leaves their count 1-3 % off the body's volume. With several grain sizes the mass is the
     one that makes their total volume exact; each size's remaining volume error is in

@@ -497,7 +497,7 @@ void PairSPHDelta::limit_weights()
 {
   double *rho = atom->rho;
   const int nall = atom->nlocal + atom->nghost;
-  const double b1 = rho0ref / gamma;     // tait_p / c0^2
+  const double b1 = rho0ref / gamma;     // Tait B / c0^2
   for (int i = 0; i < nall; i++) {
     dpos[i] = dneg[i] = 0.0;
     const double xr = rho[i] / rho0ref;

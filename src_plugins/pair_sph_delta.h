@@ -65,16 +65,6 @@ class PairSPHDelta : public Pair {
   }
   void limit_weights();                       // GLOBAL: ewt of owned and ghost atoms, dpos = dneg = 0
   void limit_finish(double ppos, double pneg);  // GLOBAL: lambda from all ranks, drho += dneg + lambda dpos
-  double tait_p(double r, double c0) const
-  {
-    const double b = c0 * c0 * rho0ref / gamma;
-    const double x = r / rho0ref;
-    if (gamma == 7.0) {
-      const double x3 = x * x * x;
-      return b * (x3 * x3 * x - 1.0);
-    }
-    return b * (pow(x, gamma) - 1.0);
-  }
   double grav[3];     // gravity vector (FOURTAKAS) [m/s^2]
   double rho0ref;     // reference density (FOURTAKAS) [kg/m^3]
   double gamma;       // Tait exponent (FOURTAKAS)

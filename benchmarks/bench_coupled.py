@@ -80,7 +80,7 @@ CONFIGS = {
     "AA3D_shift: fluid model + moving boundary-particle sphere": ("cases/settling/AA3D_shift.toml", [], 12),
     "MLJ bed of 2,000 grains under water": (_bed_case, [], 20),
     # the open-channel model at 4x the files' resolution (at ds = 0.01 m, 560 particles, per-step overheads rule)
-    "periodic_A at ds/4: periodic flume, drive, fixed-sphere bed": ("cases/channel/periodic_A.toml",
+    "periodic_A at ds/4: periodic flume, drive, fixed-sphere bed": ("cases/channel/periodic_A_mlj.toml",
                                                                      ["fluid.spacing=0.0025"], 200),
     "stream_2d at ds/4: inlet buffer and sink": ("cases/channel/stream_2d.toml", ["fluid.spacing=0.0025"], 200),
 }

@@ -158,10 +158,13 @@ def test_tilted_flume_hydrostatic_density_uses_the_normal_gravity():
     # the two differ by 6e-6, the density by ~3e-8 relative
     from lmpsed.builder import build_system
 
-    system = build_system(load_case(CASES / "periodic_A.toml"))
+    case = load_case(CASES / "periodic_A.toml")
+    system = build_system(case)
     water = system.type == 1
     z, rho = system.x[water, 1], system.rho[water]
     rho0, B = 998.21, 13.0 ** 2 * 998.21 / 7.0
+    surface = case.fluid.blocks[0].surface       # every block's: the level once the pores have filled
+    assert all(b.surface == surface for b in case.fluid.blocks)
     for g, close in ((9.81 * math.cos(math.atan(0.0035)), True), (9.81, False)):
-        expect = rho0 * (1.0 + rho0 * g * (0.12 - z) / B) ** (1.0 / 7.0)
+        expect = rho0 * (1.0 + rho0 * g * (surface - z) / B) ** (1.0 / 7.0)
         assert np.allclose(rho, expect, rtol=1e-12, atol=0) == close

@@ -25,6 +25,8 @@ BP = ROOT / "cases" / "settling" / "A_bp.toml"
 DEMO_SETS = ["run.time=0.45", "grains.0.hold_until=0.2"]
 STREAM = ROOT / "cases" / "channel" / "stream_2d.toml"
 STREAM_SETS = ["run.time=0.6", "analysis.window=[0.3,0.6]"]
+BED = ROOT / "cases" / "bedload" / "2d_theta0.12.toml"
+BED_SETS = ["run.time=0.08", "grains.1.hold_until=0.02", "run.output_interval=0.001"]
 BP_SETS = ["run.time=0.2", "grains.0.hold_until=0.05", "fluid.shifting=2", "fluid.density_diffusion=0.1",
            "fluid.density_diffusion_variant=fourtakas", "fluid.density_diffusion_limiter=global", "run.cfl=0.125"]
 
@@ -134,6 +136,18 @@ def test_substepped_grain_resumes(tmp_path):
     state = _killed_after_checkpoint(DEMO, cut, sets, min_step=2000)      # past the release at 0.2 s
     _resume(cut)
     _compare(full, full2, cut, state, ["grain1_final_vertical_position", "fluid_force_mean"])
+
+
+@pytest.mark.mpi
+def test_periodic_bed_resumes(tmp_path):
+    # a bed of discs poured on fixed discs in a periodic flume under water (MLJ law with its tanh friction,
+    # Fourtakas density diffusion across the periodic seam, tilted gravity), killed after the bed's release
+    full, full2, cut = tmp_path / "full", tmp_path / "full2", tmp_path / "cut"
+    _run(BED, full, BED_SETS)
+    _run(BED, full2, BED_SETS, np_=2)
+    state = _killed_after_checkpoint(BED, cut, BED_SETS, min_step=1000)         # released at step 640
+    _resume(cut)
+    _compare(full, full2, cut, state, ["transport_rate", "bed_level"])
 
 
 @pytest.mark.mpi

@@ -1,6 +1,7 @@
 """The open-channel runs of docs/channel.md: cases A, AA (the thesis' calibrated parameters), A_estimated,
-AA_estimated (its a-priori estimates), periodic_A, each 30 s (periodic_A 10 s) from an empty channel, then the
-report (channel_report.md / .png with steps/s and particle-steps/s per run).
+AA_estimated (its a-priori estimates), A_recalibrated, AA_developed (lmpsed's), periodic_A,
+each 30 s (periodic_A 10 s) from an empty channel, then the report (channel_report.md / .png with steps/s and
+particle-steps/s per run).
 
     python benchmarks/channel_runs.py [--out runs/channel] [--np N] [--only A,AA,...]
 
@@ -22,7 +23,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 from lmpsed.sweep import run_sweep  # noqa: E402
 
-CASES = ["A", "AA", "A_estimated", "AA_estimated", "periodic_A"]
+CASES = ["A", "AA", "A_estimated", "AA_estimated", "A_recalibrated", "AA_developed", "periodic_A"]
 
 
 def main() -> int:

@@ -37,8 +37,17 @@ THESIS = {("A", "calibrated"): (0.0275, 0.16, 0.005), ("AA", "calibrated"): (0.0
 # from the thesis' values (4 trials: 0.0275 -> +5.2 %, 0.0325 -> -2.3 %, 0.03098 -> -0.7 %, 0.03059 -> -0.4 %),
 # rounded to 0.031 m; the bed friction left at the thesis' mu_v (0.16 -> 0.22 moved the lower profile by 0.06 %,
 # less than the run-to-run scatter)
-RECALIBRATED = {("A", "recalibrated"): (0.031, 0.16, 0.005)}
+RECALIBRATED = {("A", "recalibrated"): (0.031, 0.16, 0.005),
+                # AA: the weir raised to 0.0315 m (0.025 -> 0.030 -> 0.0315 m on the depth, docs/channel.md), the
+                # thesis' mu_v, and instead of its alpha (a laminar film or a plug at the station) water's viscosity
+                # with the mixing-length closure (alpha None below), fed with the developed profile (5.8) at the
+                # inlet (developed_inflow_profile; with the uniform inlet the closure leaves a plug, 10.6 %)
+                ("AA", "developed"): (0.0315, 0.21, None)}
 SPACING = {"A": 0.01, "AA": 0.005}
+# the turbulence closure in place of the artificial viscosity (as periodic_A): water's viscosity (Morris) and
+# Prandtl's mixing length l = kappa y sqrt(1 - y/h_f) above the bed y = 0 (pair sph/mixing_length)
+CLOSURE = {"viscosity": "morris", "dynamic_viscosity": 1.0e-3, "turbulence": "mixing_length", "turbulence_bed": 0.0,
+           "turbulence_depth": FLOW_DEPTH}
 
 
 def estimated_friction(ds: float) -> float:
@@ -71,26 +80,45 @@ def _walls(ds: float, weir: float, mu_v: float) -> list[dict]:
     ]
 
 
+def developed_inflow_profile(ds: float) -> list[list[float]]:
+    """The inlet's [[height, factor], ...] for a developed flow: Bezzola's u(z) of (5.8) (0 where it would be
+    negative) at every lattice row z = (k + 1/2) ds above the ramp over u_m's row mean, so that the inlet
+    releases the same discharge u_m h_f as the uniform one; linear between the rows, 0 at the ramp."""
+    rows = [(k + 0.5) * ds for k in range(int(round(FLOW_DEPTH / ds)))]
+    u = [max(float(physics.bezzola_velocity(z, FLOW_DEPTH, SLOPE, GRAIN)), 0.0) for z in rows]
+    mean = sum(u) / len(u)
+    return ([[RAMP_HEIGHT, 0.0]] + [[RAMP_HEIGHT + z, v / mean] for z, v in zip(rows, u)]
+            + [[RAMP_HEIGHT + FLOW_DEPTH, u[-1] / mean]])
+
+
 def case_dict(resolution: str, variant: str) -> dict:
-    """Case A or AA (``resolution``) with the thesis' ``variant`` = "calibrated" or "estimated" parameters."""
+    """Case A or AA (``resolution``) with the thesis' ``variant`` = "calibrated" or "estimated" parameters, or
+    lmpsed's: A "recalibrated", AA "developed" (with :func:`developed_inflow_profile` at the inlet)."""
     ds = SPACING[resolution]
     weir, mu_v, alpha = {**THESIS, **RECALIBRATED}[(resolution, variant)]
     support = 3.0 * ds
     columns = int(math.ceil(support / ds - 1e-9)) + 1
     name = f"{resolution}" if variant == "calibrated" else f"{resolution}_{variant}"
+    by = " (thesis)" if variant in ("calibrated", "estimated") else " by lmpsed"
     mu_est = estimated_friction(ds)
     return {
         "case": {"name": f"channel_{name}", "dimension": 2,
                  "description": f"open-channel flow, thesis 5.4 case {resolution} ({variant} parameters)",
                  "reference": f"Vetsch (2012) section 5.4; {variant}"
-                              f"{' by lmpsed' if variant == 'recalibrated' else ' (thesis)'}: h_w = {weir} m, "
-                              f"mu_v = {mu_v}, alpha = {alpha} (a-priori mu_v from (4.138): {mu_est:.3f})"},
+                              f"{by}: h_w = {weir} m, "
+                              f"mu_v = {mu_v}, "
+                              + (f"alpha = {alpha}" if alpha is not None else
+                                 "water's viscosity and the mixing-length closure instead of alpha")
+                              + f" (a-priori mu_v from (4.138): {mu_est:.3f})"
+                              + ("; inlet: the developed profile (5.8)" if variant == "developed" else "")},
         "domain": {"lo": [-columns * ds - 0.02, -0.05], "hi": [LENGTH + 0.12, 0.25]},
         "gravity": {"magnitude": 9.81, "slope": math.atan(SLOPE)},
         "fluid": {"rest_density": 998.21, "sound_speed": SOUND_SPEED, "spacing": ds, "smoothing_ratio": 1.5,
-                  "alpha": alpha, "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas"},
+                  **({"alpha": alpha} if alpha is not None else CLOSURE),
+                  "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas"},
         "inflow": [{"lo": [-columns * ds, RAMP_HEIGHT], "hi": [0.0, RAMP_HEIGHT + FLOW_DEPTH],
-                    "velocity": MEAN_VELOCITY, "surface": RAMP_HEIGHT + FLOW_DEPTH}],
+                    "velocity": MEAN_VELOCITY, "surface": RAMP_HEIGHT + FLOW_DEPTH,
+                    **({"profile": developed_inflow_profile(ds)} if variant == "developed" else {})}],
         "outflow": [{"region": {"style": "block", "lo": [LENGTH, -0.05], "hi": [LENGTH + 0.12, 0.25]}}],
         "walls": _walls(ds, weir, mu_v),
         "run": {"time": 30.0, "cfl": 0.0625, "output_interval": 0.05, "thermo_interval": 0.5},

@@ -31,7 +31,12 @@ def parameters(r: dict) -> dict:
     walls = p.get("walls", [])
     bed = next((w for w in walls if w["region"]["style"] == "plane"), {})
     weirs = [w for w in walls if w["region"]["style"] == "prism" and not w.get("friction")]
-    return {"ds": p["fluid"]["spacing"], "alpha": p["fluid"]["alpha"],
+    fluid = p["fluid"]
+    # alpha where the artificial viscosity is the fluid's; otherwise the viscosity model (and closure) in its place
+    viscosity = fluid.get("viscosity", "artificial")
+    alpha = fluid["alpha"] if viscosity == "artificial" else (
+        viscosity + (" + mixing length" if fluid.get("turbulence", "none") != "none" else ""))
+    return {"ds": fluid["spacing"], "alpha": alpha,
             "weir_height": max((w["region"]["hi"][-1] for w in weirs), default=None),
             "mu_v": bed.get("friction"), "eta": bed.get("friction_slope")}
 
@@ -45,9 +50,9 @@ def fmt(v, spec=".3g") -> str:
 
 
 def table(rows: list[dict]) -> str:
-    head = ["run", "ds (m)", "h_w (m)", "mu_v", "alpha", "t (s)", "status", "profile RMS (%)", "profile max (%)",
-            "h (m)", "u_m (m/s)", "q_in (m^2/s)", "q_out (m^2/s)", "mass balance", "steady", "wall (s)",
-            "particle-steps/s"]
+    head = ["run", "ds (m)", "h_w (m)", "mu_v", "alpha (or viscosity)", "t (s)", "status", "profile RMS (%)",
+            "profile max (%)", "h (m)", "u_m (m/s)", "q_in (m^2/s)", "q_out (m^2/s)", "mass balance", "steady",
+            "wall (s)", "particle-steps/s"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         m, p = r.get("metrics", {}), parameters(r)

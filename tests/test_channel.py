@@ -25,6 +25,25 @@ def test_thesis_a_priori_friction_coefficients():
     assert cases.estimated_friction(0.005) == pytest.approx(0.235, abs=5e-4)
 
 
+def test_developed_inlet_profile_keeps_the_discharge():
+    # AA_developed's inlet: Bezzola's (5.8) over u_m at the lattice rows, so the rows (one particle per ds each,
+    # moving at u_m times their factor) release u_m h_f as the uniform inlet; zero at the ramp, rising with height
+    from lmpsed import physics
+
+    ds = 0.005
+    prof = cases.developed_inflow_profile(ds)
+    z, f = np.array(prof).T
+    rows = np.arange(18) * ds + 0.5 * ds + cases.RAMP_HEIGHT
+    factors = np.interp(rows, z, f)
+    assert factors.sum() * ds == pytest.approx(cases.FLOW_DEPTH, rel=1e-12)      # q = u_m sum(f) ds = u_m h_f
+    assert f[0] == 0.0 and np.all(np.diff(f[1:-1]) > 0)
+    u = np.array([physics.bezzola_velocity(r - cases.RAMP_HEIGHT, cases.FLOW_DEPTH, cases.SLOPE, cases.GRAIN)
+                  for r in rows])
+    np.testing.assert_allclose(factors, np.maximum(u, 0.0) / np.maximum(u, 0.0).mean(), rtol=1e-12)
+    case = load_case(CASES / "AA_developed.toml")         # the file's numbers: 12 significant digits
+    np.testing.assert_allclose(case.inflow[0].profile, prof, rtol=1e-11)
+
+
 def test_case_files_are_the_generators():
     # the committed case files are what write_case_files() writes (edit the generator, not the files)
     import tempfile

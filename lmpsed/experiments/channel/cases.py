@@ -41,7 +41,7 @@ RECALIBRATED = {("A", "recalibrated"): (0.031, 0.16, 0.005),
                 # AA: the weir raised to 0.0315 m (0.025 -> 0.030 -> 0.0315 m on the depth, docs/channel.md), the
                 # thesis' mu_v, and instead of its alpha (a laminar film or a plug at the station) water's viscosity
                 # with the mixing-length closure (alpha None below), fed with the developed profile (5.8) at the
-                # inlet (developed_inflow_profile; with the uniform inlet the closure leaves a plug, 10.6 %)
+                # inlet (developed_inflow_profile; with the uniform inlet the closure leaves a plug, 10.4 %)
                 ("AA", "developed"): (0.0315, 0.21, None)}
 SPACING = {"A": 0.01, "AA": 0.005}
 # the turbulence closure in place of the artificial viscosity (as periodic_A): water's viscosity (Morris) and

@@ -275,7 +275,11 @@ void FixGrainSubstep::setup(int /*vflag*/)
   const int *mask = atom->mask;
   double **f = atom->f;
   double **torque = atom->torque;
-  evaluate_contacts(true);    // and the walls' part, which their own set-up added to atom->f
+  if (restore && forces_restored)
+    grow_fast();    // F_fast comes from the restart file: an evaluation would also apply the Coulomb limit to
+                    // the contact history that fix restart/forces has just put back (set-up velocities)
+  else
+    evaluate_contacts(true);    // and the walls' part, which their own set-up added to atom->f
   if (restore) {
     for (int i = 0; i < nlocal; i++) {
       if (!(mask[i] & groupbit)) continue;

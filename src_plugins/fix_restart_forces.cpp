@@ -24,6 +24,7 @@
 #include "error.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
 
 #include <cstring>
 
@@ -64,7 +65,32 @@ FixRestartForces::~FixRestartForces()
 
 int FixRestartForces::setmask()
 {
-  return 0;    // set-up only (setup() is called for every fix)
+  return PRE_FORCE;    // for setup_pre_force (pre_force itself does nothing); setup() is called for every fix
+}
+
+/* ----------------------------------------------------------------------
+   before the set-up's forces: the granular walls' contact history as the
+   restart file gave it (their set-up, like the pair's, applies the Coulomb
+   limit to it), packed per atom by the walls themselves
+------------------------------------------------------------------------- */
+
+void FixRestartForces::setup_pre_force(int /*vflag*/)
+{
+  wall_history.clear();
+  if (!restore) return;
+  std::vector<double> buf(4096);
+  for (auto *w : modify->get_fix_by_style("^wall/gran")) {
+    WallHistory h{w, {}, {}};
+    const int nlocal = atom->nlocal;
+    h.offset.assign(nlocal + 1, 0);
+    for (int i = 0; i < nlocal; i++) {
+      const int n = w->pack_exchange(i, buf.data());
+      if (n > (int) buf.size()) error->one(FLERR, "Fix restart/forces: fix {} packs {} values per atom", w->id, n);
+      h.values.insert(h.values.end(), buf.begin(), buf.begin() + n);
+      h.offset[i + 1] = (int) h.values.size();
+    }
+    wall_history.push_back(std::move(h));
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -143,10 +169,34 @@ void FixRestartForces::setup(int /*vflag*/)
       if (has_drho) drho[i] = s[k++];
       if (has_desph) desph[i] = s[k++];
     }
+    restore_contact_history();
+    for (auto &h : wall_history)
+      for (int i = 0; i < nlocal; i++) h.wall->unpack_exchange(i, h.values.data() + h.offset[i]);
+    wall_history.clear();
     restored = 1;
     release();
   }
   valid = 1;
+}
+
+/* ----------------------------------------------------------------------
+   the set-up's contact evaluation (pair granular, with its history update
+   off) still applies the Coulomb limit to the stored history of every
+   sliding contact, with the set-up's full-step velocities in the damping
+   term instead of the half-step ones of the last step: the history the
+   uninterrupted run carries on with is the restart file's. It is still in
+   the per-atom arrays of fix NEIGH_HISTORY (nothing has moved them into
+   the pair lists' copy since this set-up's post_neighbor): rebuild the
+   lists (same positions: the same lists, with their touch flags) and let
+   the fix fill the lists' copy from them again
+------------------------------------------------------------------------- */
+
+void FixRestartForces::restore_contact_history()
+{
+  auto history = modify->get_fix_by_style("^NEIGH_HISTORY");
+  if (history.empty()) return;
+  neighbor->build(1);
+  for (auto *h : history) h->setup_post_neighbor();
 }
 
 void FixRestartForces::release()

@@ -17,6 +17,8 @@ FixStyle(restart/forces,FixRestartForces);
 #include "fix.h"
 #include "restart_common.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixRestartForces : public FixCarriedState {
@@ -25,6 +27,7 @@ class FixRestartForces : public FixCarriedState {
   ~FixRestartForces() override;
   int setmask() override;
   void init() override;
+  void setup_pre_force(int) override;
   void setup(int) override;
   double compute_scalar() override;
   void *extract(const char *, int &) override;
@@ -44,6 +47,13 @@ class FixRestartForces : public FixCarriedState {
   int warned;                             // the order warning was printed
   void check_order(int fatal);
   void release();
+  void restore_contact_history();
+  struct WallHistory {    // a granular wall's per-atom state (its pack_exchange) before the resumed set-up
+    Fix *wall;
+    std::vector<double> values;
+    std::vector<int> offset;    // atom i's values: [offset[i], offset[i + 1])
+  };
+  std::vector<WallHistory> wall_history;
 };
 
 }    // namespace LAMMPS_NS

@@ -21,10 +21,12 @@ G = 9.81
 GRAN = ("hertz/material 1e6 0.5 0.25 damping coeff_restitution tangential mindlin NULL 0.92582 0.7 "
         "rolling sds 500 5 0.13 twisting marshall")
 
+GRAN_SLIDE = GRAN.split(" rolling")[0]    # without rolling (its history transfer: src_plugins/fix_restart_forces.md)
+
 # the fix whose state a case checks: the control renames it in the resumed deck, so that LAMMPS finds no restart
 # data for it (as if it had no restart hooks); the others keep theirs
 STATEFUL = {"sph": ["carry"], "xsph": ["xs"], "shift": ["sh"], "both": ["xs", "sh"], "dem": ["carry"],
-            "mlj": ["carry"], "moving": ["carry"]}
+            "slide": ["carry"], "mlj": ["carry"], "moving": ["carry"]}
 
 
 # ---------------------------------------------------------------------------------------------------------
@@ -103,6 +105,43 @@ timestep 2e-5
 region floor plane 0 0 0 0 1 0 side in units box
 fix floor grains wall/gran/region granular {GRAN} region floor
 fix grav grains gravity {G} vector 0 -1 0
+fix plane all enforce2d
+fix carry all restart/forces
+fix int grains nve/sphere disc
+"""
+
+
+def slide_box():
+    """A periodic row of 20 discs (d = 1 cm, 0.1 mm overlap) on a granular floor inclined by 75 degrees (gravity
+    tilted): steeper than a disc can roll down without slipping (tan 75 > 3 mu), so every contact with the floor
+    and with the neighbours slides at the Coulomb limit, its slip growing."""
+    return """
+units si
+dimension 2
+boundary p f p
+atom_style hybrid sphere sph
+atom_modify map array
+comm_modify vel yes
+newton on
+region box block 0 0.1998 0 0.05 -0.005 0.005
+create_box 1 box
+""" + "".join(f"create_atoms 1 single {0.00999 * (k + 0.5):.6f} 0.00499 0 units box\n" for k in range(20)) + """\
+set group all diameter 0.01
+set group all density 2650
+"""
+
+
+def slide_rest():
+    return f"""
+group grains type 1
+pair_style granular
+pair_coeff * * {GRAN_SLIDE}
+neighbor 0.002 bin
+neigh_modify every 1 delay 0 check yes
+timestep 2e-5
+region floor plane 0 0 0 0 1 0 side in units box
+fix floor grains wall/gran/region granular {GRAN_SLIDE} region floor
+fix grav grains gravity {G} vector 0.96592583 -0.25881905 0
 fix plane all enforce2d
 fix carry all restart/forces
 fix int grains nve/sphere disc
@@ -225,6 +264,8 @@ def case(name):
         return sph_box(), sph_rest(f"fix xs fluid sph/xsph 0.5 {H}\nfix sh fluid sph/shift 2.0 {H} {DS} all")
     if name == "dem":
         return dem_box(), dem_rest()
+    if name == "slide":
+        return slide_box(), slide_rest()
     if name == "mlj":
         return mlj_box(), mlj_rest()
     if name == "moving":

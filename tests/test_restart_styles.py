@@ -15,6 +15,7 @@ wheel, one rank; 2N steps):
     xsph     2.6e-16      1.7e-8        Delta u of the last step (fix sph/xsph)
     shift    1.3e-14      1.4e-7        dr of the last step (fix sph/shift)
     dem      0 (bitwise)  7.2e-6        f, torque (fix restart/forces); contact history: LAMMPS' own
+    slide    0 (bitwise)  4.9e-8        f, torque; every pair and wall contact sliding at the Coulomb limit
     mlj      2e-17        3.2e-2        f, torque, drho (MLJ friction/damping, kpress wall, delta-SPH, Shepard)
     moving   1.8e-14      8.3e-6        f, drho (fix move + sph/moving noslip viscous + sph/noslip + sph/split)
 
@@ -110,7 +111,7 @@ def test_plain_lammps_resume_is_the_uninterrupted_run_with_a_set_up_at_the_check
     assert rc.rel_diff(a, mid)["x"] > 1e-2          # (the water block has collapsed in between)
 
 
-@pytest.mark.parametrize("name", ["sph", "xsph", "shift", "dem", "mlj", "moving"])
+@pytest.mark.parametrize("name", ["sph", "xsph", "shift", "dem", "slide", "mlj", "moving"])
 def test_resume_continues_the_uninterrupted_run(name, tmp_path):
     f = tmp_path / f"{name}.rst"
     n = steps(name)

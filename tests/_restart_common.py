@@ -71,9 +71,7 @@ fix carry all restart/forces
 """
 
 
-def dem_box():
-    """266 discs (d = 1 cm) in a loose lattice with random-like velocities, falling on a granular floor."""
-    return """
+DISC_BOX = """
 units si
 dimension 2
 boundary p f p
@@ -81,8 +79,14 @@ atom_style hybrid sphere sph
 atom_modify map array
 comm_modify vel yes
 newton on
-region box block 0 0.2 0 0.3 -0.005 0.005
+region box block 0 {length} 0 {height} -0.005 0.005
 create_box 1 box
+"""
+
+
+def dem_box():
+    """266 discs (d = 1 cm) in a loose lattice with random-like velocities, falling on a granular floor."""
+    return DISC_BOX.format(length=0.2, height=0.3) + """\
 lattice sq 0.0105 origin 0.5 0.5 0
 region pile block 0.0 0.2 0.0 0.15 INF INF units box
 create_atoms 1 region pile
@@ -94,17 +98,17 @@ velocity all set v_vx v_vy 0
 """
 
 
-def dem_rest():
+def dem_rest(model=GRAN, gravity="0 -1 0"):
     return f"""
 group grains type 1
 pair_style granular
-pair_coeff * * {GRAN}
+pair_coeff * * {model}
 neighbor 0.002 bin
 neigh_modify every 1 delay 0 check yes
 timestep 2e-5
 region floor plane 0 0 0 0 1 0 side in units box
-fix floor grains wall/gran/region granular {GRAN} region floor
-fix grav grains gravity {G} vector 0 -1 0
+fix floor grains wall/gran/region granular {model} region floor
+fix grav grains gravity {G} vector {gravity}
 fix plane all enforce2d
 fix carry all restart/forces
 fix int grains nve/sphere disc
@@ -115,37 +119,15 @@ def slide_box():
     """A periodic row of 20 discs (d = 1 cm, 0.1 mm overlap) on a granular floor inclined by 75 degrees (gravity
     tilted): steeper than a disc can roll down without slipping (tan 75 > 3 mu), so every contact with the floor
     and with the neighbours slides at the Coulomb limit, its slip growing."""
-    return """
-units si
-dimension 2
-boundary p f p
-atom_style hybrid sphere sph
-atom_modify map array
-comm_modify vel yes
-newton on
-region box block 0 0.1998 0 0.05 -0.005 0.005
-create_box 1 box
-""" + "".join(f"create_atoms 1 single {0.00999 * (k + 0.5):.6f} 0.00499 0 units box\n" for k in range(20)) + """\
+    row = "".join(f"create_atoms 1 single {0.00999 * (k + 0.5):.6f} 0.00499 0 units box\n" for k in range(20))
+    return DISC_BOX.format(length=0.1998, height=0.05) + row + """\
 set group all diameter 0.01
 set group all density 2650
 """
 
 
 def slide_rest():
-    return f"""
-group grains type 1
-pair_style granular
-pair_coeff * * {GRAN_SLIDE}
-neighbor 0.002 bin
-neigh_modify every 1 delay 0 check yes
-timestep 2e-5
-region floor plane 0 0 0 0 1 0 side in units box
-fix floor grains wall/gran/region granular {GRAN_SLIDE} region floor
-fix grav grains gravity {G} vector 0.96592583 -0.25881905 0
-fix plane all enforce2d
-fix carry all restart/forces
-fix int grains nve/sphere disc
-"""
+    return dem_rest(GRAN_SLIDE, "0.96592583 -0.25881905 0")    # 75 degrees
 
 
 def mlj_box():

@@ -283,7 +283,8 @@ def _settings(case: Case, system: System) -> None:
         system.fluid = SimpleNamespace(**case.fluid.model_dump(exclude={"blocks"}))
         system.fluid.water_level = None     # set by _add_fluid
     c = case.coupling
-    system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode)
+    system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode,
+                                      hindrance=c.hindrance)
     m = case.material
     system.material = {"poisson": m.poisson, "friction": m.friction, "rolling_friction": m.rolling_friction,
                        "restitution": m.restitution, "impact_velocity": m.impact_velocity}

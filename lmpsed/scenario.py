@@ -363,6 +363,10 @@ class Coupling(Strict):
     and the drag 0.5 rho C_D A |u_r| u_r of the water's Shepard-interpolated velocity (Dallavalle's C_D(Re)), the
     water the opposite force (pair sph/dem/drag; no force-law parameter, the MLJ fields are ignored)."""
     method: Literal["mlj", "boundary_particles", "unresolved"] = "mlj"
+    # unresolved: the drag of a grain among others, "di_felice" (Di Felice 1994: times eps^-chi of the local
+    # fluid fraction, from the grains' solid fraction around it; src_plugins/pair_sph_dem_drag.md) or "none"
+    # (a single grain's)
+    hindrance: Literal["none", "di_felice"] = "none"
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)

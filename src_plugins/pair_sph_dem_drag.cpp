@@ -24,6 +24,13 @@
    unit depth). Grains are the atoms with radius > 0, fluid atoms those
    with radius 0 (atom_style hybrid sphere sph, SPH particles as points).
 
+   With "hindrance difelice" the drag is multiplied by eps^-chi (Di Felice
+   1994, Int. J. Multiphase Flow 20, eq. 9 and 13), eps = 1 - phi the fluid
+   fraction at the grain: pass 0 gives each fluid atom the solid fraction
+   phi_j = sum_g V_g W(r_gj) of the grains around it, the grain takes its
+   Shepard average phi = sum_j w_j phi_j / S_i (in 2D the disc area fraction
+   is mapped to the 3D-equivalent eps = 1 - 2/sqrt(pi sqrt 3) phi^1.5).
+
    Two passes over the neighbour list: pass 1 sums the kernel sums of each
    grain (ghost grains' sums reverse-communicated to their owners with
    newton on), the owner computes F_i and the reaction per unit weight
@@ -60,6 +67,9 @@ PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
   single_enable = 1;    // single() returns 0 (no pairwise form): compute group/group sees nothing of it
   corrected = 0;
   react_all = 0;
+  hindrance = 0;
+  comm_what = COMM_SUMS;
+  phif = nullptr;
   cut = rho0 = csound = visc = bcoef = nullptr;
   nmax = 0;
   sums = react = nullptr;
@@ -82,6 +92,7 @@ PairSPHDEMDrag::~PairSPHDEMDrag()
   }
   memory->destroy(sums);
   memory->destroy(react);
+  memory->destroy(phif);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -94,6 +105,8 @@ void PairSPHDEMDrag::grow_work()
     memory->destroy(react);
     memory->create(sums, nmax, NSUM, "pair:sph/dem/drag:sums");
     memory->create(react, nmax, 3, "pair:sph/dem/drag:react");
+    memory->destroy(phif);
+    memory->create(phif, nmax, "pair:sph/dem/drag:phif");
   }
 }
 
@@ -103,6 +116,22 @@ double PairSPHDEMDrag::cd_times_speed(double speed, double radius, double nu)
 {
   const double a = 0.63 * sqrt(speed) + 4.8 * sqrt(nu / (2.0 * radius));
   return a * a;
+}
+
+double PairSPHDEMDrag::difelice_factor(double eps, double speed, double radius, double nu)
+{
+  if (eps < EPS_MIN) eps = EPS_MIN;
+  if (eps >= 1.0) return 1.0;
+  const double re = (nu > 0.0) ? 2.0 * radius * speed / nu : 1.0e12;
+  const double lg = (re > 1.0e-12) ? log10(re) : -12.0;
+  const double chi = 3.7 - 0.65 * exp(-0.5 * (1.5 - lg) * (1.5 - lg));
+  return pow(eps, -chi);
+}
+
+double PairSPHDEMDrag::eps_of_disc_fraction(double phi)
+{
+  if (phi <= 0.0) return 1.0;
+  return 1.0 - 2.0 / sqrt(M_PI * sqrt(3.0)) * phi * sqrt(phi);
 }
 
 /* ----------------------------------------------------------------------
@@ -181,6 +210,35 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     react[i][0] = react[i][1] = react[i][2] = 0.0;
   }
 
+  // pass 0 (hindrance): the solid fraction at every fluid atom, sum over its grains of V_g W
+
+  if (hindrance) {
+    for (int i = 0; i < nall; i++) phif[i] = 0.0;
+    for (int ii = 0; ii < inum; ii++) {
+      const int i = ilist[ii];
+      const int itype = type[i];
+      int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const int jtype = type[j];
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double rsq = dx * dx + dy * dy + dz * dz;
+        if (rsq >= cutsq[itype][jtype]) continue;
+        const int first = grain_first(i, j);
+        if (first < 0) continue;
+        const int g = first ? i : j, fl = first ? j : i;
+        if (!(newton_pair || fl < nlocal)) continue;    // newton off: the owner of fl has the pair too
+        const double rg = radius[g];
+        const double vg = (dim == 3) ? 4.0 / 3.0 * M_PI * rg * rg * rg : M_PI * rg * rg;
+        phif[fl] += vg * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
+      }
+    }
+    comm_what = COMM_PHI;
+    if (newton_pair) comm->reverse_comm(this);
+    comm->forward_comm(this);
+  }
+
   // pass 1: kernel sums of every grain over its fluid neighbours
 
   for (int ii = 0; ii < inum; ii++) {
@@ -225,6 +283,7 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
       s[G0Z] += vwfd * delz;
       s[SRHO] += w * r0;
       s[SNU] += w * visc[itype][jtype];
+      if (hindrance) s[SPHI] += w * phif[fl];
       // M = sum_j V_j (x_j - x_g) (x) grad_g W = -sum_j V_j wfd del (x) del (~ identity in the bulk)
       s[MXX] -= vwfd * delx * delx;
       s[MYY] -= vwfd * dely * dely;
@@ -234,6 +293,7 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
       s[MYZ] -= vwfd * dely * delz;
     }
   }
+  comm_what = COMM_SUMS;
   if (newton_pair) comm->reverse_comm(this);
 
   // the force on each owned grain, and its reaction per unit weight
@@ -255,7 +315,12 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     const double speed = sqrt(urx * urx + ury * ury + urz * urz);
     const double vi = (dim == 3) ? 4.0 / 3.0 * M_PI * ri * ri * ri : M_PI * ri * ri;
     const double ai = (dim == 3) ? M_PI * ri * ri : 2.0 * ri;
-    const double cdrag = 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
+    double cdrag = 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
+    if (hindrance) {
+      const double phi = s[SPHI] * sinv;
+      const double eps = (dim == 3) ? 1.0 - phi : eps_of_disc_fraction(phi);
+      cdrag *= difelice_factor(eps, speed, ri, nue);
+    }
     const double frac = (s[S] < 1.0) ? s[S] : 1.0;
     const double fx = frac * (-vi * gpx + cdrag * urx);
     const double fy = frac * (-vi * gpy + cdrag * ury);
@@ -269,6 +334,7 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     react[i][1] = (fy + keep * frac * vi * gpy) * sinv;
     react[i][2] = (fz + keep * frac * vi * gpz) * sinv;
   }
+  comm_what = COMM_REACT;
   comm->forward_comm(this);
 
   // pass 2: the reaction -F_g w_j / S_g on the fluid atoms
@@ -329,8 +395,9 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
 {
   corrected = 0;
   react_all = 0;
-  const char *use =
-      "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] [reaction drag|all]";
+  hindrance = 0;
+  const char *use = "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] "
+                    "[reaction drag|all] [hindrance none|difelice]";
   if (narg % 2) error->all(FLERR, use);
   for (int a = 0; a < narg; a += 2) {
     if (strcmp(arg[a], "gradient") == 0 && strcmp(arg[a + 1], "plain") == 0)
@@ -341,6 +408,10 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
       react_all = 0;
     else if (strcmp(arg[a], "reaction") == 0 && strcmp(arg[a + 1], "all") == 0)
       react_all = 1;
+    else if (strcmp(arg[a], "hindrance") == 0 && strcmp(arg[a + 1], "none") == 0)
+      hindrance = 0;
+    else if (strcmp(arg[a], "hindrance") == 0 && strcmp(arg[a + 1], "difelice") == 0)
+      hindrance = 1;
     else
       error->all(FLERR, use);
   }
@@ -430,9 +501,13 @@ int PairSPHDEMDrag::pack_forward_comm(int n, int *list, double *buf, int /*pbc_f
   int m = 0;
   for (int i = 0; i < n; i++) {
     const int j = list[i];
-    buf[m++] = react[j][0];
-    buf[m++] = react[j][1];
-    buf[m++] = react[j][2];
+    if (comm_what == COMM_PHI) {
+      buf[m++] = phif[j];
+    } else {
+      buf[m++] = react[j][0];
+      buf[m++] = react[j][1];
+      buf[m++] = react[j][2];
+    }
   }
   return m;
 }
@@ -442,9 +517,13 @@ void PairSPHDEMDrag::unpack_forward_comm(int n, int first, double *buf)
   int m = 0;
   const int last = first + n;
   for (int i = first; i < last; i++) {
-    react[i][0] = buf[m++];
-    react[i][1] = buf[m++];
-    react[i][2] = buf[m++];
+    if (comm_what == COMM_PHI) {
+      phif[i] = buf[m++];
+    } else {
+      react[i][0] = buf[m++];
+      react[i][1] = buf[m++];
+      react[i][2] = buf[m++];
+    }
   }
 }
 
@@ -452,8 +531,12 @@ int PairSPHDEMDrag::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   const int last = first + n;
-  for (int i = first; i < last; i++)
-    for (int k = 0; k < NSUM; k++) buf[m++] = sums[i][k];
+  for (int i = first; i < last; i++) {
+    if (comm_what == COMM_PHI)
+      buf[m++] = phif[i];
+    else
+      for (int k = 0; k < NSUM; k++) buf[m++] = sums[i][k];
+  }
   return m;
 }
 
@@ -461,8 +544,12 @@ void PairSPHDEMDrag::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
   for (int i = 0; i < n; i++) {
-    double *s = sums[list[i]];
-    for (int k = 0; k < NSUM; k++) s[k] += buf[m++];
+    if (comm_what == COMM_PHI) {
+      phif[list[i]] += buf[m++];
+    } else {
+      double *s = sums[list[i]];
+      for (int k = 0; k < NSUM; k++) s[k] += buf[m++];
+    }
   }
 }
 
@@ -470,5 +557,5 @@ void PairSPHDEMDrag::unpack_reverse_comm(int n, int *list, double *buf)
 
 double PairSPHDEMDrag::memory_usage()
 {
-  return Pair::memory_usage() + (double) (NSUM + 3) * nmax * sizeof(double);
+  return Pair::memory_usage() + (double) (NSUM + 4) * nmax * sizeof(double);
 }

@@ -21,7 +21,8 @@ namespace LAMMPS_NS {
 class PairSPHDEMDrag : public Pair {
  public:
   // per-grain sums of pass 1 (reverse-communicated with newton on)
-  enum { S = 0, SVX, SVY, SVZ, SP, GPX, GPY, GPZ, G0X, G0Y, G0Z, SRHO, SNU, MXX, MYY, MZZ, MXY, MXZ, MYZ, NSUM };
+  enum { S = 0, SVX, SVY, SVZ, SP, GPX, GPY, GPZ, G0X, G0Y, G0Z, SRHO, SNU, MXX, MYY, MZZ, MXY, MXZ, MYZ, SPHI,
+         NSUM };
   static constexpr double SMIN = 1.0e-6;   // no force on a grain with a smaller Shepard sum
 
   PairSPHDEMDrag(class LAMMPS *);
@@ -41,9 +42,19 @@ class PairSPHDEMDrag : public Pair {
   // C_D |u_r| of the Dallavalle drag, C_D = (0.63 + 4.8 / sqrt(Re))^2, Re = 2 r |u_r| / nu, written as
   // (0.63 sqrt|u_r| + 4.8 sqrt(nu / 2r))^2: regular at u_r = 0 (the Stokes-like limit 23.04 nu / 2r)
   static double cd_times_speed(double speed, double radius, double nu);
+  // Di Felice's (1994) hindrance: the drag of a grain among others at the fluid fraction eps is the single
+  // grain's times eps^-chi, chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2 / 2); eps is kept >= EPS_MIN
+  static double difelice_factor(double eps, double speed, double radius, double nu);
+  // the 3D-equivalent fluid fraction of a 2D packing of discs at area fraction phi: 1 - 2 / sqrt(pi sqrt 3) phi^1.5
+  static double eps_of_disc_fraction(double phi);
+  static constexpr double EPS_MIN = 0.2;
 
  protected:
   int react_all;      // 1: the water takes -F (drag and pressure-gradient force); 0: -F_drag only (model B)
+  int hindrance;      // 1: Di Felice's hindrance from the local solid fraction (pass 0)
+  int comm_what;      // which per-atom array the forward / reverse communication carries (COMM_*)
+  enum { COMM_SUMS, COMM_REACT, COMM_PHI };
+  double *phif;       // per atom (fluid): sum over grains of V_g W, the solid fraction at the fluid atom
   int corrected;      // 1: pressure gradient renormalised by [sum_j V_j (x_j - x_i) (x) grad_i W_ij]^-1
   double **cut;       // kernel support radius H [m]
   double **rho0;      // Tait reference density [kg/m^3]

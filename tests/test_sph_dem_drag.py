@@ -37,7 +37,8 @@ def dallavalle_cd(re):
 # ---------------------------------------------------------------------------------------------------------
 # system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
 # ---------------------------------------------------------------------------------------------------------
-def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all"):
+def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all",
+          hindrance="none"):
     """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone), run 0.
     swap: the fluid is type 2 and the grains type 1."""
     dim = sysd["dim"]
@@ -73,7 +74,7 @@ neighbor 0.002 bin
     for name, vals in (("radius", radius), ("rho", rho), ("rmass", rmass)):
         e.lmp.scatter_atoms(name, 1, 1, (ctypes.c_double * n)(*vals.tolist()))
     e.commands(pair or f"""
-pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction}
+pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction} hindrance {hindrance}
 pair_coeff * * none
 pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {H} {RHO0} {C0} {NU}
 """)
@@ -111,12 +112,25 @@ def min_image(d, sysd):
     return d
 
 
-def reference(sysd, gradient="plain"):
+def difelice(eps, re):
+    """Di Felice (1994): the drag among grains at fluid fraction eps over a single grain's, eps^-chi."""
+    chi = 3.7 - 0.65 * np.exp(-0.5 * (1.5 - np.log10(re)) ** 2)
+    return max(eps, 0.2) ** -chi if eps < 1 else 1.0
+
+
+def grain_volume(r, dim):
+    return 4 / 3 * np.pi * r**3 if dim == 3 else np.pi * r**2
+
+
+def reference(sysd, gradient="plain", hindrance=False):
     """The force of every atom from the formulas of pair_sph_dem_drag.md, written out in numpy."""
     dim = sysd["dim"]
     xf, xg, vf, vg, rg = sysd["xf"], sysd["xg"], sysd["vf"], sysd["vg"], sysd["rg"]
     vol = sysd["mf"] / sysd["rhof"]
     p = tait_p(sysd["rhof"])
+    # the solid fraction at every fluid atom: sum over the grains of V_g W
+    phif = sum(grain_volume(rg[g], dim) * lucy_w(np.linalg.norm(min_image(xg[g] - xf, sysd), axis=1), H, dim)
+               for g in range(len(xg)))
     ff = np.zeros((len(xf), dim))
     fg = np.zeros((len(xg), dim))
     shep = np.zeros(len(xg))
@@ -142,6 +156,10 @@ def reference(sysd, gradient="plain"):
         vi = 4 / 3 * np.pi * rg[g] ** 3 if dim == 3 else np.pi * rg[g] ** 2
         ai = np.pi * rg[g] ** 2 if dim == 3 else 2 * rg[g]
         drag = 0.5 * RHO0 * dallavalle_cd(2 * rg[g] * speed / NU) * ai * speed * ur if speed > 0 else 0 * ur
+        if hindrance:
+            phi = (w * phif).sum() / s
+            eps = 1 - phi if dim == 3 else 1 - 2 / np.sqrt(np.pi * np.sqrt(3)) * phi**1.5
+            drag = drag * difelice(eps, 2 * rg[g] * speed / NU)
         fg[g] = min(s, 1.0) * (-vi * gradp + drag)
         ff -= fg[g] * (w / s)[:, None]
     return ff, fg, shep
@@ -321,6 +339,42 @@ def test_random_system_reference_and_momentum(dim, gradient):
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-13 * scale)
 
 
+@pytest.mark.parametrize("dim", [3, 2])
+def test_hindrance_reference_and_momentum(dim):
+    """Di Felice's hindrance (pair_style ... hindrance difelice): the per-atom forces against numpy (the solid
+    fraction at each fluid atom, its Shepard average at the grain, eps^-chi), momentum conserved, newton on = off.
+    Besides the random system's six grains, a packed cluster (spacing 9 mm, r = 4 mm: solid fraction 0.37 in 3D,
+    0.62 in 2D, smoothed over the 3 cm kernel) where the drag is up to 1.9 (3D), 2.0 (2D) times; a uniform
+    density, so that the force is the drag alone."""
+    sysd = random_system(dim)
+    k = np.arange(3) * 0.009
+    cluster = np.stack(np.meshgrid(*([k] * dim), indexing="ij"), -1).reshape(-1, dim) + [0.05, 0.03, 0.03][:dim]
+    rng = np.random.default_rng(2)
+    sysd.update(xg=np.vstack([sysd["xg"], cluster]), vg=np.vstack([sysd["vg"], rng.normal(0, 0.1, cluster.shape)]),
+                rg=np.concatenate([sysd["rg"], np.full(len(cluster), 0.004)]),
+                rhof=np.full(len(sysd["xf"]), 1.002 * RHO0))   # uniform: no pressure gradient, the force is drag
+    f_on = run_forces(sysd, newton="on", hindrance="difelice")
+    f_off = run_forces(sysd, newton="off", hindrance="difelice")
+    ff_ref, fg_ref, _ = reference(sysd, hindrance=True)
+    _, fg_single, _ = reference(sysd)
+    ng = len(sysd["xg"])
+    ratio = np.linalg.norm(fg_ref - fg_single, axis=1) / np.linalg.norm(fg_single, axis=1)
+    assert ratio.max() > 0.5, ratio                      # the cluster's drag: up to 1.9 (3D), 2.0 (2D) times
+    scale = np.abs(fg_ref).max()
+    np.testing.assert_allclose(f_on[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
+    assert np.abs(f_on.sum(0)).max() < 1e-12 * np.abs(f_on).sum(0).max()
+    np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
+
+
+def test_hindrance_factor_of_a_packed_bed():
+    """The factor itself: at eps = 0.4 and Re = 1000 Di Felice's chi is 3.7 - 0.65 exp(-1.125) = 3.489, the drag
+    24.5 times a single grain's; eps = 1 gives 1; below 0.2 it is held at 0.2."""
+    assert difelice(0.4, 1000.0) == pytest.approx(0.4 ** -(3.7 - 0.65 * np.exp(-1.125)), rel=1e-12)
+    assert difelice(0.4, 1000.0) == pytest.approx(24.46, abs=0.01)
+    assert difelice(1.0, 10.0) == 1.0 and difelice(0.1, 10.0) == difelice(0.2, 10.0)
+
+
 def test_hybrid_overlay_and_type_order():
     """Beside sph/taitwater and granular in hybrid/overlay, the grains get exactly this style's force plus the
     others' (checked by switching it off), and the fluid may be the higher type number; compute
@@ -359,11 +413,13 @@ out = sys.argv[1]
 res = {{}}
 for dim in (3, 2):
     sysd = t.random_system(dim)
-    for newton, gradient in (("on", "plain"), ("off", "plain"), ("on", "corrected")):
+    for newton, gradient, hind in (("on", "plain", "none"), ("off", "plain", "none"), ("on", "corrected", "none"),
+                                   ("on", "plain", "difelice"), ("off", "plain", "difelice")):
         e = Engine()
-        t.build(e, sysd, newton=newton, processors="* 1 1", gradient=gradient)
-        res[f"f{{dim}}{{newton}}{{gradient}}"] = t.forces(e)
-        res[f"nlocal{{dim}}{{newton}}{{gradient}}"] = np.array(e.comm.allgather(e.lmp.extract_global("nlocal")))
+        t.build(e, sysd, newton=newton, processors="* 1 1", gradient=gradient, hindrance=hind)
+        key = f"{{dim}}{{newton}}{{gradient}}" + ("" if hind == "none" else hind)
+        res["f" + key] = t.forces(e)
+        res["nlocal" + key] = np.array(e.comm.allgather(e.lmp.extract_global("nlocal")))
         e.close()
 if rank() == 0:
     np.savez(out, **res)
@@ -379,7 +435,7 @@ def test_one_vs_two_ranks(tmp_path):
     r1 = run_ranks(tmp_path, 1)
     r2 = run_ranks(tmp_path, 2)
     for dim in (3, 2):
-        for key in ("onplain", "offplain", "oncorrected"):
+        for key in ("onplain", "offplain", "oncorrected", "onplaindifelice", "offplaindifelice"):
             nl = r2[f"nlocal{dim}{key}"]
             assert len(nl) == 2 and nl.min() > 100, nl
             a1, a2 = r1[f"f{dim}{key}"], r2[f"f{dim}{key}"]

@@ -183,12 +183,52 @@ int PairSPHDEMDrag::grain_first(int a, int b) const
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   fn(g, fl, itype, jtype, rsq, del) for every grain-fluid pair of the
+   neighbour list within the support (del = x_g - x_fl); with newton off
+   only where the atom `owner` names (the grain or the fluid atom) is owned:
+   the processor owning the other atom has the pair too
+------------------------------------------------------------------------- */
+
+template <class F> void PairSPHDEMDrag::each_pair(int owner, F &&fn)
+{
+  double **x = atom->x;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= cutsq[itype][jtype]) continue;
+      const int first = grain_first(i, j);
+      if (first < 0) continue;
+      const int g = first ? i : j, fl = first ? j : i;
+      if (!(newton_pair || (owner == GRAIN_OWNS ? g : fl) < nlocal)) continue;
+      const double sgn = first ? 1.0 : -1.0;
+      const double del[3] = {sgn * dx, sgn * dy, sgn * dz};
+      fn(g, fl, itype, jtype, rsq, del);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
 void PairSPHDEMDrag::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   grow_work();
 
-  double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
   double *rho = atom->rho;
@@ -200,11 +240,6 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
   const int newton_pair = force->newton_pair;
   const int dim = domain->dimension;
 
-  const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-
   for (int i = 0; i < nall; i++) {
     for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
     react[i][0] = react[i][1] = react[i][2] = 0.0;
@@ -214,26 +249,11 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
 
   if (hindrance) {
     for (int i = 0; i < nall; i++) phif[i] = 0.0;
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      const int itype = type[i];
-      int *jlist = firstneigh[i];
-      const int jnum = numneigh[i];
-      for (int jj = 0; jj < jnum; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const int jtype = type[j];
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-        const double rsq = dx * dx + dy * dy + dz * dz;
-        if (rsq >= cutsq[itype][jtype]) continue;
-        const int first = grain_first(i, j);
-        if (first < 0) continue;
-        const int g = first ? i : j, fl = first ? j : i;
-        if (!(newton_pair || fl < nlocal)) continue;    // newton off: the owner of fl has the pair too
-        const double rg = radius[g];
-        const double vg = (dim == 3) ? 4.0 / 3.0 * M_PI * rg * rg * rg : M_PI * rg * rg;
-        phif[fl] += vg * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
-      }
-    }
+    each_pair(FLUID_OWNS, [&](int g, int fl, int itype, int jtype, double rsq, const double *) {
+      const double rg = radius[g];
+      const double vg = (dim == 3) ? 4.0 / 3.0 * M_PI * rg * rg * rg : M_PI * rg * rg;
+      phif[fl] += vg * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
+    });
     comm_what = COMM_PHI;
     if (newton_pair) comm->reverse_comm(this);
     comm->forward_comm(this);
@@ -241,58 +261,40 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
 
   // pass 1: kernel sums of every grain over its fluid neighbours
 
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const int first = grain_first(i, j);
-      if (first < 0) continue;
-      const int g = first ? i : j, fl = first ? j : i;
-      if (!(newton_pair || g < nlocal)) continue;    // newton off: the owner of g has the pair too
+  each_pair(GRAIN_OWNS, [&](int g, int fl, int itype, int jtype, double rsq, const double *del) {
+    const double delx = del[0], dely = del[1], delz = del[2];    // x_g - x_fl
+    const double r = sqrt(rsq);
+    const double h = cut[itype][jtype];
+    const double vol = mass[type[fl]] / rho[fl];
+    const double w = vol * lucy_w_r(r, h, dim);
+    const double vwfd = vol * lucy_wfd(r, h, dim);    // V_j dW/dr / r: V_j grad_g W = vwfd del
+    const double r0 = rho0[itype][jtype];
+    const double q = rho[fl] / r0, q3 = q * q * q;
+    const double p = bcoef[itype][jtype] * (q3 * q3 * q - 1.0);
 
-      // del = x_g - x_fl
-      const double sgn = first ? 1.0 : -1.0;
-      const double delx = sgn * dx, dely = sgn * dy, delz = sgn * dz;
-      const double r = sqrt(rsq);
-      const double h = cut[itype][jtype];
-      const double vol = mass[type[fl]] / rho[fl];
-      const double w = vol * lucy_w_r(r, h, dim);
-      const double vwfd = vol * lucy_wfd(r, h, dim);    // V_j dW/dr / r: V_j grad_g W = vwfd del
-      const double r0 = rho0[itype][jtype];
-      const double q = rho[fl] / r0, q3 = q * q * q;
-      const double p = bcoef[itype][jtype] * (q3 * q3 * q - 1.0);
-
-      double *s = sums[g];
-      s[S] += w;
-      s[SVX] += w * v[fl][0];
-      s[SVY] += w * v[fl][1];
-      s[SVZ] += w * v[fl][2];
-      s[SP] += w * p;
-      s[GPX] += p * vwfd * delx;
-      s[GPY] += p * vwfd * dely;
-      s[GPZ] += p * vwfd * delz;
-      s[G0X] += vwfd * delx;
-      s[G0Y] += vwfd * dely;
-      s[G0Z] += vwfd * delz;
-      s[SRHO] += w * r0;
-      s[SNU] += w * visc[itype][jtype];
-      if (hindrance) s[SPHI] += w * phif[fl];
-      // M = sum_j V_j (x_j - x_g) (x) grad_g W = -sum_j V_j wfd del (x) del (~ identity in the bulk)
-      s[MXX] -= vwfd * delx * delx;
-      s[MYY] -= vwfd * dely * dely;
-      s[MZZ] -= vwfd * delz * delz;
-      s[MXY] -= vwfd * delx * dely;
-      s[MXZ] -= vwfd * delx * delz;
-      s[MYZ] -= vwfd * dely * delz;
-    }
-  }
+    double *s = sums[g];
+    s[S] += w;
+    s[SVX] += w * v[fl][0];
+    s[SVY] += w * v[fl][1];
+    s[SVZ] += w * v[fl][2];
+    s[SP] += w * p;
+    s[GPX] += p * vwfd * delx;
+    s[GPY] += p * vwfd * dely;
+    s[GPZ] += p * vwfd * delz;
+    s[G0X] += vwfd * delx;
+    s[G0Y] += vwfd * dely;
+    s[G0Z] += vwfd * delz;
+    s[SRHO] += w * r0;
+    s[SNU] += w * visc[itype][jtype];
+    if (hindrance) s[SPHI] += w * phif[fl];
+    // M = sum_j V_j (x_j - x_g) (x) grad_g W = -sum_j V_j wfd del (x) del (~ identity in the bulk)
+    s[MXX] -= vwfd * delx * delx;
+    s[MYY] -= vwfd * dely * dely;
+    s[MZZ] -= vwfd * delz * delz;
+    s[MXY] -= vwfd * delx * dely;
+    s[MXZ] -= vwfd * delx * delz;
+    s[MYZ] -= vwfd * dely * delz;
+  });
   comm_what = COMM_SUMS;
   if (newton_pair) comm->reverse_comm(this);
 
@@ -339,29 +341,14 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
 
   // pass 2: the reaction -F_g w_j / S_g on the fluid atoms
 
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int itype = type[i];
-    int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq[itype][jtype]) continue;
-      const int first = grain_first(i, j);
-      if (first < 0) continue;
-      const int g = first ? i : j, fl = first ? j : i;
-      if (!(newton_pair || fl < nlocal)) continue;    // newton off: the owner of fl has the pair too
-      const double *rg = react[g];
-      if (rg[0] == 0.0 && rg[1] == 0.0 && rg[2] == 0.0) continue;
-      const double w = mass[type[fl]] / rho[fl] * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
-      f[fl][0] -= rg[0] * w;
-      f[fl][1] -= rg[1] * w;
-      f[fl][2] -= rg[2] * w;
-    }
-  }
+  each_pair(FLUID_OWNS, [&](int g, int fl, int itype, int jtype, double rsq, const double *) {
+    const double *rg = react[g];
+    if (rg[0] == 0.0 && rg[1] == 0.0 && rg[2] == 0.0) return;
+    const double w = mass[type[fl]] / rho[fl] * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
+    f[fl][0] -= rg[0] * w;
+    f[fl][1] -= rg[1] * w;
+    f[fl][2] -= rg[2] * w;
+  });
 
   if (vflag_fdotr) virial_fdotr_compute();
 }

@@ -71,6 +71,8 @@ class PairSPHDEMDrag : public Pair {
   // 1 if atom a is the grain and b the fluid atom of the pair, 0 if the other way round, -1 if neither
   int grain_first(int a, int b) const;
   void renormalise(const double *s, int dim, double &gx, double &gy, double &gz);
+  enum { GRAIN_OWNS, FLUID_OWNS };
+  template <class F> void each_pair(int owner, F &&fn);
 };
 
 }    // namespace LAMMPS_NS

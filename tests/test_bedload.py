@@ -328,3 +328,16 @@ def test_one_vs_two_ranks(tmp_path):
     p1, p2 = res[1]["profile"], res[2]["profile"]
     assert p1[:, 1].max() > 0.5
     np.testing.assert_allclose(p2, p1, rtol=1e-10, atol=1e-13)
+
+
+def test_hindrance_in_the_deck_and_a_run_saved_before_the_field():
+    # coupling.hindrance = "di_felice" puts "hindrance difelice" on pair sph/dem/drag; a system saved before the
+    # field existed (a run started with an older lmpsed, resumed) builds its deck without it
+    from lmpsed.deck.coupling import coupling_part
+
+    case = load_case(CASES / "2d_unresolved_theta0.12.toml", ["coupling.hindrance=di_felice"])
+    system = build_system(case)
+    styles = [s for _, s in coupling_part(system).pair_styles]
+    assert styles == ["sph/dem/drag gradient corrected hindrance difelice"]
+    del system.coupling.hindrance
+    assert [s for _, s in coupling_part(system).pair_styles] == ["sph/dem/drag gradient corrected"]

@@ -138,6 +138,9 @@ class System:
         np.savez_compressed(folder / "system.npz", **{k: getattr(self, k) for k in self.ARRAYS})
 
 
+SAVED_COUPLING_DEFAULTS = {"hindrance": "none"}    # system.coupling's fields added since systems were first saved
+
+
 def load_system(folder) -> System:
     """The :class:`System` a run saved in ``folder`` (:meth:`System.save`), without rebuilding anything."""
     folder = Path(folder)
@@ -147,6 +150,8 @@ def load_system(folder) -> System:
     grains = [GrainSpec(**{**g, "centers": np.asarray(g["centers"], float),
                            "surface": tuple(g["surface"]) if g.get("surface") else None}) for g in d.pop("grains")]
     walls = [WallSpec(**{**w, "region": Region.model_validate(w["region"])}) for w in d.pop("walls")]
+    if d.get("coupling") is not None:      # fields a system saved by an older lmpsed lacks: their defaults
+        d["coupling"] = {**SAVED_COUPLING_DEFAULTS, **d["coupling"]}
     ns = {k: SimpleNamespace(**d.pop(k)) if d.get(k) is not None else d.pop(k) for k in ("fluid", "coupling", "run")}
     return System(**d, **ns, **arrays, grains=grains, walls=walls)
 

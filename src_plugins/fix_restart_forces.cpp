@@ -14,7 +14,8 @@
    same ID and style is defined after read_restart, puts them back into
    the atom arrays in its setup(), after every fix defined before it has
    added its set-up forces. The values travel with their atoms (exchange,
-   sort, any number of ranks) until then. Nothing is done during a run.
+   sort, any number of ranks) until then. Nothing is done during a run
+   (pre_force, requested for setup_pre_force, is empty).
 ------------------------------------------------------------------------- */
 
 #include "fix_restart_forces.h"

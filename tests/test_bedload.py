@@ -330,14 +330,20 @@ def test_one_vs_two_ranks(tmp_path):
     np.testing.assert_allclose(p2, p1, rtol=1e-10, atol=1e-13)
 
 
-def test_hindrance_in_the_deck_and_a_run_saved_before_the_field():
+def test_hindrance_in_the_deck_and_a_run_saved_before_the_field(tmp_path):
     # coupling.hindrance = "di_felice" puts "hindrance difelice" on pair sph/dem/drag; a system saved before the
     # field existed (a run started with an older lmpsed, resumed) builds its deck without it
+    import json
+
+    from lmpsed.builder import load_system
     from lmpsed.deck.coupling import coupling_part
 
     case = load_case(CASES / "2d_unresolved_theta0.12.toml", ["coupling.hindrance=di_felice"])
     system = build_system(case)
     styles = [s for _, s in coupling_part(system).pair_styles]
     assert styles == ["sph/dem/drag gradient corrected hindrance difelice"]
-    del system.coupling.hindrance
-    assert [s for _, s in coupling_part(system).pair_styles] == ["sph/dem/drag gradient corrected"]
+    system.save(tmp_path)
+    saved = json.loads((tmp_path / "system.json").read_text())
+    del saved["coupling"]["hindrance"]
+    (tmp_path / "system.json").write_text(json.dumps(saved))
+    assert [s for _, s in coupling_part(load_system(tmp_path)).pair_styles] == ["sph/dem/drag gradient corrected"]

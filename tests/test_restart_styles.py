@@ -96,7 +96,7 @@ mass 1 1.0
 def test_plain_lammps_resume_is_the_uninterrupted_run_with_a_set_up_at_the_checkpoint(tmp_path):
     f = tmp_path / "r.rst"
     mid, a = rc.uninterrupted("sph", 200, f)
-    # fix restart/forces changes nothing in a run without a restart (it has no per-step hooks)
+    # fix restart/forces changes nothing in a run without a restart (its per-step pre_force is empty)
     _, rest = rc.case("sph")
     _, plain = rc.uninterrupted("sph", 200, rest=rest.replace("fix carry all restart/forces", ""))
     assert all(np.array_equal(a[k], plain[k]) for k in a)

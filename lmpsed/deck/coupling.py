@@ -26,8 +26,7 @@ def _unresolved(system: System, part: Part) -> None:
     in it, a 2D periodic flume over a base lost a particle through its floor within 0.2 s, without them it ran)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
-    # (a run saved before the field existed, resumed: none)
-    hindrance = " hindrance difelice" if getattr(system.coupling, "hindrance", "none") == "di_felice" else ""
+    hindrance = " hindrance difelice" if system.coupling.hindrance == "di_felice" else ""
     part.pair_styles.append((60, "sph/dem/drag gradient corrected" + hindrance))   # exact for a linear pressure field
     for g in (g for g in system.grains if not g.fixed):
         part.pair_coeffs.append((60, f"{FLUID} {g.type} sph/dem/drag {der['kernel_support']:.10g} "

@@ -5,6 +5,8 @@
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 PYTHON ?= python3
+# test workers (pytest-xdist): one per core; each test file stays on one worker (its module fixtures run once)
+JOBS   ?= auto
 
 .PHONY: setup demo test test-all liggghts clean
 
@@ -28,10 +30,10 @@ demo: setup
 	$(VENV)/bin/lmpsed plot runs/demo --color pressure
 
 test: setup
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(JOBS) --dist loadfile
 
 test-all: setup
-	$(PY) -m pytest -q -m ''
+	$(PY) -m pytest -q -m '' -n $(JOBS) --dist loadfile
 
 clean:
 	rm -rf runs build *.egg-info

@@ -1,7 +1,7 @@
 """The project's coupled configurations against plain ``sph/taitwater`` on the same particles, and the 2-rank
 parallel efficiency of a free-surface case, in one command.
 
-    python benchmarks/bench_coupled.py [--repeat 2] [--only WORD ...] [--json]
+    python benchmarks/bench_coupled.py [--repeat 2] [--only WORD ...] [--set KEY=VALUE ...] [--steps N] [--json]
 
 Each configuration is a case (a case file of the project, or the bed of ``bench_builder``'s kind): its deck is
 written by lmpsed, run through every stage's set-up (a grain held at first is released), and ``steps`` time
@@ -9,7 +9,9 @@ steps are timed (``run N pre no post no`` after a short run-in). The baseline re
 plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's density, sound speed and support),
 ``fix sph`` on all that moves, ``fix sph/stationary`` on the boundary particles, gravity, the same time step,
 skin and start-up balance. Ratio = time per step of the configuration / of the baseline, the fastest of
-``--repeat`` round-robin runs of each (the machine may be shared). One rank, one process.
+``--repeat`` round-robin runs of each (the machine may be shared). One rank, one process. ``--set`` changes
+the chosen configurations' case fields as ``lmpsed run --set`` does (e.g. ``fluid.spacing=0.01``: AA3D_shift's
+model on fewer particles), ``--steps`` their timed steps.
 
 Parallel efficiency: the 2D dam break (``cases/dambreak/dambreak_2d.toml`` at ``fluid.spacing`` = 0.001 m,
 35,000 particles), a 3D dam break (the same fluid model, column 0.1 x 0.1 x 0.2 m in a 0.4 x 0.1 m tank,
@@ -201,7 +203,8 @@ def main() -> None:
     ap.add_argument("--no-parallel", action="store_true", help="skip the 2-rank efficiency")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
-    ap.add_argument("--steps", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="case fields of the configurations")
+    ap.add_argument("--steps", type=int, help="timed steps per configuration (default: each one's own)")
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker:
@@ -213,7 +216,8 @@ def main() -> None:
         prepared = {}
         for i, (name, (spec, ov, steps)) in enumerate(configs.items()):
             folder = Path(tmp) / f"c{i}"
-            _, system, deck = _write(spec, ov, folder)
+            _, system, deck = _write(spec, [*ov, *args.set], folder)
+            steps = args.steps or steps
             prepared[name] = (folder, system, deck, steps)
             res[name] = {"particles": system.counts["total"], "steps": steps, "s_per_step": float("inf"),
                          "plain_s_per_step": float("inf")}

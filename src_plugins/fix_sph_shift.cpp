@@ -64,7 +64,7 @@ static constexpr double ANTICLUMP_R = 0.2;   // Lind et al. (2012), after Monagh
 /* ---------------------------------------------------------------------- */
 
 FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
-    FixCarriedState(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), list(nullptr), valid(0),
+    FixCarriedState(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), nsum(nullptr), list(nullptr), valid(0),
     grow_registered(0)
 {
   if (atom->rho_flag != 1)
@@ -102,6 +102,8 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   comm_forward = 1;
+  comm_reverse = 4;
+  revmode = 0;
   restart_global = 1;
   restart_peratom = 1;
   saved.width = 3;
@@ -122,6 +124,7 @@ FixSPHShift::~FixSPHShift()
   memory->destroy(dr);
   memory->destroy(lambda);
   memory->destroy(gradc);
+  memory->destroy(nsum);
 }
 
 int FixSPHShift::setmask()
@@ -142,7 +145,7 @@ void FixSPHShift::init()
   if (cut > force->pair->cutforce + neighbor->skin)
     error->all(FLERR, "Fix sph/shift: H = {} exceeds the neighbour list cut-off {}", cut,
                force->pair->cutforce + neighbor->skin);
-  neighbor->add_request(this, NeighConst::REQ_FULL);
+  neighbor->add_request(this);    // half list (the pair style's, where it is the same)
 }
 
 void FixSPHShift::init_list(int /*id*/, NeighList *ptr)
@@ -182,6 +185,35 @@ void FixSPHShift::unpack_forward_comm(int n, int first, double *buf)
   for (int i = first; i < first + n; i++) lambda[i] = buf[m++];
 }
 
+int FixSPHShift::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    if (revmode == 0) {
+      buf[m++] = lambda[i];
+      for (int k = 0; k < 3; k++) buf[m++] = gradc[i][k];
+    } else {
+      for (int k = 0; k < 4; k++) buf[m++] = nsum[i][k];
+    }
+  }
+  return m;
+}
+
+void FixSPHShift::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int ii = 0; ii < n; ii++) {
+    const int i = list[ii];
+    if (revmode == 0) {
+      lambda[i] += buf[m++];
+      for (int k = 0; k < 3; k++) gradc[i][k] += buf[m++];
+    } else {
+      for (int k = 0; k < 3; k++) nsum[i][k] += buf[m++];
+      if (buf[m++] > 0.0) nsum[i][3] = 1.0;
+    }
+  }
+}
+
 /* ----------------------------------------------------------------------
    dr of every owned atom in the group, from x and rho of owned and ghosts
 ------------------------------------------------------------------------- */
@@ -192,7 +224,6 @@ void FixSPHShift::post_force(int /*vflag*/)
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   if (nlocal > 0) memset(&dr[0][0], 0, sizeof(double) * 3 * nlocal);
-  for (int i = 0; i < nall; i++) lambda[i] = 1.0;
   ready = 1;
   for (double &l : last) l = 0.0;
   if (coeff == 0.0) return;
@@ -230,73 +261,120 @@ void FixSPHShift::post_force(int /*vflag*/)
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  const int newton = force->newton_pair;
+  // the half list: each pair once; with newton on a ghost's share goes back to its owner (reverse comm)
+  for (int i = 0; i < nall; i++) {
+    lambda[i] = 0.0;
+    gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
+  }
 
-  // pass 1: kernel sum and concentration gradient of the owned group atoms
+  // pass 1: kernel sum and concentration gradient of the group atoms
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (!(mask[i] & groupbit)) continue;
+    const int gi = mask[i] & groupbit;
+    const int si = (mask[i] & support_bit) && rho[i] > 0.0;
+    if (!gi && !si) continue;
+    const double vi = si ? mass[type[i]] / rho[i] : 0.0;
+    if (gi && rho[i] > 0.0) lambda[i] += mass[type[i]] / rho[i] * w0;
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    double lam = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    double lam = (rho[i] > 0.0) ? mass[type[i]] / rho[i] * w0 : 0.0;
-    double gx = 0.0, gy = 0.0, gz = 0.0;
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (!(mask[j] & support_bit) || rho[j] <= 0.0) continue;
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
+      const int toi = gi && (mask[j] & support_bit) && rho[j] > 0.0;          // j fills i's kernel
+      const int toj = si && (mask[j] & groupbit) && (newton || j < nlocal);    // i fills j's kernel
+      if (!toi && !toj) continue;
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq) continue;
-      const double vj = mass[type[j]] / rho[j];
       const double r = sqrt(rsq);
       const double qr = r * icut, ur = 1.0 - qr;
       const double w = wnorm * (1.0 + 3.0 * qr) * ur * ur * ur;    // lucy_w_r(r, cut, dim)
-      lam += vj * w;
       const double q = w * iwds;
       const double uc = cut - r;
-      const double f = vj * (1.0 + ANTICLUMP_R * q * q * q * q) * (kwfd * uc * uc);    // lucy_wfd(r, cut, dim)
-      gx += f * delx;
-      gy += f * dely;
-      gz += f * delz;
+      const double k = (1.0 + ANTICLUMP_R * q * q * q * q) * (kwfd * uc * uc);    // lucy_wfd(r, cut, dim)
+      if (toi) {
+        const double vj = mass[type[j]] / rho[j];
+        lam += vj * w;
+        gx += vj * k * delx;
+        gy += vj * k * dely;
+        gz += vj * k * delz;
+      }
+      if (toj) {
+        lambda[j] += vi * w;
+        gradc[j][0] -= vi * k * delx;
+        gradc[j][1] -= vi * k * dely;
+        gradc[j][2] -= vi * k * delz;
+      }
     }
-    lambda[i] = lam;
-    gradc[i][0] = gx;
-    gradc[i][1] = gy;
-    gradc[i][2] = gz;
+    lambda[i] += lam;
+    gradc[i][0] += gx;
+    gradc[i][1] += gy;
+    gradc[i][2] += gz;
   }
+  if (newton) {
+    revmode = 0;
+    comm->reverse_comm(this);
+  }
+  for (int i = 0; i < nlocal; i++)
+    if (!(mask[i] & groupbit)) lambda[i] = 1.0;    // not shifted, never a surface particle
   comm->forward_comm(this);
 
-  // pass 2: the shift, with the free-surface treatment
-  const double capd = cap * spacing;
-  double nsurf = 0.0, nnear = 0.0, ninner = 0.0, drmax = 0.0;
+  // pass 2: the direction to the surface neighbours (n_i = sum over surface j of W_ij (x_j - x_i)) of
+  // the group atoms that are not surface atoms themselves
+  for (int i = 0; i < nall; i++) {
+    nsum[i][0] = nsum[i][1] = nsum[i][2] = nsum[i][3] = 0.0;
+  }
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     if (!(mask[i] & groupbit)) continue;
-    if (lambda[i] < lambda_s) {
-      nsurf += 1.0;
-      continue;
-    }
+    const int surf_i = lambda[i] < lambda_s;
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    double nx = 0.0, ny = 0.0, nz = 0.0;
-    int near = 0;
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      if (!(mask[j] & groupbit) || lambda[j] >= lambda_s) continue;
+      const int surf_j = lambda[j] < lambda_s;    // only group atoms can be (the others' lambda is 1)
+      if (surf_i == surf_j || (surf_i && !newton && j >= nlocal)) continue;
       const double delx = x[j][0] - x[i][0];
       const double dely = x[j][1] - x[i][1];
       const double delz = x[j][2] - x[i][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq) continue;
       const double w = lucy_w(rsq, cut, dim);
-      near = 1;
-      nx += w * delx;
-      ny += w * dely;
-      nz += w * delz;
+      if (surf_j) {    // i near the surface: towards j
+        nsum[i][0] += w * delx;
+        nsum[i][1] += w * dely;
+        nsum[i][2] += w * delz;
+        nsum[i][3] = 1.0;
+      } else {    // j near the surface: towards i
+        nsum[j][0] -= w * delx;
+        nsum[j][1] -= w * dely;
+        nsum[j][2] -= w * delz;
+        nsum[j][3] = 1.0;
+      }
+    }
+  }
+  if (newton) {
+    revmode = 1;
+    comm->reverse_comm(this);
+  }
+
+  // the shift, with the free-surface treatment
+  const double capd = cap * spacing;
+  double nsurf = 0.0, nnear = 0.0, ninner = 0.0, drmax = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if (lambda[i] < lambda_s) {
+      nsurf += 1.0;
+      continue;
     }
     double d[3] = {-D * gradc[i][0], -D * gradc[i][1], -D * gradc[i][2]};
-    if (near) {
+    if (nsum[i][3] > 0.0) {
       nnear += 1.0;
+      double nx = nsum[i][0], ny = nsum[i][1], nz = nsum[i][2];
       const double nn = sqrt(nx * nx + ny * ny + nz * nz);
       if (nn > 0.0) {
         nx /= nn;
@@ -359,7 +437,7 @@ double FixSPHShift::compute_vector(int n)
 
 double FixSPHShift::memory_usage()
 {
-  return 7.0 * nmax * sizeof(double);
+  return 11.0 * nmax * sizeof(double);
 }
 
 /* ----------------------------------------------------------------------
@@ -374,7 +452,9 @@ void FixSPHShift::grow_work()
   memory->destroy(dr);
   memory->destroy(lambda);
   memory->destroy(gradc);
+  memory->destroy(nsum);
   memory->create(dr, nmax, 3, "sph/shift:dr");
+  memory->create(nsum, nmax, 4, "sph/shift:nsum");
   memory->create(lambda, nmax, "sph/shift:lambda");
   memory->create(gradc, nmax, 3, "sph/shift:gradc");
 }

@@ -33,6 +33,8 @@ class FixSPHShift : public FixCarriedState {
   double compute_vector(int) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
 
   // restart: the shift of the last step (per atom) and its statistics, used instead of a new evaluation
@@ -53,14 +55,16 @@ class FixSPHShift : public FixCarriedState {
   int nmax;
   double **dr;        // shift of owned atoms for the next step [m]
   double *lambda;     // kernel sum of owned and ghost group atoms [-]
-  double **gradc;     // concentration gradient of owned atoms [1/m]
+  double **gradc;     // concentration gradient of owned atoms (ghosts: their shares, newton on) [1/m]
+  double **nsum;      // sum of W_ij (x_j - x_i) over surface neighbours j, and a flag (any) [m]
+  int revmode;        // reverse comm: 0 lambda and gradc, 1 nsum
   int ready;
   double last[4];     // largest |dr| [m], surface / near-surface / interior counts of the last evaluation
   class NeighList *list;
   int valid;          // restart: dr belongs to the owned atoms in their order (no init() since the last evaluation)
   int grow_registered;
   void use_saved();
-  void grow_work();    // dr, lambda, gradc for atom->nmax atoms
+  void grow_work();    // dr, lambda, gradc, nsum for atom->nmax atoms
 };
 
 }    // namespace LAMMPS_NS

@@ -123,7 +123,10 @@ def test_off_is_plain_lammps_bitwise():
 
 @pytest.mark.mpi
 def test_one_vs_two_ranks(tmp_path):
+    # the sums run over a half list: with newton on a ghost's share goes back to its owner (reverse comm), with
+    # newton off each rank sums the pairs of its own atoms; both on 2 ranks = 1 rank
     assert_rank_agreement(tmp_path, "", "fix sh fluid sph/shift 2.0 0.03 0.01 all")
+    assert_rank_agreement(tmp_path, "", "newton off on\nfix sh fluid sph/shift 2.0 0.03 0.01 all")
 
 
 def test_case_option_writes_the_fix_and_checks_its_range():

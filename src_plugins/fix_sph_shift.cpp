@@ -51,6 +51,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -81,8 +82,17 @@ FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
   lambda_s = 0.95;
   cap = 0.05;
   uref = -1.0;
+  pair_sums = 0;
+  pair_count = 0.0;
+  sums = nullptr;
   for (int iarg = 7; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg) error->all(FLERR, "Illegal fix sph/shift command: {} needs a value", arg[iarg]);
+    if (strcmp(arg[iarg], "sums") == 0) {
+      if (strcmp(arg[iarg + 1], "pair") == 0) pair_sums = 1;
+      else if (strcmp(arg[iarg + 1], "own") == 0) pair_sums = 0;
+      else error->all(FLERR, "Illegal fix sph/shift command: sums own | pair, not {}", arg[iarg + 1]);
+      continue;
+    }
     const double val = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (strcmp(arg[iarg], "surface") == 0) lambda_s = val;
     else if (strcmp(arg[iarg], "cap") == 0) cap = val;
@@ -132,8 +142,10 @@ int FixSPHShift::setmask()
   int mask = 0;
   mask |= INITIAL_INTEGRATE;
   mask |= POST_FORCE;
+  if (pair_sums) mask |= PRE_FORCE;
   return mask;
 }
+
 
 /* ---------------------------------------------------------------------- */
 
@@ -146,6 +158,16 @@ void FixSPHShift::init()
     error->all(FLERR, "Fix sph/shift: H = {} exceeds the neighbour list cut-off {}", cut,
                force->pair->cutforce + neighbor->skin);
   neighbor->add_request(this);    // half list (the pair style's, where it is the same)
+  if (pair_sums) {
+    // the pair style's ShiftSums (its lifetime: a pair style redefined is found again at the next init)
+    Pair *p = force->pair_match("sph/taitwater/delta", 1, 0);
+    int dim = 0;
+    sums = p ? (sph_common::ShiftSums *) p->extract("shift_sums", dim) : nullptr;
+    if (!sums)
+      error->all(FLERR, "Fix sph/shift sums pair needs one pair style sph/taitwater/delta (alone or in "
+                 "hybrid/overlay)");
+    sums->active = 0;
+  }
 }
 
 void FixSPHShift::init_list(int /*id*/, NeighList *ptr)
@@ -165,11 +187,43 @@ void FixSPHShift::setup(int vflag)
     atom->delete_callback(id, Atom::GROW);
     grow_registered = 0;
   }
-  if (restore) {
-    use_saved();
-    return;
+  if (pair_sums && coeff != 0.0) check_pair_sums();    // evaluates dr (with the fix's own sums)
+  else if (!restore) post_force(vflag);
+  if (restore) use_saved();
+}
+
+/* ----------------------------------------------------------------------
+   sums pair, at each set-up: the pair's sums against this fix's own; a
+   pair missing from the pair style's list (a type pair without its
+   coefficients, another support H, an exclusion) would otherwise go
+   unnoticed
+------------------------------------------------------------------------- */
+
+void FixSPHShift::check_pair_sums()
+{
+  evaluate(PAIR);
+  const int nlocal = atom->nlocal;
+  std::vector<double> lp(nlocal), gp(3 * (size_t) nlocal);
+  double gscale = 1.0 / cut;
+  for (int i = 0; i < nlocal; i++) {
+    lp[i] = lambda[i];
+    for (int k = 0; k < 3; k++) {
+      gp[3 * i + k] = gradc[i][k];
+      gscale = MAX(gscale, fabs(gradc[i][k]));
+    }
   }
-  post_force(vflag);
+  evaluate(OWN);
+  double dl = 0.0, dg = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    dl = MAX(dl, fabs(lambda[i] - lp[i]));
+    for (int k = 0; k < 3; k++) dg = MAX(dg, fabs(gradc[i][k] - gp[3 * i + k]));
+  }
+  double loc[3] = {dl, dg, -gscale}, all[3];
+  MPI_Allreduce(loc, all, 3, MPI_DOUBLE, MPI_MAX, world);
+  if (all[0] > 1e-9 || all[1] > -1e-9 * all[2])
+    error->all(FLERR, "Fix sph/shift sums pair: the pair style's sums differ from the fix's own by {:.3g} "
+               "(kernel sum) and {:.3g} 1/m (gradient): its list or its support is not the shift's (H = {}); "
+               "use sums own", all[0], all[1], cut);
 }
 
 int FixSPHShift::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
@@ -220,62 +274,78 @@ void FixSPHShift::unpack_reverse_comm(int n, int *list, double *buf)
 
 void FixSPHShift::post_force(int /*vflag*/)
 {
-  grow_work();
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  if (nlocal > 0) memset(&dr[0][0], 0, sizeof(double) * 3 * nlocal);
-  ready = 1;
-  for (double &l : last) l = 0.0;
-  if (coeff == 0.0) return;
+  evaluate(pair_sums ? PAIR : OWN);
+}
 
+/* ----------------------------------------------------------------------
+   pre_force (sums pair): the arrays zeroed for this step's pair loop,
+   which adds the first-pass sums to them (pair sph/taitwater/delta)
+------------------------------------------------------------------------- */
+
+void FixSPHShift::pre_force(int /*vflag*/)
+{
+  if (!pair_sums || coeff == 0.0) return;
+  grow_work();
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) {
+    lambda[i] = 0.0;
+    gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
+  }
+  const int dim = domain->dimension;
+  sums->active = 1;
+  sums->nmax = nmax;
+  sums->groupbit = groupbit;
+  sums->supportbit = support_bit;
+  sums->icut = 1.0 / cut;
+  sums->wnorm = lucy_w_r(0.0, cut, dim);
+  sums->iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
+  sums->anticlump = ANTICLUMP_R;
+  sums->lambda = lambda;
+  sums->gradc = gradc;
+  pair_count = sums->count;
+}
+
+void FixSPHShift::setup_pre_force(int vflag)
+{
+  pre_force(vflag);
+}
+
+/* ----------------------------------------------------------------------
+   the first pass's sums over the half list, each pair adding to both
+   atoms (the ghosts' shares are returned to their owners in finish_sums)
+------------------------------------------------------------------------- */
+
+void FixSPHShift::own_sums()
+{
   double **x = atom->x;
-  double **v = atom->v;
   double *rho = atom->rho;
   double *mass = atom->mass;
   int *type = atom->type;
   int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
   const int dim = domain->dimension;
   const double cutsq = cut * cut;
-  const double w0 = lucy_w(0.0, cut, dim);
   const double iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
   // the kernel's constant factors once (no division in the pair loop)
   const double icut = 1.0 / cut;
   const double wnorm = lucy_w_r(0.0, cut, dim);
   const double kwfd = lucy_wfd(0.0, cut, dim) / (cut * cut);
-
-  // reference velocity: the group's largest speed (the same on every rank)
-  double u = uref;
-  if (u < 0.0) {
-    double umax = 0.0;
-    for (int i = 0; i < nlocal; i++)
-      if (mask[i] & groupbit) {
-        const double s = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-        if (s > umax) umax = s;
-      }
-    MPI_Allreduce(&umax, &u, 1, MPI_DOUBLE, MPI_MAX, world);
-    u = sqrt(u);
-  }
-  const double D = coeff * 0.5 * cut * u * dtv;
-
+  const int newton = force->newton_pair;
   const int inum = list->inum;
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  const int newton = force->newton_pair;
-  // the half list: each pair once; with newton on a ghost's share goes back to its owner (reverse comm)
   for (int i = 0; i < nall; i++) {
     lambda[i] = 0.0;
     gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
   }
-
-  // pass 1: kernel sum and concentration gradient of the group atoms
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int gi = mask[i] & groupbit;
     const int si = (mask[i] & support_bit) && rho[i] > 0.0;
     if (!gi && !si) continue;
     const double vi = si ? mass[type[i]] / rho[i] : 0.0;
-    if (gi && rho[i] > 0.0) lambda[i] += mass[type[i]] / rho[i] * w0;
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     double lam = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
     int *jlist = firstneigh[i];
@@ -315,13 +385,81 @@ void FixSPHShift::post_force(int /*vflag*/)
     gradc[i][1] += gy;
     gradc[i][2] += gz;
   }
-  if (newton) {
+}
+
+/* ----------------------------------------------------------------------
+   the sums completed: ghosts' shares to their owners (newton on), the
+   self term, lambda = 1 for atoms outside the group, lambda to the ghosts
+------------------------------------------------------------------------- */
+
+void FixSPHShift::finish_sums()
+{
+  double *rho = atom->rho;
+  double *mass = atom->mass;
+  int *type = atom->type;
+  int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  if (force->newton_pair) {
     revmode = 0;
     comm->reverse_comm(this);
   }
-  for (int i = 0; i < nlocal; i++)
+  const double w0 = lucy_w(0.0, cut, domain->dimension);
+  for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) lambda[i] = 1.0;    // not shifted, never a surface particle
+    else if (rho[i] > 0.0) lambda[i] += mass[type[i]] / rho[i] * w0;
+  }
   comm->forward_comm(this);
+}
+
+/* ----------------------------------------------------------------------
+   dr of every owned atom in the group, from x and rho of owned and ghosts;
+   the first pass's sums from own_sums (OWN) or from the pair's loop (PAIR)
+------------------------------------------------------------------------- */
+
+void FixSPHShift::evaluate(int how)
+{
+  grow_work();
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  if (nlocal > 0) memset(&dr[0][0], 0, sizeof(double) * 3 * nlocal);
+  ready = 1;
+  for (double &l : last) l = 0.0;
+  if (coeff == 0.0) return;
+
+  if (how == PAIR) {
+    sums->active = 0;
+    if (!(sums->count > pair_count))
+      error->all(FLERR, "Fix sph/shift sums pair: pair sph/taitwater/delta did not evaluate the sums in this "
+                 "step's force computation");
+  } else {
+    own_sums();
+  }
+  finish_sums();
+
+  double **x = atom->x;
+  double **v = atom->v;
+  int *mask = atom->mask;
+  const int dim = domain->dimension;
+  const double cutsq = cut * cut;
+  const int newton = force->newton_pair;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  // reference velocity: the group's largest speed (the same on every rank)
+  double u = uref;
+  if (u < 0.0) {
+    double umax = 0.0;
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) {
+        const double s = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+        if (s > umax) umax = s;
+      }
+    MPI_Allreduce(&umax, &u, 1, MPI_DOUBLE, MPI_MAX, world);
+    u = sqrt(u);
+  }
+  const double D = coeff * 0.5 * cut * u * dtv;
 
   // pass 2: the direction to the surface neighbours (n_i = sum over surface j of W_ij (x_j - x_i)) of
   // the group atoms that are not surface atoms themselves

@@ -16,6 +16,7 @@ FixStyle(sph/shift,FixSPHShift);
 
 #include "fix.h"
 #include "restart_common.h"
+#include "sph_common.h"
 
 namespace LAMMPS_NS {
 
@@ -28,6 +29,8 @@ class FixSPHShift : public FixCarriedState {
   void init_list(int, class NeighList *) override;
   void setup(int) override;
   void initial_integrate(int) override;
+  void setup_pre_force(int) override;
+  void pre_force(int) override;
   void post_force(int) override;
   void reset_dt() override;
   double compute_vector(int) override;
@@ -63,6 +66,14 @@ class FixSPHShift : public FixCarriedState {
   class NeighList *list;
   int valid;          // restart: dr belongs to the owned atoms in their order (no init() since the last evaluation)
   int grow_registered;
+  int pair_sums;      // 1: the first pass's sums come from pair sph/taitwater/delta's loop (sums pair)
+  sph_common::ShiftSums *sums;  // sums pair: the pair style's, set at init() (the pair adds to lambda and gradc)
+  double pair_count;  // the pair's evaluation count at this step's pre_force
+  enum { OWN, PAIR };
+  void evaluate(int);         // dr from the first pass's sums (OWN: own_sums; PAIR: the pair's)
+  void own_sums();            // the first pass over the half list
+  void finish_sums();         // reverse comm, self term, lambda to the ghosts
+  void check_pair_sums();     // sums pair: the pair's = own, at each set-up
   void use_saved();
   void grow_work();    // dr, lambda, gradc, nsum for atom->nmax atoms
 };

@@ -272,6 +272,14 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   double ppos = 0.0, pneg = 0.0;
+  // fix sph/shift's first-pass sums in this loop (sums pair): i in its group, j in its support, both ways
+  int *mask = atom->mask;
+  sph_common::ShiftSums *ss = (shift.active && shift.nmax >= nlocal + atom->nghost) ? &shift : nullptr;
+  const int sgbit = ss ? ss->groupbit : 0, ssbit = ss ? ss->supportbit : 0;
+  const double sicut = ss ? ss->icut : 0.0, swnorm = ss ? ss->wnorm : 0.0, siwds = ss ? ss->iwds : 0.0;
+  const double sR = ss ? ss->anticlump : 0.0;
+  double *slam = ss ? ss->lambda : nullptr;
+  double **sgrad = ss ? ss->gradc : nullptr;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -294,6 +302,10 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
     const double ewi = LIMIT ? ewt[i] : 0.0;
     const double *csi = csound[itype];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0, posi = 0.0, negi = 0.0;
+    const int sgi = ss && (mask[i] & sgbit);                        // i is shifted: its sums from j
+    const int ssi = ss && (mask[i] & ssbit) && rhoi > 0.0;          // i fills j's kernel
+    const double svi = ssi ? mi / rhoi : 0.0;
+    double slami = 0.0, sgxi = 0.0, sgyi = 0.0, sgzi = 0.0;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -305,10 +317,35 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
       if (rsq >= cutsqi[jtype]) continue;
 
       const double h = cuti[jtype];
-      const double u = h - sqrt(rsq);
+      const double r = sqrt(rsq);
+      const double u = h - r;
       const double wfd = kfaci[jtype] * u * u;    // dW/dr / r of the Lucy kernel (lucy_wfd)
       const double mj = mass[jtype];
       const double rhoj = rho[j];
+
+      if (ss) {    // as fix sph/shift's first pass (its support H = this pair's h, checked by the fix)
+        const int toi = sgi && (mask[j] & ssbit) && rhoj > 0.0;
+        const int toj = ssi && (mask[j] & sgbit) && (newton_pair || j < nlocal);
+        if (toi || toj) {
+          const double qr = r * sicut, ur = 1.0 - qr;
+          const double w = swnorm * (1.0 + 3.0 * qr) * ur * ur * ur;
+          const double q = w * siwds;
+          const double k = (1.0 + sR * q * q * q * q) * wfd;
+          if (toi) {
+            const double vj = mj / rhoj;
+            slami += vj * w;
+            sgxi += vj * k * delx;
+            sgyi += vj * k * dely;
+            sgzi += vj * k * delz;
+          }
+          if (toj) {
+            slam[j] += svi * w;
+            sgrad[j][0] -= svi * k * delx;
+            sgrad[j][1] -= svi * k * dely;
+            sgrad[j][2] -= svi * k * delz;
+          }
+        }
+      }
 
       const double velx = vxi - v[j][0];
       const double vely = vyi - v[j][1];
@@ -385,8 +422,29 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
       dpos[i] += posi;
       dneg[i] += negi;
     }
+    if (ss) {
+      slam[i] += slami;
+      sgrad[i][0] += sgxi;
+      sgrad[i][1] += sgyi;
+      sgrad[i][2] += sgzi;
+    }
   }
   if (LIMIT) limit_finish(ppos, pneg);
+  if (ss) ss->count += 1.0;
+}
+
+/* ----------------------------------------------------------------------
+   shift_sums: the address of this style's ShiftSums, which fix sph/shift
+   ... sums pair fills and activates in its pre_force
+------------------------------------------------------------------------- */
+
+void *PairSPHTaitwaterDelta::extract(const char *str, int &dim)
+{
+  if (strcmp(str, "shift_sums") == 0) {
+    dim = 0;
+    return (void *) &shift;
+  }
+  return PairSPHDelta::extract(str, dim);
 }
 
 /* ---------------------------------------------------------------------- */

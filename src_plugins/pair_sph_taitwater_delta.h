@@ -27,6 +27,7 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   void coeff(int, char **) override;
   double init_one(int, int) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
  protected:
   double *rho0t;      // per type: Tait reference density [kg/m^3]
@@ -42,6 +43,7 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   double eddy_seen;   // sph/mixing_length's compute count at this style's last compute
   double *nut;        // its per-atom nu_t (owned and ghosts) [m^2/s]
   double **ecut;      // its support per type pair (0: no eddy viscosity) [m]
+  sph_common::ShiftSums shift;    // fix sph/shift's first-pass sums, added in this loop while active (sums pair)
 
   void allocate_tait();
   void eddy_setup();

@@ -157,6 +157,25 @@ inline double lucy_wfd(double r, double h, int dim)
   return -19.098593171027440292e0 * u * u * ihsq * ihsq * ihsq;
 }
 
+// The sums of fix sph/shift's first pass (the kernel sum lambda_i = sum_j V_j W_ij and the concentration
+// gradient sum_j V_j [1 + R (W_ij / W(ds))^4] grad_i W_ij over i in the fix's group, j in its support group),
+// accumulated by pair sph/taitwater/delta in its loop ("fix sph/shift ... sums pair"): the fix owns the
+// arrays (owned and ghosts, zeroed in its pre_force) and hands this over through the pair's
+// extract("shift_sums"); the pair adds to them while 'active' and counts its evaluations.
+struct ShiftSums {
+  int active = 0;          // the arrays are ready for this step's force computation
+  int nmax = 0;            // their length (atoms)
+  int groupbit = 0;        // the shifted atoms (i)
+  int supportbit = 0;      // the atoms that fill the kernel (j)
+  double icut = 0.0;       // 1 / H
+  double wnorm = 0.0;      // W(0) of the Lucy kernel of support H
+  double iwds = 0.0;       // 1 / W(ds)
+  double anticlump = 0.0;  // R
+  double *lambda = nullptr;
+  double **gradc = nullptr;
+  double count = 0.0;      // evaluations done by the pair
+};
+
 }    // namespace sph_common
 }    // namespace LAMMPS_NS
 

@@ -121,12 +121,38 @@ def test_off_is_plain_lammps_bitwise():
     assert not np.array_equal(plain[0], on[0])
 
 
+FUSED = "pair_style sph/taitwater/delta molteni\npair_coeff * * 1000 14 0.1 0.03 0.1"   # tank_2d's fluid
+SHIFT = "fix sh fluid sph/shift 2.0 0.03 0.01 all"
+
+
+def test_sums_in_the_fused_pair_loop_equal_the_fix_own():
+    # 'sums pair': the first pass's kernel sum and gradient added in pair sph/taitwater/delta's loop instead of a
+    # pass of the fix's own: the same motion up to the summation order (50 steps of the 2D tank)
+    own = run_tank_state("", f"{FUSED}\n{SHIFT}", steps=50)
+    pair = run_tank_state("", f"{FUSED}\n{SHIFT} sums pair", steps=50)
+    for name, a, b in zip(("x", "v", "rho"), own, pair):
+        np.testing.assert_allclose(b, a, rtol=0, atol=1e-12 * np.abs(a).max(), err_msg=name)
+    unshifted = run_tank_state("", FUSED, steps=50)
+    assert np.abs(unshifted[0] - own[0]).max() > 1e-7
+
+
+def test_sums_pair_refuses_a_pair_style_that_is_not_the_shift_s():
+    # the pair's support (0.03 m) is not the shift's (0.025 m): its sums differ, found at the set-up
+    with pytest.raises(Exception, match="sums differ from the fix's own"):
+        run_tank_state("", f"{FUSED}\nfix sh fluid sph/shift 2.0 0.025 0.01 all sums pair", steps=1)
+    # and without the fused pair style there is nothing to take the sums
+    with pytest.raises(Exception, match="needs one pair style sph/taitwater/delta"):
+        run_tank_state("", f"{SHIFT} sums pair", steps=1)
+
+
 @pytest.mark.mpi
 def test_one_vs_two_ranks(tmp_path):
     # the sums run over a half list: with newton on a ghost's share goes back to its owner (reverse comm), with
     # newton off each rank sums the pairs of its own atoms; both on 2 ranks = 1 rank
     assert_rank_agreement(tmp_path, "", "fix sh fluid sph/shift 2.0 0.03 0.01 all")
     assert_rank_agreement(tmp_path, "", "newton off on\nfix sh fluid sph/shift 2.0 0.03 0.01 all")
+    for newton in ("", "newton off on\n"):      # the sums in the fused pair loop
+        assert_rank_agreement(tmp_path, "", f"{newton}{FUSED}\n{SHIFT} sums pair")
 
 
 def test_case_option_writes_the_fix_and_checks_its_range():
@@ -137,10 +163,16 @@ def test_case_option_writes_the_fix_and_checks_its_range():
     from lmpsed.scenario import load_case
 
     path = Path(__file__).resolve().parents[1] / "cases/settling/A_split.toml"
+    # A_split: Antuono's diffusion, in the fused loop (pair sph/taitwater/delta): the sums come from it
     case = load_case(path, ["fluid.shifting=2"])
     deck = make_deck(build_system(case), None).text()
     assert "group sph_support union fluid boundary grain_surface" in deck
-    assert "fix             shift fluid sph/shift 2 0.03 0.01 sph_support" in deck
+    assert "sph/taitwater/delta antuono" in deck
+    assert "fix             shift fluid sph/shift 2 0.03 0.01 sph_support sums pair\n" in deck
+    # without density diffusion there is no fused loop: the fix's own pass
+    plain = make_deck(build_system(load_case(path, ["fluid.shifting=2", "fluid.density_diffusion=0"])), None).text()
+    assert "sph/taitwater/delta" not in plain
+    assert "fix             shift fluid sph/shift 2 0.03 0.01 sph_support\n" in plain
     assert "sph/shift" not in make_deck(build_system(load_case(path)), None).text()
     with pytest.raises(Exception, match="shifting"):
         load_case(path, ["fluid.shifting=11"])

@@ -65,8 +65,8 @@ static constexpr double ANTICLUMP_R = 0.2;   // Lind et al. (2012), after Monagh
 /* ---------------------------------------------------------------------- */
 
 FixSPHShift::FixSPHShift(LAMMPS *lmp, int narg, char **arg) :
-    FixCarriedState(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), nsum(nullptr), list(nullptr), valid(0),
-    grow_registered(0)
+    FixCarriedState(lmp, narg, arg), dr(nullptr), lambda(nullptr), gradc(nullptr), nsum(nullptr), list(nullptr),
+    valid(0), grow_registered(0)
 {
   if (atom->rho_flag != 1)
     error->all(FLERR, "Fix sph/shift requires atom attribute density, e.g. in atom_style sph");
@@ -291,15 +291,11 @@ void FixSPHShift::pre_force(int /*vflag*/)
     lambda[i] = 0.0;
     gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
   }
-  const int dim = domain->dimension;
   sums->active = 1;
   sums->nmax = nmax;
   sums->groupbit = groupbit;
   sums->supportbit = support_bit;
-  sums->icut = 1.0 / cut;
-  sums->wnorm = lucy_w_r(0.0, cut, dim);
-  sums->iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
-  sums->anticlump = ANTICLUMP_R;
+  kernel_constants(*sums);
   sums->lambda = lambda;
   sums->gradc = gradc;
   pair_count = sums->count;
@@ -308,6 +304,16 @@ void FixSPHShift::pre_force(int /*vflag*/)
 void FixSPHShift::setup_pre_force(int vflag)
 {
   pre_force(vflag);
+}
+
+// the first pass's kernel constants of support H and spacing ds (no division per pair)
+void FixSPHShift::kernel_constants(sph_common::ShiftSums &s) const
+{
+  const int dim = domain->dimension;
+  s.icut = 1.0 / cut;
+  s.wnorm = lucy_w_r(0.0, cut, dim);
+  s.iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
+  s.anticlump = ANTICLUMP_R;
 }
 
 /* ----------------------------------------------------------------------
@@ -326,10 +332,9 @@ void FixSPHShift::own_sums()
   const int nall = nlocal + atom->nghost;
   const int dim = domain->dimension;
   const double cutsq = cut * cut;
-  const double iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
   // the kernel's constant factors once (no division in the pair loop)
-  const double icut = 1.0 / cut;
-  const double wnorm = lucy_w_r(0.0, cut, dim);
+  sph_common::ShiftSums terms;
+  kernel_constants(terms);
   const double kwfd = lucy_wfd(0.0, cut, dim) / (cut * cut);
   const int newton = force->newton_pair;
   const int inum = list->inum;
@@ -347,7 +352,7 @@ void FixSPHShift::own_sums()
     if (!gi && !si) continue;
     const double vi = si ? mass[type[i]] / rho[i] : 0.0;
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
-    double lam = 0.0, gx = 0.0, gy = 0.0, gz = 0.0;
+    double acc[4] = {0.0, 0.0, 0.0, 0.0};    // i's kernel sum and gradient from its j
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
@@ -361,29 +366,14 @@ void FixSPHShift::own_sums()
       const double rsq = delx * delx + dely * dely + delz * delz;
       if (rsq >= cutsq) continue;
       const double r = sqrt(rsq);
-      const double qr = r * icut, ur = 1.0 - qr;
-      const double w = wnorm * (1.0 + 3.0 * qr) * ur * ur * ur;    // lucy_w_r(r, cut, dim)
-      const double q = w * iwds;
       const double uc = cut - r;
-      const double k = (1.0 + ANTICLUMP_R * q * q * q * q) * (kwfd * uc * uc);    // lucy_wfd(r, cut, dim)
-      if (toi) {
-        const double vj = mass[type[j]] / rho[j];
-        lam += vj * w;
-        gx += vj * k * delx;
-        gy += vj * k * dely;
-        gz += vj * k * delz;
-      }
-      if (toj) {
-        lambda[j] += vi * w;
-        gradc[j][0] -= vi * k * delx;
-        gradc[j][1] -= vi * k * dely;
-        gradc[j][2] -= vi * k * delz;
-      }
+      sph_common::shift_pair(terms, toi, toj, r, kwfd * uc * uc, vi, toi ? mass[type[j]] / rho[j] : 0.0, delx, dely,
+                             delz, acc, lambda[j], gradc[j]);
     }
-    lambda[i] += lam;
-    gradc[i][0] += gx;
-    gradc[i][1] += gy;
-    gradc[i][2] += gz;
+    lambda[i] += acc[0];
+    gradc[i][0] += acc[1];
+    gradc[i][1] += acc[2];
+    gradc[i][2] += acc[3];
   }
 }
 

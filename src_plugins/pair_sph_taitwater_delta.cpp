@@ -276,8 +276,6 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
   int *mask = atom->mask;
   sph_common::ShiftSums *ss = (shift.active && shift.nmax >= nlocal + atom->nghost) ? &shift : nullptr;
   const int sgbit = ss ? ss->groupbit : 0, ssbit = ss ? ss->supportbit : 0;
-  const double sicut = ss ? ss->icut : 0.0, swnorm = ss ? ss->wnorm : 0.0, siwds = ss ? ss->iwds : 0.0;
-  const double sR = ss ? ss->anticlump : 0.0;
   double *slam = ss ? ss->lambda : nullptr;
   double **sgrad = ss ? ss->gradc : nullptr;
 
@@ -305,7 +303,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
     const int sgi = ss && (mask[i] & sgbit);                        // i is shifted: its sums from j
     const int ssi = ss && (mask[i] & ssbit) && rhoi > 0.0;          // i fills j's kernel
     const double svi = ssi ? mi / rhoi : 0.0;
-    double slami = 0.0, sgxi = 0.0, sgyi = 0.0, sgzi = 0.0;
+    double sacc[4] = {0.0, 0.0, 0.0, 0.0};    // i's kernel sum and gradient from its j
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -326,25 +324,9 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
       if (ss) {    // as fix sph/shift's first pass (its support H = this pair's h, checked by the fix)
         const int toi = sgi && (mask[j] & ssbit) && rhoj > 0.0;
         const int toj = ssi && (mask[j] & sgbit) && (newton_pair || j < nlocal);
-        if (toi || toj) {
-          const double qr = r * sicut, ur = 1.0 - qr;
-          const double w = swnorm * (1.0 + 3.0 * qr) * ur * ur * ur;
-          const double q = w * siwds;
-          const double k = (1.0 + sR * q * q * q * q) * wfd;
-          if (toi) {
-            const double vj = mj / rhoj;
-            slami += vj * w;
-            sgxi += vj * k * delx;
-            sgyi += vj * k * dely;
-            sgzi += vj * k * delz;
-          }
-          if (toj) {
-            slam[j] += svi * w;
-            sgrad[j][0] -= svi * k * delx;
-            sgrad[j][1] -= svi * k * dely;
-            sgrad[j][2] -= svi * k * delz;
-          }
-        }
+        if (toi || toj)
+          sph_common::shift_pair(*ss, toi, toj, r, wfd, svi, toi ? mj / rhoj : 0.0, delx, dely, delz, sacc, slam[j],
+                                 sgrad[j]);
       }
 
       const double velx = vxi - v[j][0];
@@ -423,10 +405,10 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
       dneg[i] += negi;
     }
     if (ss) {
-      slam[i] += slami;
-      sgrad[i][0] += sgxi;
-      sgrad[i][1] += sgyi;
-      sgrad[i][2] += sgzi;
+      slam[i] += sacc[0];
+      sgrad[i][0] += sacc[1];
+      sgrad[i][1] += sacc[2];
+      sgrad[i][2] += sacc[3];
     }
   }
   if (LIMIT) limit_finish(ppos, pneg);

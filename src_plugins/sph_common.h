@@ -176,6 +176,29 @@ struct ShiftSums {
   double count = 0.0;      // evaluations done by the pair
 };
 
+// One pair's terms of fix sph/shift's first pass, distance r (< H), kernel derivative wfd = dW/dr / r:
+// the pair's W and its anti-clumping factor; then to i (toi) with V_j and to j (toj) with V_i.
+inline void shift_pair(const ShiftSums &s, int toi, int toj, double r, double wfd, double vi, double vj,
+                       double delx, double dely, double delz, double acc_i[4], double &lam_j, double *grad_j)
+{
+  const double qr = r * s.icut, ur = 1.0 - qr;
+  const double w = s.wnorm * (1.0 + 3.0 * qr) * ur * ur * ur;    // lucy_w_r(r, H, dim)
+  const double q = w * s.iwds;
+  const double k = (1.0 + s.anticlump * q * q * q * q) * wfd;
+  if (toi) {
+    acc_i[0] += vj * w;
+    acc_i[1] += vj * k * delx;
+    acc_i[2] += vj * k * dely;
+    acc_i[3] += vj * k * delz;
+  }
+  if (toj) {
+    lam_j += vi * w;
+    grad_j[0] -= vi * k * delx;
+    grad_j[1] -= vi * k * dely;
+    grad_j[2] -= vi * k * delz;
+  }
+}
+
 }    // namespace sph_common
 }    // namespace LAMMPS_NS
 

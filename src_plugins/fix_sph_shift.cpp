@@ -167,6 +167,9 @@ void FixSPHShift::init()
       error->all(FLERR, "Fix sph/shift sums pair needs one pair style sph/taitwater/delta (alone or in "
                  "hybrid/overlay)");
     sums->active = 0;
+    sums->groupbit = groupbit;    // what does not change during a run, once
+    sums->supportbit = support_bit;
+    kernel_constants(*sums);
   }
 }
 
@@ -286,16 +289,9 @@ void FixSPHShift::pre_force(int /*vflag*/)
 {
   if (!pair_sums || coeff == 0.0) return;
   grow_work();
-  const int nall = atom->nlocal + atom->nghost;
-  for (int i = 0; i < nall; i++) {
-    lambda[i] = 0.0;
-    gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
-  }
+  zero_sums();
   sums->active = 1;
   sums->nmax = nmax;
-  sums->groupbit = groupbit;
-  sums->supportbit = support_bit;
-  kernel_constants(*sums);
   sums->lambda = lambda;
   sums->gradc = gradc;
   pair_count = sums->count;
@@ -304,6 +300,16 @@ void FixSPHShift::pre_force(int /*vflag*/)
 void FixSPHShift::setup_pre_force(int vflag)
 {
   pre_force(vflag);
+}
+
+// the first pass's sums of owned and ghost atoms set to zero
+void FixSPHShift::zero_sums()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) {
+    lambda[i] = 0.0;
+    gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
+  }
 }
 
 // the first pass's kernel constants of support H and spacing ds (no division per pair)
@@ -329,7 +335,6 @@ void FixSPHShift::own_sums()
   int *type = atom->type;
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
   const int dim = domain->dimension;
   const double cutsq = cut * cut;
   // the kernel's constant factors once (no division in the pair loop)
@@ -341,10 +346,7 @@ void FixSPHShift::own_sums()
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  for (int i = 0; i < nall; i++) {
-    lambda[i] = 0.0;
-    gradc[i][0] = gradc[i][1] = gradc[i][2] = 0.0;
-  }
+  zero_sums();
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int gi = mask[i] & groupbit;

@@ -73,6 +73,7 @@ class FixSPHShift : public FixCarriedState {
   void evaluate(int);         // dr from the first pass's sums (OWN: own_sums; PAIR: the pair's)
   void own_sums();            // the first pass over the half list
   void kernel_constants(sph_common::ShiftSums &) const;
+  void zero_sums();
   void finish_sums();         // reverse comm, self term, lambda to the ghosts
   void check_pair_sums();     // sums pair: the pair's = own, at each set-up
   void use_saved();

@@ -3,6 +3,7 @@ particle of a lattice is moved back, a free surface is neither shifted nor expan
 bit-for-bit, 1-vs-2-rank agreement."""
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from lmpsed.engine import Engine
 from test_sph_common import assert_rank_agreement, by_id, few_particles, lucy_dwdr, lucy_w, run_tank_state
@@ -110,6 +111,43 @@ def test_near_surface_shift_is_along_the_surface():
     dr, pos = shift_of(n, (k, 0.2 * DS, 0.0))
     assert dr[k, 0] < -1e-9
     assert dr[k, 1] <= 0.0
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_surface_and_near_surface_counts_equal_a_brute_force_search(dim):
+    # a jittered block of water: surface = kernel sum lambda_i = sum_j V_j W_ij (self included) < 0.95, near =
+    # not surface with a surface particle closer than H; the fix skips atoms far from every surface atom in its
+    # second pass (a grid of cells of edge H), which must not change which particles count as near-surface
+    rng = np.random.default_rng(7)
+    n = 30 if dim == 2 else 16    # 10 / 5 cells of edge H per side: the middle ones are skipped
+    grid = np.stack(np.meshgrid(*[np.arange(n)] * dim, indexing="ij"), -1).reshape(-1, dim) * DS
+    pos = grid + rng.uniform(-0.1, 0.1, grid.shape) * DS    # no surface particle inside
+    rho = 1000.0 + rng.uniform(-5.0, 5.0, len(pos))
+    m = 1000.0 * DS**dim
+    with Engine() as e:
+        few_particles(e, [tuple(p) for p in pos], list(rho), dim=dim, mass=m)
+        e.commands(f"""
+pair_style zero {H}
+pair_coeff * *
+fix 1 all sph
+fix 2 all sph/shift 2.0 {H} {DS} all velocity 1.0
+timestep {DT}
+run 0
+""")
+        counts = [e.lmp.extract_fix("2", 0, 1, k) for k in (1, 2, 3)]
+    pairs = cKDTree(pos).query_pairs(H, output_type="ndarray")
+    i, j = pairs[:, 0], pairs[:, 1]
+    w = lucy_w(np.linalg.norm(pos[i] - pos[j], axis=1), H, dim)
+    lam = m / rho * lucy_w(0.0, H, dim)
+    np.add.at(lam, i, m / rho[j] * w)
+    np.add.at(lam, j, m / rho[i] * w)
+    surf = lam < 0.95
+    near = np.zeros(len(pos), bool)
+    near[i[surf[j]]] = True
+    near[j[surf[i]]] = True
+    near &= ~surf
+    assert 0 < surf.sum() < len(pos) and near.sum() > 0 and (~surf & ~near).sum() > 0
+    assert counts == [surf.sum(), near.sum(), (~surf & ~near).sum()]
 
 
 def test_off_is_plain_lammps_bitwise():

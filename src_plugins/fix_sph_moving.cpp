@@ -38,7 +38,7 @@ using namespace FixConst;
 
 FixSPHMoving::FixSPHMoving(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), dtf(0.0), extrapolate(0), noslip(0), hydro(0), zs(0.0), pback(0.0), fluidbit(0), rho0(0.0), B(0.0), cut(0.0),
-    list(nullptr), sums(nullptr), vwall(nullptr), nmax(0)
+    list(nullptr), sums(nullptr), vwall(nullptr), nmax(0), pairs_build(-1)
 {
   gvec[0] = gvec[1] = gvec[2] = 0.0;
   if ((atom->esph_flag != 1) || (atom->rho_flag != 1) || (atom->vest_flag != 1))
@@ -124,6 +124,37 @@ void FixSPHMoving::pre_force(int)
   if (extrapolate) extrapolate_density();
 }
 
+void FixSPHMoving::collect_pairs()
+{
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  pairs.clear();
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int ib = mask[i] & groupbit, ifl = mask[i] & fluidbit;
+    if (!ib && !ifl) continue;
+    int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (ib && (mask[j] & fluidbit)) {
+        pairs.push_back(i);
+        pairs.push_back(j);
+      } else if (ifl && (mask[j] & groupbit)) {
+        if (!newton_pair && j >= nlocal) continue;    // the owner of j sees this pair too
+        pairs.push_back(j);
+        pairs.push_back(i);
+      }
+    }
+  }
+  pairs_build = neighbor->ncalls;
+}
+
 void FixSPHMoving::extrapolate_density()
 {
   // sums over the fluid neighbours of each of the group's atoms, from a half list: a pair is seen once
@@ -145,55 +176,37 @@ void FixSPHMoving::extrapolate_density()
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   const double cutsq = cut * cut;
-  for (int i = 0; i < nall; i++)
-    for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
+  if (nall > 0) memset(&sums[0][0], 0, sizeof(double) * NSUM * nall);
   double **vest = atom->vest;
 
-  const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int ib = mask[i] & groupbit, ifl = mask[i] & fluidbit;
-    if (!ib && !ifl) continue;
-    int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      int b, f;
-      if (ib && (mask[j] & fluidbit)) {
-        b = i;
-        f = j;
-      } else if (ifl && (mask[j] & groupbit)) {
-        if (!newton_pair && j >= nlocal) continue;    // the owner of j sees this pair too
-        b = j;
-        f = i;
-      } else
-        continue;
-      const double dx = x[b][0] - x[f][0];
-      const double dy = x[b][1] - x[f][1];
-      const double dz = x[b][2] - x[f][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      if (rsq >= cutsq) continue;
-      const double q = sqrt(rsq) / cut;
-      const double u = 1.0 - q;
-      const double w = (1.0 + 3.0 * q) * u * u * u;    // Lucy kernel; its norm cancels
-      const double r = rho[f] / rho0;
-      const double r2 = r * r;
-      const double pf = B * (r2 * r2 * r2 * r - 1.0);
-      sums[b][0] += w;
-      if (hydro) {
-        // the pressure without its hydrostatic part, which has no gradient term (pair sph/split)
-        sums[b][1] += (pf - column.removed(x[f])) * w;
-      } else {
-        sums[b][1] += pf * w;
-        sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
-      }
-      sums[b][3] += vest[f][0] * w;
-      sums[b][4] += vest[f][1] * w;
-      sums[b][5] += vest[f][2] * w;
+  // the pairs of a surface atom and a fluid atom change only when the list is rebuilt: collected then, in
+  // the list's order (the sums add up in the same order as a scan of the whole list would)
+  if (neighbor->ncalls != pairs_build) collect_pairs();
+  const int npairs = static_cast<int>(pairs.size()) / 2;
+  for (int k = 0; k < npairs; k++) {
+    const int b = pairs[2 * k], f = pairs[2 * k + 1];
+    const double dx = x[b][0] - x[f][0];
+    const double dy = x[b][1] - x[f][1];
+    const double dz = x[b][2] - x[f][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    if (rsq >= cutsq) continue;
+    const double q = sqrt(rsq) / cut;
+    const double u = 1.0 - q;
+    const double w = (1.0 + 3.0 * q) * u * u * u;    // Lucy kernel; its norm cancels
+    const double r = rho[f] / rho0;
+    const double r2 = r * r;
+    const double pf = B * (r2 * r2 * r2 * r - 1.0);
+    sums[b][0] += w;
+    if (hydro) {
+      // the pressure without its hydrostatic part, which has no gradient term (pair sph/split)
+      sums[b][1] += (pf - column.removed(x[f])) * w;
+    } else {
+      sums[b][1] += pf * w;
+      sums[b][2] += rho[f] * (gvec[0] * dx + gvec[1] * dy + gvec[2] * dz) * w;
     }
+    sums[b][3] += vest[f][0] * w;
+    sums[b][4] += vest[f][1] * w;
+    sums[b][5] += vest[f][2] * w;
   }
   if (newton_pair) comm->reverse_comm(this);
   for (int i = 0; i < nlocal; i++) {

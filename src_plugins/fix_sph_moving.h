@@ -15,6 +15,8 @@ FixStyle(sph/moving,FixSPHMoving);
 #define LMP_FIX_SPH_MOVING_H
 
 #include "fix.h"
+
+#include <vector>
 #include "sph_common.h"
 
 namespace LAMMPS_NS {
@@ -56,6 +58,9 @@ class FixSPHMoving : public Fix {
   double **vwall;            // noslip viscous: mirrored velocity 2 v - <v_fluid> per owned and ghost atom
   double **sums;             // per atom: sum W, sum p_f W, sum rho_f g.(r_b - r_f) W, sum vest_f W (3)
   int nmax;
+  std::vector<int> pairs;    // (surface atom, fluid atom) index pairs of the half list within reach, in its order
+  bigint pairs_build;        // neighbor->ncalls when pairs was collected (-1: never)
+  void collect_pairs();
   void copy_velocity();
   void half_step_density();
   void extrapolate_density();

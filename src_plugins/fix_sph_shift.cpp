@@ -49,6 +49,7 @@
 
 #include "sph_common.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -455,18 +456,21 @@ void FixSPHShift::evaluate(int how)
 
   // pass 2: the direction to the surface neighbours (n_i = sum over surface j of W_ij (x_j - x_i)) of
   // the group atoms that are not surface atoms themselves
-  for (int i = 0; i < nall; i++) {
-    nsum[i][0] = nsum[i][1] = nsum[i][2] = nsum[i][3] = 0.0;
-  }
+  if (nall > 0) memset(&nsum[0][0], 0, sizeof(double) * 4 * nall);
+  // the surface flags as bytes: the scan below reads one per neighbour, from an array that stays in cache
+  surface.resize(nall);
+  for (int i = 0; i < nall; i++) surface[i] = lambda[i] < lambda_s;    // only group atoms can be (lambda 1)
+  const unsigned char *surf = surface.data();
+  mark_near_surface(surf, nall);
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    if (!(mask[i] & groupbit)) continue;
-    const int surf_i = lambda[i] < lambda_s;
+    if (!(mask[i] & groupbit) || !near[i]) continue;    // no surface atom within reach: nothing to add
+    const unsigned char surf_i = surf[i];
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const int surf_j = lambda[j] < lambda_s;    // only group atoms can be (the others' lambda is 1)
+      const unsigned char surf_j = surf[j];
       if (surf_i == surf_j || (surf_i && !newton && j >= nlocal)) continue;
       const double delx = x[j][0] - x[i][0];
       const double dely = x[j][1] - x[i][1];
@@ -536,6 +540,79 @@ void FixSPHShift::evaluate(int how)
   last[1] = all[0];
   last[2] = all[1];
   last[3] = all[2];
+}
+
+/* ----------------------------------------------------------------------
+   pass 2's filter: near[i] = 1 for the owned atoms that are surface atoms
+   or lie in a cell next to a cell holding one (cells at least the kernel
+   support wide, so every pair within reach with one surface atom is stored
+   under an atom so marked); the other atoms' scans would add nothing
+------------------------------------------------------------------------- */
+
+void FixSPHShift::mark_near_surface(const unsigned char *surf, int nall)
+{
+  double **x = atom->x;
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  near.assign(nlocal, 0);
+  double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.0, 0.0, 0.0};
+  int nsurf = 0;
+  for (int i = 0; i < nall; i++) {
+    if (!surf[i]) continue;
+    if (nsurf++ == 0)
+      for (int k = 0; k < 3; k++) lo[k] = hi[k] = x[i][k];
+    for (int k = 0; k < 3; k++) {
+      lo[k] = std::min(lo[k], x[i][k]);
+      hi[k] = std::max(hi[k], x[i][k]);
+    }
+  }
+  if (nsurf == 0) return;
+  // the grid covers the surface atoms' box and one cell more on each side (an atom outside it is farther
+  // than a cell from every surface atom); cells grow past the support when there would be too many
+  double width = cut;
+  int n[3];
+  bigint ncell;
+  for (;;) {
+    ncell = 1;
+    for (int k = 0; k < 3; k++) {
+      n[k] = (k < dim) ? static_cast<int>((hi[k] - lo[k]) / width) + 3 : 1;
+      ncell *= n[k];
+    }
+    if (ncell <= 8 * static_cast<bigint>(nall) + 4096) break;
+    width *= 2.0;
+  }
+  auto cell_of = [&](const double *xi, int *c) {
+    for (int k = 0; k < 3; k++) {
+      if (k >= dim) {
+        c[k] = 0;
+        continue;
+      }
+      const double f = (xi[k] - lo[k]) / width;
+      // -1 or n: off the grid (farther than a cell from every surface atom)
+      c[k] = (f < -1.0) ? -1 : (f > n[k]) ? n[k] : static_cast<int>(std::floor(f)) + 1;
+    }
+  };
+  cells.assign(ncell, 0);
+  const int dz = (dim == 3) ? 1 : 0;
+  for (int i = 0; i < nall; i++) {
+    if (!surf[i]) continue;
+    int c[3];
+    cell_of(x[i], c);
+    for (int a = c[0] - 1; a <= c[0] + 1; a++)
+      for (int b = c[1] - 1; b <= c[1] + 1; b++)
+        for (int z = c[2] - dz; z <= c[2] + dz; z++) cells[(static_cast<bigint>(z) * n[1] + b) * n[0] + a] = 1;
+  }
+  for (int i = 0; i < nlocal; i++) {
+    if (surf[i]) {
+      near[i] = 1;
+      continue;
+    }
+    int c[3];
+    cell_of(x[i], c);
+    bool inside = true;
+    for (int k = 0; k < 3; k++) inside = inside && c[k] >= 0 && c[k] < n[k];
+    near[i] = inside && cells[(static_cast<bigint>(c[2]) * n[1] + c[1]) * n[0] + c[0]];
+  }
 }
 
 /* ---------------------------------------------------------------------- */

@@ -18,6 +18,8 @@ FixStyle(sph/shift,FixSPHShift);
 #include "restart_common.h"
 #include "sph_common.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixSPHShift : public FixCarriedState {
@@ -61,6 +63,10 @@ class FixSPHShift : public FixCarriedState {
   double **gradc;     // concentration gradient of owned atoms (ghosts: their shares, newton on) [1/m]
   double **nsum;      // sum of W_ij (x_j - x_i) over surface neighbours j, and a flag (any) [m]
   int revmode;        // reverse comm: 0 lambda and gradc, 1 nsum
+  std::vector<unsigned char> surface;    // per owned and ghost atom: 1 if a free-surface atom (pass 2)
+  std::vector<unsigned char> cells;      // pass 2's filter: 1: a cell holds a surface atom, 2: next to one
+  void mark_near_surface(const unsigned char *surf, int nall);
+  std::vector<unsigned char> near;       // per owned atom of the group: its cell is next to a surface atom
   int ready;
   double last[4];     // largest |dr| [m], surface / near-surface / interior counts of the last evaluation
   class NeighList *list;

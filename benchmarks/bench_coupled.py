@@ -1,15 +1,19 @@
 """The project's coupled configurations against plain ``sph/taitwater`` on the same particles, and the 2-rank
 parallel efficiency of a free-surface case, in one command.
 
-    python benchmarks/bench_coupled.py [--repeat 2] [--only WORD ...] [--set KEY=VALUE ...] [--steps N] [--json]
+    python benchmarks/bench_coupled.py [--repeat 5] [--parallel-repeat 2] [--only WORD ...] [--set KEY=VALUE ...]
+                                       [--steps N] [--json]
 
 Each configuration is a case (a case file of the project, or the bed of ``bench_builder``'s kind): its deck is
 written by lmpsed, run through every stage's set-up (a grain held at first is released), and ``steps`` time
 steps are timed (``run N pre no post no`` after a short run-in). The baseline reads the same data file and runs
 plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's density, sound speed and support),
 ``fix sph`` on all that moves, ``fix sph/stationary`` on the boundary particles, gravity, the same time step,
-skin and start-up balance. Ratio = time per step of the configuration / of the baseline, the fastest of
-``--repeat`` round-robin runs of each (the machine may be shared). One rank, one process. ``--set`` changes
+skin and start-up balance. Both run side by side in one process (two LAMMPS instances started from the data
+file in each of ``--repeat`` rounds), their ``steps`` steps in four alternating slices (configuration, baseline,
+baseline, configuration, ...), so that a shared machine's load falls on both alike: ratio = the median over the
+rounds of (configuration's time per step / the baseline's in the same round); ``s_per_step`` and
+``plain_s_per_step`` are the fastest rounds. One rank. ``--set`` changes
 the chosen configurations' case fields as ``lmpsed run --set`` does (e.g. ``fluid.spacing=0.01``: AA3D_shift's
 model on fewer particles), ``--steps`` their timed steps.
 
@@ -166,6 +170,41 @@ def time_plain(folder: Path, deck, system, steps: int) -> float:
         return _timed(e, steps)
 
 
+def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int, slices: int = 4) -> dict:
+    """The configuration and its plain baseline in one process (module docstring): each round starts both from the
+    data file (the baseline drifts from the configuration's state as it runs: plain ``sph/taitwater`` is not
+    the same fluid) and times ``steps`` steps of each in ``slices`` alternating slices; per round the time per
+    step of each, and the median over the rounds of their ratio."""
+    import statistics
+
+    from lmpsed.engine import Engine
+
+    tm, tp = [], []
+    for r in range(rounds):
+        # the baseline needs no plugin style; one instance loads it (LAMMPS keeps one list of loaded plugins)
+        with Engine(plugin=False) as model, Engine(plugin=False) as plain:
+            model.commands(deck.setup_in(folder))
+            for st in deck.stages:      # every stage's set-up (a held grain released), a step each
+                model.commands(deck.stage_commands_in(st, folder))
+                model.command("run 1")
+            plain.commands(plain_deck(folder, deck, system))
+            for e in (model, plain):
+                e.command("run 3")
+            spent = {id(model): 0.0, id(plain): 0.0}
+            n = max(1, steps // slices)
+            for k in range(slices):
+                pair = (model, plain) if (r + k) % 2 == 0 else (plain, model)     # who goes first alternates
+                for e in pair:
+                    t0 = time.perf_counter()
+                    e.command(f"run {n} pre no post no")
+                    spent[id(e)] += time.perf_counter() - t0
+            tm.append(spent[id(model)] / (n * slices))
+            tp.append(spent[id(plain)] / (n * slices))
+    ratios = [a / b for a, b in zip(tm, tp)]
+    return {"s_per_step": min(tm), "plain_s_per_step": min(tp), "ratio_to_plain": statistics.median(ratios),
+            "round_ratios": [round(x, 4) for x in ratios]}
+
+
 def worker(name: str, steps: int, out: str) -> None:
     """Under mpirun: time PARALLEL[name]'s deck on this many ranks (rank 0 writes ``out``)."""
     from lmpsed.engine import is_root, world
@@ -198,9 +237,10 @@ def parallel(name: str, repeat: int) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=5, help="rounds of configuration and baseline side by side")
     ap.add_argument("--only", nargs="+", default=None, help="configurations whose name contains one of these words")
     ap.add_argument("--no-parallel", action="store_true", help="skip the 2-rank efficiency")
+    ap.add_argument("--parallel-repeat", type=int, default=2, help="runs of each rank count (the fastest counts)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="case fields of the configurations")
@@ -219,16 +259,9 @@ def main() -> None:
             _, system, deck = _write(spec, [*ov, *args.set], folder)
             steps = args.steps or steps
             prepared[name] = (folder, system, deck, steps)
-            res[name] = {"particles": system.counts["total"], "steps": steps, "s_per_step": float("inf"),
-                         "plain_s_per_step": float("inf")}
-        for _ in range(args.repeat):      # round robin: configuration and its baseline side by side
-            for name, (folder, system, deck, steps) in prepared.items():
-                res[name]["s_per_step"] = min(res[name]["s_per_step"], time_model(folder, deck, steps))
-                res[name]["plain_s_per_step"] = min(res[name]["plain_s_per_step"],
-                                                    time_plain(folder, deck, system, steps))
-    for r in res.values():
-        r["ratio_to_plain"] = r["s_per_step"] / r["plain_s_per_step"]
-    par = {} if args.no_parallel else {name: parallel(name, args.repeat) for name in PARALLEL}
+            res[name] = {"particles": system.counts["total"], "steps": steps,
+                         **time_side_by_side(folder, deck, system, steps, args.repeat)}
+    par = {} if args.no_parallel else {name: parallel(name, args.parallel_repeat) for name in PARALLEL}
     out = {"configurations": res, "ratio_to_plain": {k: round(v["ratio_to_plain"], 3) for k, v in res.items()},
            "parallel": par, "parallel_efficiency_2": {k: round(v["efficiency"], 3) for k, v in par.items()},
            "cpu": platform.processor() or platform.machine(), "cores": os.cpu_count()}

@@ -5,10 +5,24 @@ way LAMMPS does (``PairStyle(mlj,PairMLJ)`` inside ``#ifdef PAIR_CLASS``). The b
 those declarations, writes the plugin registration (``lammpsplugin_init``) and compiles everything with the
 environment's ``mpicxx`` against the headers shipped in the ``lammps`` wheel. The result is cached under
 ``$LMPSED_CACHE`` (default ``~/.cache/lmpsed``) in a folder keyed on the LAMMPS version and a hash of the
-sources, so a changed source or another LAMMPS rebuilds, and an unchanged one never does.
+sources and the target, so a changed source or another LAMMPS rebuilds, and an unchanged one never does.
+
+The plugin is compiled for the processor it is built on (``-march=native``: its vector units) with
+floating-point contraction off (``-ffp-contract=off``: no fused multiply-add, so that the plugin's sums round as
+LAMMPS' own styles do and stay bitwise equal to them where the tests say so); the AA3D_shift fluid model ran at
+1.23x plain ``sph/taitwater`` against 1.34-1.36x for the generic x86-64 target (docs/speed.md). The cache key
+then holds the processor's signature as well (model and instruction-set flags), so a cache in a home folder
+shared by the nodes of a mixed cluster keeps one build per kind of node instead of loading one that would stop
+on an illegal instruction (the ranks of one job load the build that rank 0 names in the deck: in a job across
+kinds of node, set ``LMPSED_PLUGIN_ARCH`` to a level they share). ``LMPSED_PLUGIN_ARCH`` chooses another
+target: ``generic`` (no ``-march``: the compiler's default, as the ``lammps`` wheel is built) or a value of
+gcc's ``-march`` (e.g. ``x86-64-v3``). ``LMPSED_PLUGIN_CXXFLAGS`` adds compiler flags after lmpsed's own, e.g.
+``-ffp-contract=fast`` (fused multiply-add: 1.09-1.16x on the same model, but forces that cancel exactly, as at
+a cutoff, leave ~1e-18 behind, and the bitwise comparisons with LAMMPS' styles in the tests no longer hold).
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import re
@@ -116,9 +130,62 @@ def registration_source(src: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def arch_flags() -> list[str]:
+    """The target flags (module docstring): ``-march=native`` where the compiler takes it, unless
+    ``LMPSED_PLUGIN_ARCH`` says ``generic`` (no ``-march``) or names another gcc ``-march`` value."""
+    arch = os.environ.get("LMPSED_PLUGIN_ARCH", "native").strip() or "native"
+    if arch == "generic":
+        return []
+    if not re.fullmatch(r"[\w.+-]+", arch):
+        raise ValueError(f"LMPSED_PLUGIN_ARCH={arch!r}: 'native', 'generic' or a gcc -march value (e.g. x86-64-v3)")
+    if arch == "native" and not _compiler_takes(f"-march={arch}"):
+        return []
+    return [f"-march={arch}"]
+
+
+@functools.lru_cache(maxsize=None)
+def _compiler_takes(flag: str) -> bool:
+    """Whether ``mpicxx`` accepts ``flag`` (a compiler without ``-march=native`` builds for its default)."""
+    try:
+        proc = subprocess.run([mpi_bin("mpicxx"), flag, "-x", "c++", "-E", "-o", os.devnull, os.devnull],
+                              capture_output=True, text=True, timeout=60)
+    except (OSError, subprocess.SubprocessError):
+        return False
+    return proc.returncode == 0
+
+
+def extra_flags() -> list[str]:
+    """``LMPSED_PLUGIN_CXXFLAGS``, split as a shell would (module docstring)."""
+    import shlex
+
+    return shlex.split(os.environ.get("LMPSED_PLUGIN_CXXFLAGS", ""))
+
+
+def cpu_signature() -> str:
+    """The processor's model name and instruction-set flags (Linux ``/proc/cpuinfo``; elsewhere what
+    :mod:`platform` knows): what ``-march=native`` compiles for."""
+    import platform
+
+    try:
+        info = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return f"{platform.machine()} {platform.processor()}"
+    keep = []
+    for key in ("vendor_id", "model name", "flags", "Features", "CPU implementer", "CPU part"):
+        m = re.search(rf"^{key}\s*:(.*)$", info, re.M)
+        if m:
+            keep.append(f"{key}:{' '.join(sorted(m.group(1).split()))}")
+    return "\n".join(keep) or platform.machine()
+
+
 def source_hash(src: Path | None = None) -> str:
     src = src or source_dir()
     h = hashlib.sha256()
+    flags = arch_flags()
+    if flags or extra_flags():
+        h.update(" ".join(flags + ["|"] + extra_flags()).encode())
+    if flags == ["-march=native"]:
+        h.update(cpu_signature().encode())
     for f in sorted(list(src.glob("*.cpp")) + list(src.glob("*.h"))):
         h.update(f.name.encode())
         h.update(f.read_bytes())
@@ -137,7 +204,8 @@ def plugin_path(src: Path | None = None) -> Path:
 
 
 def compile_command(sources: list[Path], output: Path, include: list[Path]) -> list[str]:
-    cmd = [mpi_bin("mpicxx"), "-std=c++17", "-O3", "-shared", "-fPIC", "-DLAMMPS_SMALLBIG", "-Wall"]
+    cmd = [mpi_bin("mpicxx"), "-std=c++17", "-O3", *arch_flags(), "-ffp-contract=off", "-shared", "-fPIC",
+           "-DLAMMPS_SMALLBIG", "-Wall", *extra_flags()]
     for inc in include:
         cmd += ["-I", str(inc)]
     return cmd + [str(s) for s in sources] + ["-o", str(output)]

@@ -10,8 +10,9 @@ steps are timed (``run N pre no post no`` after a short run-in). The baseline re
 plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's density, sound speed and support),
 ``fix sph`` on all that moves, ``fix sph/stationary`` on the boundary particles, gravity, the same time step,
 skin and start-up balance. Both run side by side in one process (two LAMMPS instances started from the data
-file in each of ``--repeat`` rounds), their ``steps`` steps in four alternating slices (configuration, baseline,
-baseline, configuration, ...), so that a shared machine's load falls on both alike: ratio = the median over the
+file in each of ``--repeat`` rounds), their ``steps`` steps one after the other (which goes first alternates
+from round to round; the set-up that every ``run`` computes is timed apart and taken off, see
+``time_side_by_side``), so that a shared machine's load falls on both alike: ratio = the median over the
 rounds of (configuration's time per step / the baseline's in the same round); ``s_per_step`` and
 ``plain_s_per_step`` are the fastest rounds. One rank. ``--set`` changes
 the chosen configurations' case fields as ``lmpsed run --set`` does (e.g. ``fluid.spacing=0.01``: AA3D_shift's
@@ -170,14 +171,24 @@ def time_plain(folder: Path, deck, system, steps: int) -> float:
         return _timed(e, steps)
 
 
-def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int, slices: int = 4) -> dict:
-    """The configuration and its plain baseline in one process (module docstring): each round starts both from the
-    data file (the baseline drifts from the configuration's state as it runs: plain ``sph/taitwater`` is not
-    the same fluid) and times ``steps`` steps of each in ``slices`` alternating slices; per round the time per
-    step of each, and the median over the rounds of their ratio."""
+def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> dict:
+    """The configuration and its plain baseline in one process (module docstring). Each round starts both from
+    the data file (plain ``sph/taitwater`` is not the same fluid: its water disorders and slows down as it runs,
+    so it is timed over the first steps only) and times, for each, ``run 0`` and ``run steps`` (both ``pre no
+    post no``): every ``run`` computes the forces once more in its set-up, where the configuration's fixes also
+    check their sums, so the time per step is (t(run steps) - t(run 0)) / steps. Per round the time per step of
+    each, and the median over the rounds of their ratio."""
     import statistics
 
     from lmpsed.engine import Engine
+
+    def per_step(e) -> float:
+        t0 = time.perf_counter()
+        e.command("run 0 pre no post no")
+        t1 = time.perf_counter()
+        e.command(f"run {steps} pre no post no")
+        t2 = time.perf_counter()
+        return ((t2 - t1) - (t1 - t0)) / steps
 
     tm, tp = [], []
     for r in range(rounds):
@@ -190,16 +201,12 @@ def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int, slice
             plain.commands(plain_deck(folder, deck, system))
             for e in (model, plain):
                 e.command("run 3")
-            spent = {id(model): 0.0, id(plain): 0.0}
-            n = max(1, steps // slices)
-            for k in range(slices):
-                pair = (model, plain) if (r + k) % 2 == 0 else (plain, model)     # who goes first alternates
-                for e in pair:
-                    t0 = time.perf_counter()
-                    e.command(f"run {n} pre no post no")
-                    spent[id(e)] += time.perf_counter() - t0
-            tm.append(spent[id(model)] / (n * slices))
-            tp.append(spent[id(plain)] / (n * slices))
+            if r % 2 == 0:              # which goes first alternates
+                tm.append(per_step(model))
+                tp.append(per_step(plain))
+            else:
+                tp.append(per_step(plain))
+                tm.append(per_step(model))
     ratios = [a / b for a, b in zip(tm, tp)]
     return {"s_per_step": min(tm), "plain_s_per_step": min(tp), "ratio_to_plain": statistics.median(ratios),
             "round_ratios": [round(x, 4) for x in ratios]}

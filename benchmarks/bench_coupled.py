@@ -122,6 +122,14 @@ def _timed(e, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
+def start_model(e, folder: Path, deck) -> None:
+    """The configuration's deck in engine ``e``, every stage's set-up (a held grain released) a step each."""
+    e.commands(deck.setup_in(folder))
+    for st in deck.stages:
+        e.commands(deck.stage_commands_in(st, folder))
+        e.command("run 1")
+
+
 def time_model(folder: Path, deck, steps: int, balanced: bool = False) -> float:
     """Time per step of the deck in ``folder``; ``balanced``: after the dynamic balance's first re-cut (the
     deck's ``fix balance``, if it has one, acts every BALANCE_EVERY steps)."""
@@ -129,10 +137,7 @@ def time_model(folder: Path, deck, steps: int, balanced: bool = False) -> float:
     from lmpsed.engine import Engine
 
     with Engine(plugin=False) as e:
-        e.commands(deck.setup_in(folder))
-        for st in deck.stages:      # every stage's set-up (a held grain released), a step each
-            e.commands(deck.stage_commands_in(st, folder))
-            e.command("run 1")
+        start_model(e, folder, deck)
         if balanced and "fix             balance" in deck.setup:
             e.command(f"run {BALANCE_EVERY + 10}")
         return _timed(e, steps)
@@ -163,14 +168,6 @@ def plain_deck(folder: Path, deck, system) -> str:
     return "\n".join(lines)
 
 
-def time_plain(folder: Path, deck, system, steps: int) -> float:
-    from lmpsed.engine import Engine
-
-    with Engine(plugin=True) as e:
-        e.commands(plain_deck(folder, deck, system))
-        return _timed(e, steps)
-
-
 def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> dict:
     """The configuration and its plain baseline in one process (module docstring). Each round starts both from
     the data file (plain ``sph/taitwater`` is not the same fluid: its water disorders and slows down as it runs,
@@ -194,10 +191,7 @@ def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> di
     for r in range(rounds):
         # the baseline needs no plugin style; one instance loads it (LAMMPS keeps one list of loaded plugins)
         with Engine(plugin=False) as model, Engine(plugin=False) as plain:
-            model.commands(deck.setup_in(folder))
-            for st in deck.stages:      # every stage's set-up (a held grain released), a step each
-                model.commands(deck.stage_commands_in(st, folder))
-                model.command("run 1")
+            start_model(model, folder, deck)
             plain.commands(plain_deck(folder, deck, system))
             for e in (model, plain):
                 e.command("run 3")

@@ -182,8 +182,7 @@ def source_hash(src: Path | None = None) -> str:
     src = src or source_dir()
     h = hashlib.sha256()
     flags = arch_flags()
-    if flags or extra_flags():
-        h.update(" ".join(flags + ["|"] + extra_flags()).encode())
+    h.update(" ".join(flags + ["|"] + extra_flags()).encode())
     if flags == ["-march=native"]:
         h.update(cpu_signature().encode())
     for f in sorted(list(src.glob("*.cpp")) + list(src.glob("*.h"))):

@@ -15,9 +15,9 @@ FixStyle(sph/moving,FixSPHMoving);
 #define LMP_FIX_SPH_MOVING_H
 
 #include "fix.h"
+#include "sph_common.h"
 
 #include <vector>
-#include "sph_common.h"
 
 namespace LAMMPS_NS {
 

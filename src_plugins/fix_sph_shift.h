@@ -64,9 +64,8 @@ class FixSPHShift : public FixCarriedState {
   double **nsum;      // sum of W_ij (x_j - x_i) over surface neighbours j, and a flag (any) [m]
   int revmode;        // reverse comm: 0 lambda and gradc, 1 nsum
   std::vector<unsigned char> surface;    // per owned and ghost atom: 1 if a free-surface atom (pass 2)
-  std::vector<unsigned char> cells;      // pass 2's filter: 1: a cell holds a surface atom, 2: next to one
-  void mark_near_surface(const unsigned char *surf, int nall);
-  std::vector<unsigned char> near;       // per owned atom of the group: its cell is next to a surface atom
+  std::vector<unsigned char> cells;      // pass 2's filter: 1 for a cell in or next to one holding a surface atom
+  std::vector<unsigned char> near;       // per owned atom: a surface atom, or in a cell marked in cells
   int ready;
   double last[4];     // largest |dr| [m], surface / near-surface / interior counts of the last evaluation
   class NeighList *list;
@@ -81,6 +80,7 @@ class FixSPHShift : public FixCarriedState {
   void kernel_constants(sph_common::ShiftSums &) const;
   void zero_sums();
   void finish_sums();         // reverse comm, self term, lambda to the ghosts
+  void mark_near_surface(const unsigned char *surf, int nall);    // near[] for pass 2
   void check_pair_sums();     // sums pair: the pair's = own, at each set-up
   void use_saved();
   void grow_work();    // dr, lambda, gradc, nsum for atom->nmax atoms

@@ -153,13 +153,25 @@ def plain_deck(folder: Path, deck, system) -> str:
     lines = [ln for ln in keep if not ln.startswith("balance")]
     lines.insert(len([ln for ln in keep if not ln.startswith(("mass", "balance"))]),
                  f"read_data {folder.resolve() / 'particles.data'}")
-    lines += ["group boundary type 2", "group moving subtract all boundary",
-              "pair_style sph/taitwater",
+    # DEM grains are no SPH particles: out of plain's pair loop and not integrated; a resolved grain's surface
+    # particles held like the walls (moving as SPH fluid they would feel the grain atom's mass and blow up)
+    groups = {ln.split()[1]: ln for ln in deck.setup.splitlines()
+              if ln.startswith(("group grains ", "group grain_surface "))}
+    lines += ["group boundary type 2", *groups.values()]
+    held = "boundary"
+    if "grain_surface" in groups:
+        held = "held"
+        lines.append("group held union boundary grain_surface")
+    lines.append(f"group moving subtract all {held}" + (" grains" if "grains" in groups else ""))
+    lines += ["pair_style sph/taitwater",
               f"pair_coeff * * {der['rest_density']:.10g} {der['sound_speed']:.10g} {der['lammps_alpha']:.10g} "
               f"{der['kernel_support']:.10g}",
               f"neighbor {0.3 * der['spacing']:.6g} bin", "neigh_modify every 1 delay 0 check yes"]
     lines += [ln for ln in keep if ln.startswith("balance")]
-    lines += [f"timestep {deck.dt:.10g}", "fix integrate moving sph", "fix wall boundary sph/stationary"]
+    if "grains" in groups:
+        lines.append("neigh_modify exclude group grains all")
+    lines += [f"timestep {deck.dt:.10g}", "fix integrate moving sph",
+              f"fix wall {held} sph/stationary"]
     if gm > 0:
         lines.append(f"fix gravity moving gravity {gm:.10g} vector {g[0] / gm:.10g} {g[1] / gm:.10g} {g[2] / gm:.10g}")
     lines += ["thermo 1000000", "thermo_modify lost ignore"]

@@ -319,8 +319,8 @@ void FixSPHShift::kernel_constants(sph_common::ShiftSums &s) const
   const int dim = domain->dimension;
   s.icut = 1.0 / cut;
   s.wnorm = lucy_w_r(0.0, cut, dim);
-  s.iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
-  s.anticlump = ANTICLUMP_R;
+  const double iwds = 1.0 / lucy_w(spacing * spacing, cut, dim);
+  s.clump = ANTICLUMP_R * (iwds * iwds) * (iwds * iwds);
 }
 
 /* ----------------------------------------------------------------------

@@ -302,7 +302,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
     double fxi = 0.0, fyi = 0.0, fzi = 0.0, drhoi = 0.0, desphi = 0.0, posi = 0.0, negi = 0.0;
     const int sgi = ss && (mask[i] & sgbit);                        // i is shifted: its sums from j
     const int ssi = ss && (mask[i] & ssbit) && rhoi > 0.0;          // i fills j's kernel
-    const double svi = ssi ? mi / rhoi : 0.0;
+    const double svi = ssi ? voli : 0.0;                            // m_i / rho_i (volumes())
     double sacc[4] = {0.0, 0.0, 0.0, 0.0};    // i's kernel sum and gradient from its j
 
     for (int jj = 0; jj < jnum; jj++) {
@@ -325,7 +325,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
         const int toi = sgi && (mask[j] & ssbit) && rhoj > 0.0;
         const int toj = ssi && (mask[j] & sgbit) && (newton_pair || j < nlocal);
         if (toi || toj)
-          sph_common::shift_pair(*ss, toi, toj, r, wfd, svi, toi ? mj / rhoj : 0.0, delx, dely, delz, sacc, slam[j],
+          sph_common::shift_pair(*ss, toi, toj, r, wfd, svi, toi ? vol[j] : 0.0, delx, dely, delz, sacc, slam[j],
                                  sgrad[j]);
       }
 

@@ -169,8 +169,7 @@ struct ShiftSums {
   int supportbit = 0;      // the atoms that fill the kernel (j)
   double icut = 0.0;       // 1 / H
   double wnorm = 0.0;      // W(0) of the Lucy kernel of support H
-  double iwds = 0.0;       // 1 / W(ds)
-  double anticlump = 0.0;  // R
+  double clump = 0.0;      // R / W(ds)^4, the anti-clumping term's factor
   double *lambda = nullptr;
   double **gradc = nullptr;
   double count = 0.0;      // evaluations done by the pair
@@ -181,10 +180,11 @@ struct ShiftSums {
 inline void shift_pair(const ShiftSums &s, int toi, int toj, double r, double wfd, double vi, double vj,
                        double delx, double dely, double delz, double acc_i[4], double &lam_j, double *grad_j)
 {
+  // grouped as short chains of products (these are the loop's longest dependency: 14 in a row before)
   const double qr = r * s.icut, ur = 1.0 - qr;
-  const double w = s.wnorm * (1.0 + 3.0 * qr) * ur * ur * ur;    // lucy_w_r(r, H, dim)
-  const double q = w * s.iwds;
-  const double k = (1.0 + s.anticlump * q * q * q * q) * wfd;
+  const double w = (s.wnorm * (1.0 + 3.0 * qr)) * (ur * ur * ur);    // lucy_w_r(r, H, dim)
+  const double w2 = w * w;
+  const double k = (1.0 + s.clump * (w2 * w2)) * wfd;                // (1 + R (W / W(ds))^4) wfd
   if (toi) {
     acc_i[0] += vj * w;
     acc_i[1] += vj * k * delx;

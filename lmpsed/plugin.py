@@ -9,8 +9,13 @@ sources and the target, so a changed source or another LAMMPS rebuilds, and an u
 
 The plugin is compiled for the processor it is built on (``-march=native``: its vector units) with
 floating-point contraction off (``-ffp-contract=off``: no fused multiply-add, so that the plugin's sums round as
-LAMMPS' own styles do and stay bitwise equal to them where the tests say so); the AA3D_shift fluid model ran at
-1.23x plain ``sph/taitwater`` against 1.34-1.36x for the generic x86-64 target (docs/speed.md). The cache key
+LAMMPS' own styles do and stay bitwise equal to them where the tests say so) and vectors of at most 128 bits
+(``-mprefer-vector-width=128``): with the 256- and 512-bit vectors that ``-march=native`` allows, the processor
+was left in a state in which the SSE code of the ``lammps`` wheel itself (its fixes, neighbour lists, granular
+styles) ran up to 2.5x slower for the rest of the process (a plain ``sph/taitwater`` run after a model run in the
+same process: 1.48 -> 3.66 ms per step; a ``vzeroupper`` in between restored it), and the 2D inlet model was 8 %
+slower. The AA3D_shift fluid model ran 1.23x plain ``sph/taitwater`` at ds = 0.01 m against 1.34-1.36x for the
+generic x86-64 target (docs/speed.md). The cache key
 then holds the processor's signature as well (model and instruction-set flags), so a cache in a home folder
 shared by the nodes of a mixed cluster keeps one build per kind of node instead of loading one that would stop
 on an illegal instruction (the ranks of one job load the build that rank 0 names in the deck: in a job across
@@ -202,9 +207,17 @@ def plugin_path(src: Path | None = None) -> Path:
     return cache_dir() / "plugin" / f"lammps-{lammps_version()}-{source_hash(src)}" / PLUGIN_NAME
 
 
+def narrow_vectors(arch: list[str]) -> list[str]:
+    """``-mprefer-vector-width=128`` with a ``-march`` where the compiler takes it (x86; module docstring)."""
+    flag = "-mprefer-vector-width=128"
+    return [flag] if arch and _compiler_takes(flag) else []
+
+
 def compile_command(sources: list[Path], output: Path, include: list[Path]) -> list[str]:
-    cmd = [mpi_bin("mpicxx"), "-std=c++17", "-O3", *arch_flags(), "-ffp-contract=off", "-shared", "-fPIC",
-           "-DLAMMPS_SMALLBIG", "-Wall", *extra_flags()]
+    arch = arch_flags()
+    # with a -march: vectors of 128 bits at most (module docstring: wider ones left the wheel's SSE code slow)
+    cmd = [mpi_bin("mpicxx"), "-std=c++17", "-O3", *arch, *narrow_vectors(arch),
+           "-ffp-contract=off", "-shared", "-fPIC", "-DLAMMPS_SMALLBIG", "-Wall", *extra_flags()]
     for inc in include:
         cmd += ["-I", str(inc)]
     return cmd + [str(s) for s in sources] + ["-o", str(output)]

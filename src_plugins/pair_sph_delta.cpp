@@ -155,7 +155,7 @@ void PairSPHDelta::volumes()
    atom's sums are kept in registers, the partner's added in memory
 ------------------------------------------------------------------------- */
 
-void PairSPHDelta::gradient_loop()
+template <int RECORD> void PairSPHDelta::gradient_loop()
 {
   double **x = atom->x;
   double *rho = atom->rho;
@@ -166,6 +166,22 @@ void PairSPHDelta::gradient_loop()
   int *ilist = list->ilist;
   int *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  int *nearj = nullptr, nnear = 0;
+  double *nearr = nullptr;
+  if (RECORD) {
+    size_t total = 0;
+    for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
+    if (near_j.size() < total) {
+      near_j.resize(total);
+      near_r.resize(total);
+    }
+    if (near_first.size() < (size_t) inum) {
+      near_first.resize(inum);
+      near_num.resize(inum);
+    }
+    nearj = near_j.data();
+    nearr = near_r.data();
+  }
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -179,18 +195,26 @@ void PairSPHDelta::gradient_loop()
     const double *kfaci = kfac[itype];
     const double *deltai = delta[itype];
     double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0, a5 = 0.0, b0 = 0.0, b1 = 0.0, b2 = 0.0;
+    if (RECORD) near_first[ii] = nnear;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const int jtype = type[j];
-      if (gradient_delta_pairs && deltai[jtype] == 0.0) continue;
+      if (!RECORD && gradient_delta_pairs && deltai[jtype] == 0.0) continue;
       const double delx = xi - x[j][0];
       const double dely = yi - x[j][1];
       const double delz = zi - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
+      if (rsq >= cutsqi[jtype]) continue;
+      const double r = sqrt(rsq);
+      if (RECORD) {
+        nearr[nnear] = r;
+        nearj[nnear++] = j;
+        if (gradient_delta_pairs && deltai[jtype] == 0.0) continue;
+      }
+      if (rsq == 0.0) continue;
 
-      const double u = cuti[jtype] - sqrt(rsq);
+      const double u = cuti[jtype] - r;
       const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, dim)
       const double vj = vol[j];
       const double drho = rho[j] - rhoi;
@@ -210,6 +234,7 @@ void PairSPHDelta::gradient_loop()
         rj[6] += vi * bx;  rj[7] += vi * by;  rj[8] += vi * bz;
       }
     }
+    if (RECORD) near_num[ii] = nnear - near_first[ii];
     double *ri = renorm[i];
     ri[0] += a0; ri[1] += a1; ri[2] += a2;
     ri[3] += a3; ri[4] += a4; ri[5] += a5;
@@ -293,7 +318,8 @@ void PairSPHDelta::gradient_pass()
   grow_work();
   if (nall > 0) memset(&renorm[0][0], 0, sizeof(double) * 9 * nall);
   volumes();
-  gradient_loop();
+  if (record_pairs) gradient_loop<1>();
+  else gradient_loop<0>();
 
   if (newton_pair) comm->reverse_comm(this);
 

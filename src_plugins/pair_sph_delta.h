@@ -15,6 +15,7 @@ PairStyle(sph/delta,PairSPHDelta);
 #include "pair.h"
 
 #include <cmath>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -128,8 +129,15 @@ class PairSPHDelta : public Pair {
   void gradient_pass();
   void volumes();
   void pair_tables(int, int);
-  void gradient_loop();
+  template <int RECORD> void gradient_loop();
   template <int VARIANT> void diffusion_loop();
+  // RECORD (the fused style's ANTUONO): gradient_loop also files every pair of the list within its type pair's
+  // support, in the list's order (near_j; near_first, near_num per list entry ii), so that the force loop that
+  // follows in the same compute() skips the list's pairs beyond it (a third of a list with a skin of 0.3 ds,
+  // each one a distance and a mispredicted branch)
+  int record_pairs = 0;
+  std::vector<int> near_j, near_first, near_num;
+  std::vector<double> near_r;    // their distances
 };
 
 }    // namespace LAMMPS_NS

@@ -87,6 +87,7 @@ void PairSPHTaitwaterDelta::settings(int narg, char **arg)
     error->all(FLERR, "Pair sph/taitwater/delta has the variants molteni, fourtakas (also 'dissipative global') "
                "and antuono; use hybrid/overlay sph/taitwater sph/delta for 'dissipative pair'");
   gradient_delta_pairs = 1;    // antuono: the density gradient over the diffusion's pairs, as sph/delta's list
+  record_pairs = 1;            // antuono: its gradient pass files the pairs within the support for loop()
 }
 
 /* ---------------------------------------------------------------------- */
@@ -278,12 +279,16 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
   const int sgbit = ss ? ss->groupbit : 0, ssbit = ss ? ss->supportbit : 0;
   double *slam = ss ? ss->lambda : nullptr;
   double **sgrad = ss ? ss->gradc : nullptr;
+  // antuono: the pairs within the support that its gradient pass filed in this compute(), in the list's order
+  int *nearj = (VARIANT == ANTUONO && record_pairs) ? near_j.data() : nullptr;
+  const double *nearr = nearj ? near_r.data() : nullptr;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int itype = type[i];
-    int *jlist = firstneigh[i];
-    const int jnum = numneigh[i];
+    int *jlist = nearj ? nearj + near_first[ii] : firstneigh[i];
+    const int jnum = nearj ? near_num[ii] : numneigh[i];
+    const double *rlist = nearj ? nearr + near_first[ii] : nullptr;
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
     const double rhoi = rho[i], pi = prho[i], mi = mass[itype], ci = c0t[itype], voli = vol[i];
@@ -315,7 +320,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
       if (rsq >= cutsqi[jtype]) continue;
 
       const double h = cuti[jtype];
-      const double r = sqrt(rsq);
+      const double r = rlist ? rlist[jj] : sqrt(rsq);
       const double u = h - r;
       const double wfd = kfaci[jtype] * u * u;    // dW/dr / r of the Lucy kernel (lucy_wfd)
       const double mj = mass[jtype];
@@ -433,5 +438,6 @@ void *PairSPHTaitwaterDelta::extract(const char *str, int &dim)
 
 double PairSPHTaitwaterDelta::memory_usage()
 {
-  return PairSPHDelta::memory_usage() + (double) nmaxp * sizeof(double);
+  return PairSPHDelta::memory_usage() + (double) nmaxp * sizeof(double) +
+         (double) (near_j.capacity() + near_first.capacity() + near_num.capacity()) * sizeof(int);
 }

@@ -195,25 +195,8 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
     const double *kfaci = kfac[itype];
     const double *deltai = delta[itype];
     double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0, a5 = 0.0, b0 = 0.0, b1 = 0.0, b2 = 0.0;
-    if (RECORD) near_first[ii] = nnear;
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const int jtype = type[j];
-      if (!RECORD && gradient_delta_pairs && deltai[jtype] == 0.0) continue;
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = zi - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsqi[jtype]) continue;
-      const double r = sqrt(rsq);
-      if (RECORD) {
-        nearr[nnear] = r;
-        nearj[nnear++] = j;
-        if (gradient_delta_pairs && deltai[jtype] == 0.0) continue;
-      }
-      if (rsq == 0.0) continue;
-
+    // one pair's renormalisation sums (j within the support, r > 0)
+    auto sums = [&](int j, int jtype, double delx, double dely, double delz, double r) {
       const double u = cuti[jtype] - r;
       const double wfd = kfaci[jtype] * u * u;    // lucy_wfd(r, h, dim)
       const double vj = vol[j];
@@ -233,8 +216,46 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
         rj[3] += vi * axy; rj[4] += vi * axz; rj[5] += vi * ayz;
         rj[6] += vi * bx;  rj[7] += vi * by;  rj[8] += vi * bz;
       }
+    };
+
+    if (RECORD) {
+      // first the pairs within the support filed without a branch (each one written, kept where in range:
+      // a quarter of the list lies beyond, in no predictable order), then the sums over those
+      const int first = nnear;
+      near_first[ii] = first;
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double delx = xi - x[j][0];
+        const double dely = yi - x[j][1];
+        const double delz = zi - x[j][2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        nearj[nnear] = j;
+        nearr[nnear] = rsq;
+        nnear += (rsq < cutsqi[type[j]]);
+      }
+      near_num[ii] = nnear - first;
+      for (int k = first; k < nnear; k++) {
+        const int j = nearj[k];
+        const double rsq = nearr[k];
+        const double r = sqrt(rsq);
+        nearr[k] = r;
+        const int jtype = type[j];
+        if ((gradient_delta_pairs && deltai[jtype] == 0.0) || rsq == 0.0) continue;
+        sums(j, jtype, xi - x[j][0], yi - x[j][1], zi - x[j][2], r);
+      }
+    } else {
+      for (int jj = 0; jj < jnum; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const int jtype = type[j];
+        if (gradient_delta_pairs && deltai[jtype] == 0.0) continue;
+        const double delx = xi - x[j][0];
+        const double dely = yi - x[j][1];
+        const double delz = zi - x[j][2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
+        sums(j, jtype, delx, dely, delz, sqrt(rsq));
+      }
     }
-    if (RECORD) near_num[ii] = nnear - near_first[ii];
     double *ri = renorm[i];
     ri[0] += a0; ri[1] += a1; ri[2] += a2;
     ri[3] += a3; ri[4] += a4; ri[5] += a5;

@@ -73,6 +73,7 @@ FixGrainSubstep::FixGrainSubstep(LAMMPS *lmp, int narg, char **arg) :
     if (strcmp(arg[iarg], "pair") == 0) {
       if (iarg + 1 >= narg) error->all(FLERR, "Fix grain/substep: pair needs a pair style name");
       pair_name = arg[iarg + 1];
+      pair_named = 1;
       iarg += 2;
     } else if (strcmp(arg[iarg], "disc") == 0) {
       if (domain->dimension != 2) error->all(FLERR, "Fix grain/substep disc requires a 2D simulation");
@@ -149,11 +150,12 @@ void FixGrainSubstep::init()
   valid = 0;
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix grain/substep does its own multiple time stepping: use run_style verlet");
+  // the contact pair (none where there is one grain: then the walls' contacts only)
   contact_pair = force->pair ? force->pair_match(pair_name, 1, 0) : nullptr;
-  if (!contact_pair)
+  if (!contact_pair && pair_named)
     error->all(FLERR, "Fix grain/substep: pair style {} not found (as the pair style or one sub-style of "
                "hybrid/overlay)", pair_name);
-  contact_pair->compute_flag = 0;
+  if (contact_pair) contact_pair->compute_flag = 0;
   walls.clear();
   for (const auto &wid : wall_ids) {
     int iw = modify->find_fix(wid);
@@ -175,7 +177,7 @@ void FixGrainSubstep::set_contact_dt(double d)
   dtsub = d;
   const double dt = update->dt;
   update->dt = d;
-  contact_pair->reset_dt();
+  if (contact_pair) contact_pair->reset_dt();
   for (auto *w : walls) w->init();
   update->dt = dt;
 }
@@ -223,8 +225,10 @@ void FixGrainSubstep::evaluate_contacts(bool walls_apart)
   double **t_keep = atom->torque;
   atom->f = fwork;
   atom->torque = twork;
-  contact_pair->compute(0, 0);
-  if (force->newton_pair) comm->reverse_comm(this);
+  if (contact_pair) {
+    contact_pair->compute(0, 0);
+    if (force->newton_pair) comm->reverse_comm(this);
+  }
   if (walls_apart)
     for (int i = 0; i < nlocal; i++)
       for (int k = 0; k < 3; k++) {

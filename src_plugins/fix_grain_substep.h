@@ -45,6 +45,7 @@ class FixGrainSubstep : public FixCarriedState {
   int nsub;                        // contact evaluations per step
   double inertia;                  // 0.4 sphere, 0.5 disc
   std::string pair_name;           // the contact pair sub-style
+  int pair_named = 0;    // the pair style was named (pair STYLE): it must exist
   std::vector<std::string> wall_ids;
   class Pair *contact_pair;
   std::vector<class Fix *> walls;

@@ -1,6 +1,8 @@
 """The deck's neighbour-list style is a speed choice only: a fluid-grain case whose grain cut-offs (granular contact
-2 r_s, MLJ D_w + r_s) exceed 1.5 times the SPH support gets per-type-pair stencils ('neighbor ... multi'), and its
-forces and density rates at the first step equal those of plain binned lists up to the summation order."""
+2 r_s, where there are two grains or more; MLJ D_w + r_s) exceed 1.5 times the SPH support gets per-type-pair
+stencils ('neighbor ... multi'), and its forces and density rates at the first step equal those of plain binned
+lists up to the summation order. A single grain has no contact pair: no pair granular (whose size-weighted list
+would be a second list build) and binned lists."""
 import numpy as np
 
 from conftest import ROOT
@@ -29,8 +31,24 @@ def first_step(folder, neighbor_style=None):
     return setup, f, drho
 
 
+def neighbor_style(path, tmp_path):
+    _, deck = prepare(load_case(path), tmp_path, str(path))
+    (line,) = [ln for ln in deck.setup.splitlines() if ln.startswith("neighbor ")]
+    return line.split()[-1], deck.setup
+
+
+def test_contacts_choose_multi_and_a_single_grain_has_no_contact_pair(tmp_path):
+    # two grains of r_s = 3 ds (a sphere on its support): contacts 2 r_s = 2 x the support -> multi
+    style, setup = neighbor_style(ROOT / "cases" / "buoyancy" / "B2d_rho2800_ds0.005.toml", tmp_path / "b")
+    assert style == "multi" and "granular" in next(ln for ln in setup.splitlines() if ln.startswith("pair_style"))
+    # one grain: no granular; MLJ's D_w + r_s < 1.5 x the support -> bin, its type left to `* * none`
+    style, setup = neighbor_style(CASE, tmp_path / "aa")
+    assert style == "bin" and "granular" not in next(ln for ln in setup.splitlines() if ln.startswith("pair_style"))
+    assert "pair_coeff * * none" in setup
+
+
 def test_multi_lists_give_the_binned_forces(tmp_path):
-    setup, f_multi, drho_multi = first_step(tmp_path / "multi")
+    setup, f_multi, drho_multi = first_step(tmp_path / "multi", neighbor_style="multi")
     assert any(l.startswith("neighbor ") and l.split()[-1] == "multi" for l in setup.splitlines())
     _, f_bin, drho_bin = first_step(tmp_path / "bin", neighbor_style="bin")
     scale_f = np.abs(f_bin).max()

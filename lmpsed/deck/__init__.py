@@ -24,7 +24,7 @@ import numpy as np
 from ..builder import BOUNDARY, FLUID, System
 from .coupling import coupling_part
 from .fluid import fluid_part
-from .grains import grains_part
+from .grains import contacts_between_grains, grains_part
 from .openbc import openbc_part
 from .outputs import outputs_part
 from .parts import Part, combine, pair_style_lines
@@ -214,7 +214,7 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
     sph_cut = der.get("kernel_support", 0.0)
     mlj_cut = max((g.mlj.get("D_w", 0.0) + g.radius for g in grains if g.mlj), default=0.0)
-    contact_cut = 2.0 * max((g.radius for g in grains), default=0.0)
+    contact_cut = 2.0 * max((g.radius for g in grains), default=0.0) if contacts_between_grains(system) else 0.0
     style = "multi" if sph_cut and max(mlj_cut, contact_cut) > 1.5 * sph_cut else "bin"
     dims = "xyz" if system.dimension == 3 else "xy"
     lines = ([f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"] + part.neighbor

@@ -28,6 +28,15 @@ def granular_model(system: System, wall: bool = False) -> str:
     return wall_model_args(mat, g.radius) if wall else pair_model_args(mat, g.radius)
 
 
+def contacts_between_grains(system: System) -> bool:
+    """Whether the deck needs ``pair granular``: two grains or more (with one there is no pair to compute, and
+    the size-weighted neighbour list that granular requests would double the cost of every list build: 0.65 s
+    against 0.34 s for AA3D_shift's 201,568 particles), or a dry case, whose only pair style it is. A grain's
+    contacts with the walls are fixes (``wall/gran/region``) and need no pair style."""
+    atoms = sum(len(g.centers) for g in system.grains)
+    return atoms >= 2 or (atoms == 1 and system.fluid is None)
+
+
 def grains_part(system: System, dt: float) -> Part:
     part = Part()
     grains = system.grains
@@ -39,11 +48,13 @@ def grains_part(system: System, dt: float) -> Part:
     part.groups.append((40, "group mobile union fluid grains"))
     # the per-type mass is required by hybrid; the per-atom rmass is used
     part.masses += [f"mass {g.type} {g.mass:.12g}" for g in grains]
-    if grains:
+    if contacts_between_grains(system):
         last = FIRST_GRAIN + len(grains) - 1
         types = f"{FIRST_GRAIN}*{last}" if system.fluid is not None else "*"   # dry: all (empty fluid types too)
         part.pair_styles.append((70, "granular"))
         part.pair_coeffs.append((70, f"{types} {types} granular {granular_model(system)}"))
+    elif grains:
+        part.untyped_pairs = True       # the grain's type in no sub-style
     _integration(system, dt, part)
     _series(system, part)
     return part

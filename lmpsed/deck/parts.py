@@ -32,6 +32,7 @@ class Part:
     arrays: list[tuple[str, str]] = field(default_factory=list)          # (series name, compute with a global array)
     stages: dict[float, list[str]] = field(default_factory=dict)        # release time -> commands
     files: dict[str, str] = field(default_factory=dict)                 # further input files
+    untyped_pairs: bool = False     # some atom types have no pair sub-style (hybrid/overlay then, for `* * none`)
 
 
 def combine(parts: list[Part]) -> Part:
@@ -44,6 +45,7 @@ def combine(parts: list[Part]) -> Part:
         for t, cmds in p.stages.items():
             out.stages.setdefault(t, []).extend(cmds)
         out.files.update(p.files)
+        out.untyped_pairs = out.untyped_pairs or p.untyped_pairs
     for name in ("groups", "pair_styles", "pair_coeffs", "fixes", "outputs", "variables"):
         getattr(out, name).sort(key=lambda item: item[0])
     return out
@@ -58,6 +60,6 @@ def pair_style_lines(part: Part) -> tuple[str, list[str]]:
     if not styles:
         raise ValueError("the case has neither fluid nor grains: nothing to simulate")
     coeffs = [f"pair_coeff {c}" for _, c in part.pair_coeffs]
-    if len(styles) == 1:
+    if len(styles) == 1 and not part.untyped_pairs:
         return styles[0], [c.replace(f" {styles[0].split()[0]} ", " ", 1) for c in coeffs]
     return "hybrid/overlay " + " ".join(styles), ["pair_coeff * * none"] + coeffs

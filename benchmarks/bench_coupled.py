@@ -7,9 +7,11 @@ parallel efficiency of a free-surface case, in one command.
 Each configuration is a case (a case file of the project, or the bed of ``bench_builder``'s kind): its deck is
 written by lmpsed, run through every stage's set-up (a grain held at first is released), and ``steps`` time
 steps are timed (``run N pre no post no`` after a short run-in). The baseline reads the same data file and runs
-plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's density, sound speed and support),
-``fix sph`` on all that moves, ``fix sph/stationary`` on the boundary particles, gravity, the same time step,
-skin and start-up balance. Both run side by side in one process (two LAMMPS instances started from the data
+plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's density, sound speed and support;
+wall-wall pairs included, as LAMMPS' examples do, where the configurations exclude them), ``fix sph`` on the
+water, ``fix sph/stationary`` on the boundary particles and on a resolved grain's surface particles, the DEM
+grains out of its pair loop and not integrated (they are no SPH particles), gravity, the same time step, skin
+and start-up balance. Both run side by side in one process (two LAMMPS instances started from the data
 file in each of ``--repeat`` rounds), their ``steps`` steps one after the other (which goes first alternates
 from round to round; the set-up that every ``run`` computes is timed apart and taken off, see
 ``time_side_by_side``), so that a shared machine's load falls on both alike: ratio = the median over the

@@ -14,9 +14,8 @@ LAMMPS' own styles do and stay bitwise equal to them where the tests say so) and
 was left in a state in which the SSE code of the ``lammps`` wheel itself (its fixes, neighbour lists, granular
 styles) ran up to 2.5x slower for the rest of the process (a plain ``sph/taitwater`` run after a model run in the
 same process: 1.48 -> 3.66 ms per step; a ``vzeroupper`` in between restored it), and the 2D inlet model was 8 %
-slower. The AA3D_shift fluid model ran 1.23x plain ``sph/taitwater`` at ds = 0.01 m against 1.34-1.36x for the
-generic x86-64 target (docs/speed.md). The cache key
-then holds the processor's signature as well (model and instruction-set flags), so a cache in a home folder
+slower. The native build ran the AA3D_shift fluid model at ds = 0.01 m 1.09x faster than the generic x86-64
+target (docs/speed.md, December 23). The cache key then holds the processor's signature as well (model and instruction-set flags), so a cache in a home folder
 shared by the nodes of a mixed cluster keeps one build per kind of node instead of loading one that would stop
 on an illegal instruction (the ranks of one job load the build that rank 0 names in the deck: in a job across
 kinds of node, set ``LMPSED_PLUGIN_ARCH`` to a level they share). ``LMPSED_PLUGIN_ARCH`` chooses another

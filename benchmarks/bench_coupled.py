@@ -11,9 +11,10 @@ plain ``sph/taitwater`` on every pair (one ``pair_coeff * *``, the case's densit
 wall-wall pairs included, as LAMMPS' examples do, where the configurations exclude them), ``fix sph`` on the
 water, ``fix sph/stationary`` on the boundary particles and on a resolved grain's surface particles, the DEM
 grains out of its pair loop and not integrated (they are no SPH particles), gravity, the same time step, skin
-and start-up balance. Both run side by side in one process (two LAMMPS instances started from the data
-file in each of ``--repeat`` rounds), their ``steps`` steps one after the other (which goes first alternates
-from round to round; the set-up that every ``run`` computes is timed apart and taken off, see
+and start-up balance. A second, stricter baseline adds the configuration's own pair exclusions to it (the
+wall-wall pairs: ``ratio_to_plain_excluded``). All run side by side in one process (three LAMMPS instances
+started from the data file in each of ``--repeat`` rounds), their ``steps`` steps one after the other (the order
+reverses from round to round; the set-up that every ``run`` computes is timed apart and taken off, see
 ``time_side_by_side``), so that a shared machine's load falls on both alike: ratio = the median over the
 rounds of (configuration's time per step / the baseline's in the same round); ``s_per_step`` and
 ``plain_s_per_step`` are the fastest rounds. One rank. ``--set`` changes
@@ -27,8 +28,8 @@ run with the deck as it is on 1 and on 2 ranks (``mpirun``, this script's ``--wo
 deck's dynamic balance has cut once (where it has one): E_2 = t_1 / (2 t_2) per step.
 
 JSON (``--json``): ``{"configurations": {name: {"particles", "steps", "s_per_step", "plain_s_per_step",
-"ratio_to_plain"}}, "ratio_to_plain": {name: ratio}, "parallel": {case: {"particles", "s_per_step_1",
-"s_per_step_2", "efficiency"}}, "parallel_efficiency_2": {case: E_2}, "cpu": ..., "cores": ...}``.
+"ratio_to_plain", "ratio_to_plain_excluded"}}, "ratio_to_plain": {name: ratio}, "parallel": {case: {"particles",
+"s_per_step_1", "s_per_step_2", "efficiency"}}, "parallel_efficiency_2": {case: E_2}, "cpu": ..., "cores": ...}``.
 """
 from __future__ import annotations
 
@@ -201,23 +202,26 @@ def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> di
         t2 = time.perf_counter()
         return ((t2 - t1) - (t1 - t0)) / steps
 
-    tm, tp = [], []
+    # the stricter baseline: plain with the configuration's own pair exclusions (wall-wall pairs, which plain
+    # computes for nothing)
+    exclusions = [ln for ln in deck.setup.splitlines() if re.match(r"neigh_modify\s+exclude ", ln)]
+    tm, tp, tx = [], [], []
     for r in range(rounds):
-        # the baseline needs no plugin style; one instance loads it (LAMMPS keeps one list of loaded plugins)
-        with Engine(plugin=False) as model, Engine(plugin=False) as plain:
+        # the baselines need no plugin style; one instance loads it (LAMMPS keeps one list of loaded plugins)
+        with Engine(plugin=False) as model, Engine(plugin=False) as plain, Engine(plugin=False) as strict:
             start_model(model, folder, deck)
             plain.commands(plain_deck(folder, deck, system))
-            for e in (model, plain):
+            strict.commands("\n".join([plain_deck(folder, deck, system)] + exclusions))
+            for e in (model, plain, strict):
                 e.command("run 3")
-            if r % 2 == 0:              # which goes first alternates
-                tm.append(per_step(model))
-                tp.append(per_step(plain))
-            else:
-                tp.append(per_step(plain))
-                tm.append(per_step(model))
+            order = [(model, tm), (plain, tp), (strict, tx)]
+            for e, times in (order if r % 2 == 0 else order[::-1]):     # which goes first alternates
+                times.append(per_step(e))
     ratios = [a / b for a, b in zip(tm, tp)]
+    strict_ratios = [a / b for a, b in zip(tm, tx)]
     return {"s_per_step": min(tm), "plain_s_per_step": min(tp), "ratio_to_plain": statistics.median(ratios),
-            "round_ratios": [round(x, 4) for x in ratios]}
+            "round_ratios": [round(x, 4) for x in ratios],
+            "plain_excluded_s_per_step": min(tx), "ratio_to_plain_excluded": statistics.median(strict_ratios)}
 
 
 def worker(name: str, steps: int, out: str) -> None:
@@ -283,10 +287,10 @@ def main() -> None:
     if args.json:
         print(json.dumps(out, indent=1))
         return
-    print(f"{'configuration':58s} {'particles':>9s} {'s/step':>9s} {'plain':>9s} {'ratio':>6s}")
+    print(f"{'configuration':58s} {'particles':>9s} {'s/step':>9s} {'plain':>9s} {'ratio':>6s} {'excl.':>6s}")
     for name, r in res.items():
         print(f"{name:58s} {r['particles']:9d} {r['s_per_step']:9.4f} {r['plain_s_per_step']:9.4f} "
-              f"{r['ratio_to_plain']:6.2f}")
+              f"{r['ratio_to_plain']:6.2f} {r['ratio_to_plain_excluded']:6.2f}")
     for name, r in par.items():
         print(f"2-rank efficiency, {name} ({r['particles']} particles): 1 rank {r['s_per_step_1']:.4f} s/step, "
               f"2 ranks {r['s_per_step_2']:.4f} s/step, E_2 = {r['efficiency']:.2f}")

@@ -184,7 +184,7 @@ def plain_deck(folder: Path, deck, system) -> str:
 
 
 def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> dict:
-    """The configuration and its plain baseline in one process (module docstring). Each round starts both from
+    """The configuration and its two plain baselines in one process (module docstring). Each round starts all from
     the data file (plain ``sph/taitwater`` is not the same fluid: its water disorders and slows down as it runs,
     so it is timed over the first steps only) and times, for each, ``run 0`` and ``run steps`` (both ``pre no
     post no``): every ``run`` computes the forces once more in its set-up, where the configuration's fixes also

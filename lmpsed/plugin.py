@@ -15,8 +15,9 @@ was left in a state in which the SSE code of the ``lammps`` wheel itself (its fi
 styles) ran up to 2.5x slower for the rest of the process (a plain ``sph/taitwater`` run after a model run in the
 same process: 1.48 -> 3.66 ms per step; a ``vzeroupper`` in between restored it), and the 2D inlet model was 8 %
 slower. The native build ran the AA3D_shift fluid model at ds = 0.01 m 1.09x faster than the generic x86-64
-target (docs/speed.md, December 23). The cache key then holds the processor's signature as well (model and instruction-set flags), so a cache in a home folder
-shared by the nodes of a mixed cluster keeps one build per kind of node instead of loading one that would stop
+target (docs/speed.md, December 23). The cache key then holds the processor's signature as well (model and
+instruction-set flags), so a cache in a home folder shared by the nodes of a mixed cluster keeps one build per
+kind of node instead of loading one that would stop
 on an illegal instruction (the ranks of one job load the build that rank 0 names in the deck: in a job across
 kinds of node, set ``LMPSED_PLUGIN_ARCH`` to a level they share). ``LMPSED_PLUGIN_ARCH`` chooses another
 target: ``generic`` (no ``-march``: the compiler's default, as the ``lammps`` wheel is built) or a value of

@@ -175,10 +175,7 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
       near_j.resize(total);
       near_r.resize(total);
     }
-    if (near_first.size() < (size_t) inum) {
-      near_first.resize(inum);
-      near_num.resize(inum);
-    }
+    if (near_first.size() < (size_t) inum + 1) near_first.resize(inum + 1);
     nearj = near_j.data();
     nearr = near_r.data();
   }
@@ -233,7 +230,6 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
         nearr[nnear] = rsq;
         nnear += (rsq < cutsqi[type[j]]);
       }
-      near_num[ii] = nnear - first;
       for (int k = first; k < nnear; k++) {
         const int j = nearj[k];
         const double rsq = nearr[k];
@@ -261,6 +257,7 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
     ri[3] += a3; ri[4] += a4; ri[5] += a5;
     ri[6] += b0; ri[7] += b1; ri[8] += b2;
   }
+  if (RECORD) near_first[inum] = nnear;
 }
 
 /* ----------------------------------------------------------------------

@@ -132,11 +132,11 @@ class PairSPHDelta : public Pair {
   template <int RECORD> void gradient_loop();
   template <int VARIANT> void diffusion_loop();
   // RECORD (the fused style's ANTUONO): gradient_loop also files every pair of the list within its type pair's
-  // support, in the list's order (near_j; near_first, near_num per list entry ii), so that the force loop that
-  // follows in the same compute() skips the list's pairs beyond it (a third of a list with a skin of 0.3 ds,
-  // each one a distance and a mispredicted branch)
+  // support, in the list's order (near_j; list entry ii's from near_first[ii] to near_first[ii + 1]), so that
+  // the force loop that follows in the same compute() skips the list's pairs beyond it (a quarter of a list with
+  // a skin of 0.3 ds, each one a distance and a mispredicted branch)
   int record_pairs = 0;
-  std::vector<int> near_j, near_first, near_num;
+  std::vector<int> near_j, near_first;
   std::vector<double> near_r;    // their distances
 };
 

@@ -287,7 +287,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
     const int i = ilist[ii];
     const int itype = type[i];
     int *jlist = nearj ? nearj + near_first[ii] : firstneigh[i];
-    const int jnum = nearj ? near_num[ii] : numneigh[i];
+    const int jnum = nearj ? near_first[ii + 1] - near_first[ii] : numneigh[i];
     const double *rlist = nearj ? nearr + near_first[ii] : nullptr;
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
@@ -439,5 +439,6 @@ void *PairSPHTaitwaterDelta::extract(const char *str, int &dim)
 double PairSPHTaitwaterDelta::memory_usage()
 {
   return PairSPHDelta::memory_usage() + (double) nmaxp * sizeof(double) +
-         (double) (near_j.capacity() + near_first.capacity() + near_num.capacity()) * sizeof(int);
+         (double) (near_j.capacity() + near_first.capacity()) * sizeof(int) +
+         (double) near_r.capacity() * sizeof(double);
 }

@@ -157,7 +157,9 @@ void PairSPHDelta::volumes()
 
 template <int RECORD> void PairSPHDelta::gradient_loop()
 {
-  double **x = atom->x;
+  // positions and sums as flat arrays (x[3 j + k]: one load less per access than through the row pointers)
+  const double *x = atom->x ? &atom->x[0][0] : nullptr;
+  double *rn = renorm ? &renorm[0][0] : nullptr;
   double *rho = atom->rho;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
@@ -178,6 +180,20 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
     if (near_first.size() < (size_t) inum + 1) near_first.resize(inum + 1);
     nearj = near_j.data();
     nearr = near_r.data();
+    // per i type: its support squared where it is the same for every j type of this style (the filing then
+    // reads no type of j), else -1
+    const int nt = atom->ntypes;
+    uniform_cutsq.assign(nt + 1, -1.0);
+    for (int it = 1; it <= nt; it++) {
+      double c = -1.0;
+      bool same = true;
+      for (int jt = 1; jt <= nt; jt++) {
+        if (!setflag[MIN(it, jt)][MAX(it, jt)]) continue;
+        if (c < 0.0) c = cutsq[it][jt];
+        else if (cutsq[it][jt] != c) same = false;
+      }
+      if (same) uniform_cutsq[it] = c;
+    }
   }
 
   for (int ii = 0; ii < inum; ii++) {
@@ -186,7 +202,7 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
     int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     const double vi = vol[i];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], rhoi = rho[i];
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = x[3 * i + 2], rhoi = rho[i];
     const double *cutsqi = cutsq[itype];
     const double *cuti = cut[itype];
     const double *kfaci = kfac[itype];
@@ -208,7 +224,7 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
       a3 += vj * axy; a4 += vj * axz; a5 += vj * ayz;
       b0 += vj * bx;  b1 += vj * by;  b2 += vj * bz;
       if (newton_pair || j < nlocal) {
-        double *rj = renorm[j];
+        double *rj = rn + 9 * j;
         rj[0] += vi * axx; rj[1] += vi * ayy; rj[2] += vi * azz;
         rj[3] += vi * axy; rj[4] += vi * axz; rj[5] += vi * ayz;
         rj[6] += vi * bx;  rj[7] += vi * by;  rj[8] += vi * bz;
@@ -220,15 +236,29 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
       // a quarter of the list lies beyond, in no predictable order), then the sums over those
       const int first = nnear;
       near_first[ii] = first;
-      for (int jj = 0; jj < jnum; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const double delx = xi - x[j][0];
-        const double dely = yi - x[j][1];
-        const double delz = zi - x[j][2];
-        const double rsq = delx * delx + dely * dely + delz * delz;
-        nearj[nnear] = j;
-        nearr[nnear] = rsq;
-        nnear += (rsq < cutsqi[type[j]]);
+      const double cs = uniform_cutsq[itype];
+      if (cs > 0.0) {
+        for (int jj = 0; jj < jnum; jj++) {
+          const int j = jlist[jj] & NEIGHMASK;
+          const double delx = xi - x[3 * j];
+          const double dely = yi - x[3 * j + 1];
+          const double delz = zi - x[3 * j + 2];
+          const double rsq = delx * delx + dely * dely + delz * delz;
+          nearj[nnear] = j;
+          nearr[nnear] = rsq;
+          nnear += (rsq < cs);
+        }
+      } else {
+        for (int jj = 0; jj < jnum; jj++) {
+          const int j = jlist[jj] & NEIGHMASK;
+          const double delx = xi - x[3 * j];
+          const double dely = yi - x[3 * j + 1];
+          const double delz = zi - x[3 * j + 2];
+          const double rsq = delx * delx + dely * dely + delz * delz;
+          nearj[nnear] = j;
+          nearr[nnear] = rsq;
+          nnear += (rsq < cutsqi[type[j]]);
+        }
       }
       for (int k = first; k < nnear; k++) {
         const int j = nearj[k];
@@ -237,22 +267,22 @@ template <int RECORD> void PairSPHDelta::gradient_loop()
         nearr[k] = r;
         const int jtype = type[j];
         if ((gradient_delta_pairs && deltai[jtype] == 0.0) || rsq == 0.0) continue;
-        sums(j, jtype, xi - x[j][0], yi - x[j][1], zi - x[j][2], r);
+        sums(j, jtype, xi - x[3 * j], yi - x[3 * j + 1], zi - x[3 * j + 2], r);
       }
     } else {
       for (int jj = 0; jj < jnum; jj++) {
         const int j = jlist[jj] & NEIGHMASK;
         const int jtype = type[j];
         if (gradient_delta_pairs && deltai[jtype] == 0.0) continue;
-        const double delx = xi - x[j][0];
-        const double dely = yi - x[j][1];
-        const double delz = zi - x[j][2];
+        const double delx = xi - x[3 * j];
+        const double dely = yi - x[3 * j + 1];
+        const double delz = zi - x[3 * j + 2];
         const double rsq = delx * delx + dely * dely + delz * delz;
         if (rsq >= cutsqi[jtype] || rsq == 0.0) continue;
         sums(j, jtype, delx, dely, delz, sqrt(rsq));
       }
     }
-    double *ri = renorm[i];
+    double *ri = rn + 9 * i;
     ri[0] += a0; ri[1] += a1; ri[2] += a2;
     ri[3] += a3; ri[4] += a4; ri[5] += a5;
     ri[6] += b0; ri[7] += b1; ri[8] += b2;

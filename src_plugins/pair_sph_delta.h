@@ -138,6 +138,7 @@ class PairSPHDelta : public Pair {
   int record_pairs = 0;
   std::vector<int> near_j, near_first;
   std::vector<double> near_r;    // their distances
+  std::vector<double> uniform_cutsq;    // per i type: the support squared where every j type has the same, else -1
 };
 
 }    // namespace LAMMPS_NS

@@ -41,7 +41,7 @@ PairSPHTaitwaterDelta::PairSPHTaitwaterDelta(LAMMPS *lmp) : PairSPHDelta(lmp)
   if (atom->esph_flag != 1)
     error->all(FLERR, "Pair sph/taitwater/delta requires atom attribute energy, e.g. in atom_style sph");
   rho0t = c0t = bt = prho = nullptr;
-  visc = nullptr;
+  visc = mvisc = meps = nullptr;
   nmaxp = 0;
   morris = eddy = split = 0;
   eddy_seen = 0.0;
@@ -55,6 +55,8 @@ PairSPHTaitwaterDelta::~PairSPHTaitwaterDelta()
   memory->destroy(c0t);
   memory->destroy(bt);
   memory->destroy(visc);
+  memory->destroy(mvisc);
+  memory->destroy(meps);
   memory->destroy(prho);
 }
 
@@ -100,9 +102,11 @@ void PairSPHTaitwaterDelta::allocate_tait()
   memory->create(c0t, n + 1, "pair:c0t");
   memory->create(bt, n + 1, "pair:bt");
   memory->create(visc, n + 1, n + 1, "pair:visc");
+  memory->create(mvisc, n + 1, n + 1, "pair:mvisc");
+  memory->create(meps, n + 1, n + 1, "pair:meps");
   for (int i = 0; i <= n; i++) {
     rho0t[i] = c0t[i] = bt[i] = 0.0;
-    for (int j = 0; j <= n; j++) visc[i][j] = 0.0;
+    for (int j = 0; j <= n; j++) visc[i][j] = mvisc[i][j] = meps[i][j] = 0.0;
   }
 }
 
@@ -152,6 +156,9 @@ double PairSPHTaitwaterDelta::init_one(int i, int j)
   delta[j][i] = delta[i][j];
   csound[j][i] = csound[i][j];
   visc[j][i] = visc[i][j];
+  // Monaghan's viscosity with one division per pair: alpha (c_i + c_j) h and 0.01 h^2
+  mvisc[i][j] = mvisc[j][i] = visc[i][j] * (c0t[i] + c0t[j]) * cut[i][j];
+  meps[i][j] = meps[j][i] = 0.01 * cut[i][j] * cut[i][j];
   pair_tables(i, j);
   return cut[i][j];
 }
@@ -291,7 +298,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
     const double *rlist = nearj ? nearr + near_first[ii] : nullptr;
     const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
     const double vxi = v[i][0], vyi = v[i][1], vzi = v[i][2];
-    const double rhoi = rho[i], pi = prho[i], mi = mass[itype], ci = c0t[itype], voli = vol[i];
+    const double rhoi = rho[i], pi = prho[i], mi = mass[itype], voli = vol[i];
     const double *cutsqi = cutsq[itype];
     const double *cuti = cut[itype];
     const double *kfaci = kfac[itype];
@@ -299,6 +306,8 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
     const double *agami = agam[itype];
     const double *deltai = delta[itype];
     const double *visci = visc[itype];
+    const double *mvisci = mvisc[itype];
+    const double *mepsi = meps[itype];
     const double *ecuti = EDDY ? ecut[itype] : nullptr;
     const double *gi = (VARIANT == ANTUONO) ? grad[i] : nullptr;
     const double nui = EDDY ? nut[i] : 0.0;
@@ -317,7 +326,7 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
       const double dely = yi - x[j][1];
       const double delz = zi - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= cutsqi[jtype]) continue;
+      if (!rlist && rsq >= cutsqi[jtype]) continue;    // (the filed pairs are within it)
 
       const double h = cuti[jtype];
       const double r = rlist ? rlist[jj] : sqrt(rsq);
@@ -349,11 +358,9 @@ template <int VARIANT, int MORRIS, int EDDY, int LIMIT> void PairSPHTaitwaterDel
         fvz = velz * fvisc;
       } else {
         // pressure and Monaghan's viscosity (approaching pairs), as sph/taitwater
+        // (sph/taitwater's -alpha (c_i + c_j) mu / (rho_i + rho_j), mu = h dvdr / (r^2 + 0.01 h^2), with one division)
         double fvisc = 0.0;
-        if (dvdr < 0.0) {
-          const double mu = h * dvdr / (rsq + 0.01 * h * h);
-          fvisc = -visci[jtype] * (ci + c0t[jtype]) * mu / (rhoi + rhoj);
-        }
+        if (dvdr < 0.0) fvisc = -(mvisci[jtype] * dvdr) / ((rsq + mepsi[jtype]) * (rhoi + rhoj));
         fpair = -mi * mj * (pi + prho[j] + fvisc) * wfd;
         de = -0.5 * fpair * dvdr;
       }

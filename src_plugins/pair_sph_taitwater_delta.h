@@ -34,6 +34,7 @@ class PairSPHTaitwaterDelta : public PairSPHDelta {
   double *c0t;        // per type: speed of sound [m/s]
   double *bt;         // per type: Tait B = c0^2 rho0 / 7 [Pa]
   double **visc;      // per type pair: Monaghan's alpha as in sph/taitwater [-] (morris: mu [Pa s])
+  double **mvisc, **meps;    // per type pair: alpha (c0_i + c0_j) h [m^2/s] and 0.01 h^2 [m^2] (init_one)
   double *prho;       // per atom: p / rho^2 (owned and ghosts)
   int nmaxp;
   int morris;         // 1: Morris' physical viscosity (sph/taitwater/morris) instead of Monaghan's

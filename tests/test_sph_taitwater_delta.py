@@ -163,6 +163,19 @@ def test_tank_antuono_equals_overlay(fluid_only):
     assert np.abs(plain[2] - over[2]).max() > 1e-6 * np.abs(over[2]).max()
 
 
+def test_tank_antuono_mixed_supports_equals_overlay():
+    """A fluid-wall support smaller than the fluid's (the gradient pass then files the pairs by the type of j,
+    not by one support for all): the same motion as the overlay with the same supports."""
+    h2 = 0.8 * H
+    over = run_tank_state("sph/delta antuono", f"pair_coeff 1 2 sph/taitwater {RHO0} {C0} {ALPHA} {h2}\n"
+                                               f"pair_coeff * * sph/delta 0.1 {H} {C0}\n"
+                                               f"pair_coeff 1 2 sph/delta 0.1 {h2} {C0}")
+    one = run_tank_state("", fused("antuono") + f"\npair_coeff 1 2 {RHO0} {C0} {ALPHA} {h2} 0.1")
+    assert_same_state(over, one)
+    same = run_tank_state("", fused("antuono"))    # and the smaller support matters at this tolerance
+    assert np.abs(same[2] - one[2]).max() > 1e-6 * np.abs(one[2]).max()
+
+
 def test_3d_cluster_antuono_equals_overlay():
     over = cluster_3d(f"pair_style hybrid/overlay sph/taitwater sph/delta antuono\n"
                       f"pair_coeff * * sph/taitwater {RHO0} {C0} {ALPHA} {H}\n"

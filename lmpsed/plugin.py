@@ -9,7 +9,9 @@ sources and the target, so a changed source or another LAMMPS rebuilds, and an u
 
 The plugin is compiled for the processor it is built on (``-march=native``: its vector units) with
 floating-point contraction off (``-ffp-contract=off``: no fused multiply-add, so that the plugin's sums round as
-LAMMPS' own styles do and stay bitwise equal to them where the tests say so) and vectors of at most 128 bits
+LAMMPS' own styles do and stay bitwise equal to them where the tests say so), without ``errno`` from the math
+functions (``-fno-math-errno``: no test and branch after each square root, whose results are the same; the
+AA3D_shift model 2-7 % faster per step, docs/speed.md) and vectors of at most 128 bits
 (``-mprefer-vector-width=128``): with the 256- and 512-bit vectors that ``-march=native`` allows, the processor
 was left in a state in which the SSE code of the ``lammps`` wheel itself (its fixes, neighbour lists, granular
 styles) ran up to 2.5x slower for the rest of the process (a plain ``sph/taitwater`` run after a model run in the
@@ -217,7 +219,7 @@ def compile_command(sources: list[Path], output: Path, include: list[Path]) -> l
     arch = arch_flags()
     # with a -march: vectors of 128 bits at most (module docstring: wider ones left the wheel's SSE code slow)
     cmd = [mpi_bin("mpicxx"), "-std=c++17", "-O3", *arch, *narrow_vectors(arch),
-           "-ffp-contract=off", "-shared", "-fPIC", "-DLAMMPS_SMALLBIG", "-Wall", *extra_flags()]
+           "-ffp-contract=off", "-fno-math-errno", "-shared", "-fPIC", "-DLAMMPS_SMALLBIG", "-Wall", *extra_flags()]
     for inc in include:
         cmd += ["-I", str(inc)]
     return cmd + [str(s) for s in sources] + ["-o", str(output)]

@@ -10,6 +10,7 @@ def test_native_is_the_default_and_generic_builds_without_march(monkeypatch):
     monkeypatch.delenv("LMPSED_PLUGIN_CXXFLAGS", raising=False)
     cmd = plugin.compile_command([plugin.source_dir() / "pair_mlj.cpp"], plugin.source_dir() / "x.o", [])
     assert "-march=native" in cmd and "-ffp-contract=off" in cmd     # this machine's compiler takes it
+    assert "-fno-math-errno" in cmd
     assert "-mprefer-vector-width=128" in cmd                         # no wide vectors: they slowed the wheel's code
     monkeypatch.setenv("LMPSED_PLUGIN_ARCH", "generic")
     cmd = plugin.compile_command([plugin.source_dir() / "pair_mlj.cpp"], plugin.source_dir() / "x.o", [])

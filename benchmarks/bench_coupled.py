@@ -2,7 +2,7 @@
 parallel efficiency of a free-surface case, in one command.
 
     python benchmarks/bench_coupled.py [--repeat 5] [--parallel-repeat 2] [--only WORD ...] [--set KEY=VALUE ...]
-                                       [--steps N] [--json]
+                                       [--steps N] [--chunks K] [--json]
 
 Each configuration is a case (a case file of the project, or the bed of ``bench_builder``'s kind): its deck is
 written by lmpsed, run through every stage's set-up (a grain held at first is released), and ``steps`` time
@@ -14,8 +14,8 @@ grains out of its pair loop and not integrated (they are no SPH particles), grav
 and start-up balance. A second, stricter baseline adds the configuration's own pair exclusions to it (the
 wall-wall pairs: ``ratio_to_plain_excluded``). All run side by side in one process (three LAMMPS instances
 started from the data file in each of ``--repeat`` rounds), their ``steps`` steps one after the other (the order
-reverses from round to round; the set-up that every ``run`` computes is timed apart and taken off, see
-``time_side_by_side``), so that a shared machine's load falls on both alike: ratio = the median over the
+reverses from round to round; the set-up that every ``run`` computes is timed apart and taken off; with
+``--chunks K`` the steps run in K pieces, the three taking turns piece by piece; see ``time_side_by_side``), so that a shared machine's load falls on both alike: ratio = the median over the
 rounds of (configuration's time per step / the baseline's in the same round); ``s_per_step`` and
 ``plain_s_per_step`` are the fastest rounds. One rank. ``--set`` changes
 the chosen configurations' case fields as ``lmpsed run --set`` does (e.g. ``fluid.spacing=0.01``: AA3D_shift's
@@ -183,24 +183,27 @@ def plain_deck(folder: Path, deck, system) -> str:
     return "\n".join(lines)
 
 
-def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> dict:
+def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int, chunks: int = 1) -> dict:
     """The configuration and its two plain baselines in one process (module docstring). Each round starts all from
     the data file (plain ``sph/taitwater`` is not the same fluid: its water disorders and slows down as it runs,
     so it is timed over the first steps only) and times, for each, ``run 0`` and ``run steps`` (both ``pre no
     post no``): every ``run`` computes the forces once more in its set-up, where the configuration's fixes also
-    check their sums, so the time per step is (t(run steps) - t(run 0)) / steps. Per round the time per step of
-    each, and the median over the rounds of their ratio."""
+    check their sums, so the time per step is (t(run steps) - t(run 0)) / steps. ``chunks`` > 1: the steps in
+    that many pieces, the three taking turns piece by piece (a machine whose speed changes within seconds then
+    slows all three alike). Per round the time per step of each, and the median over the rounds of their ratio."""
     import statistics
 
     from lmpsed.engine import Engine
 
-    def per_step(e) -> float:
+    def seconds(e, n: int) -> float:
         t0 = time.perf_counter()
         e.command("run 0 pre no post no")
         t1 = time.perf_counter()
-        e.command(f"run {steps} pre no post no")
+        e.command(f"run {n} pre no post no")
         t2 = time.perf_counter()
-        return ((t2 - t1) - (t1 - t0)) / steps
+        return (t2 - t1) - (t1 - t0)
+
+    pieces = [steps // chunks + (1 if k < steps % chunks else 0) for k in range(chunks)]
 
     # the stricter baseline: plain with the configuration's own pair exclusions (wall-wall pairs, which plain
     # computes for nothing)
@@ -215,8 +218,12 @@ def time_side_by_side(folder: Path, deck, system, steps: int, rounds: int) -> di
             for e in (model, plain, strict):
                 e.command("run 3")
             order = [(model, tm), (plain, tp), (strict, tx)]
-            for e, times in (order if r % 2 == 0 else order[::-1]):     # which goes first alternates
-                times.append(per_step(e))
+            total = {id(e): 0.0 for e, _ in order}
+            for k, n in enumerate(pieces):
+                for e, _ in (order if (r + k) % 2 == 0 else order[::-1]):     # which goes first alternates
+                    total[id(e)] += seconds(e, n)
+            for e, times in order:
+                times.append(total[id(e)] / steps)
     ratios = [a / b for a, b in zip(tm, tp)]
     strict_ratios = [a / b for a, b in zip(tm, tx)]
     return {"s_per_step": min(tm), "plain_s_per_step": min(tp), "ratio_to_plain": statistics.median(ratios),
@@ -264,8 +271,12 @@ def main() -> None:
     ap.add_argument("--worker", help=argparse.SUPPRESS)
     ap.add_argument("--set", nargs="+", default=[], metavar="KEY=VALUE", help="case fields of the configurations")
     ap.add_argument("--steps", type=int, help="timed steps per configuration (default: each one's own)")
+    ap.add_argument("--chunks", type=int, default=1,
+                    help="the timed steps in this many pieces, configuration and baselines taking turns")
     ap.add_argument("--out", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.chunks < 1:
+        ap.error(f"--chunks {args.chunks}: must be >= 1")
     if args.worker:
         worker(args.worker, args.steps, args.out)
         return
@@ -277,9 +288,11 @@ def main() -> None:
             folder = Path(tmp) / f"c{i}"
             _, system, deck = _write(spec, [*ov, *args.set], folder)
             steps = args.steps or steps
+            if args.chunks > steps:
+                ap.error(f"--chunks {args.chunks} is more than the {steps} timed steps of {name!r}")
             prepared[name] = (folder, system, deck, steps)
             res[name] = {"particles": system.counts["total"], "steps": steps,
-                         **time_side_by_side(folder, deck, system, steps, args.repeat)}
+                         **time_side_by_side(folder, deck, system, steps, args.repeat, args.chunks)}
     par = {} if args.no_parallel else {name: parallel(name, args.parallel_repeat) for name in PARALLEL}
     out = {"configurations": res, "ratio_to_plain": {k: round(v["ratio_to_plain"], 3) for k, v in res.items()},
            "parallel": par, "parallel_efficiency_2": {k: round(v["efficiency"], 3) for k, v in par.items()},

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import shutil
 import statistics
 import subprocess
@@ -41,10 +40,7 @@ def one(so: str, case: str, overrides: list[str], steps: int, folder: Path, mine
         if so == "plain":
             e.commands(bc.plain_deck(folder, deck, system))
         else:
-            e.commands(re.sub(r"plugin load\s+\S+", f"plugin load {Path(so).resolve()}", deck.setup_in(folder)))
-            for st in deck.stages:
-                e.commands(deck.stage_commands_in(st, folder))
-                e.command("run 1")
+            bc.start_model(e, folder, deck, plugin=so)
         e.command("run 3")
         mine.touch()
         while not other.exists():

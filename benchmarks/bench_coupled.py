@@ -15,10 +15,10 @@ and start-up balance. A second, stricter baseline adds the configuration's own p
 wall-wall pairs: ``ratio_to_plain_excluded``). All run side by side in one process (three LAMMPS instances
 started from the data file in each of ``--repeat`` rounds), their ``steps`` steps one after the other (the order
 reverses from round to round; the set-up that every ``run`` computes is timed apart and taken off; with
-``--chunks K`` the steps run in K pieces, the three taking turns piece by piece; see ``time_side_by_side``), so that a shared machine's load falls on both alike: ratio = the median over the
-rounds of (configuration's time per step / the baseline's in the same round); ``s_per_step`` and
-``plain_s_per_step`` are the fastest rounds. One rank. ``--set`` changes
-the chosen configurations' case fields as ``lmpsed run --set`` does (e.g. ``fluid.spacing=0.01``: AA3D_shift's
+``--chunks K`` the steps run in K pieces, the three taking turns piece by piece; see ``time_side_by_side``), so
+that a shared machine's load falls on all alike: ratio = the median over the rounds of (configuration's time per
+step / the baseline's in the same round); ``s_per_step`` and ``plain_s_per_step`` are the fastest rounds. One
+rank. ``--set`` changes the chosen configurations' case fields as ``lmpsed run --set`` does (e.g. ``fluid.spacing=0.01``: AA3D_shift's
 model on fewer particles), ``--steps`` their timed steps.
 
 Parallel efficiency: the 2D dam break (``cases/dambreak/dambreak_2d.toml`` at ``fluid.spacing`` = 0.001 m,
@@ -125,9 +125,13 @@ def _timed(e, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
-def start_model(e, folder: Path, deck) -> None:
-    """The configuration's deck in engine ``e``, every stage's set-up (a held grain released) a step each."""
-    e.commands(deck.setup_in(folder))
+def start_model(e, folder: Path, deck, plugin: str | None = None) -> None:
+    """The configuration's deck in engine ``e``, every stage's set-up (a held grain released) a step each;
+    ``plugin``: the path of another build of the plugin to load instead of the deck's."""
+    setup = deck.setup_in(folder)
+    if plugin:
+        setup = re.sub(r"plugin load\s+\S+", f"plugin load {Path(plugin).resolve()}", setup)
+    e.commands(setup)
     for st in deck.stages:
         e.commands(deck.stage_commands_in(st, folder))
         e.command("run 1")

@@ -31,8 +31,8 @@ def granular_model(system: System, wall: bool = False) -> str:
 def contacts_between_grains(system: System) -> bool:
     """Whether the deck needs ``pair granular``: two grains or more (with one there is no pair to compute, and
     the size-weighted neighbour list that granular requests would double the cost of every list build: 0.65 s
-    against 0.30 s for AA3D_shift's 201,568 particles, with binned lists), or a dry case, whose only pair style it is. A grain's
-    contacts with the walls are fixes (``wall/gran/region``) and need no pair style."""
+    against 0.30 s for AA3D_shift's 201,568 particles, with binned lists), or a dry case, whose only pair style
+    it is. A grain's contacts with the walls are fixes (``wall/gran/region``) and need no pair style."""
     atoms = sum(len(g.centers) for g in system.grains)
     return atoms >= 2 or (atoms == 1 and system.fluid is None)
 

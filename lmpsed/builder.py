@@ -328,7 +328,11 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
         surface_of_water = surf if surface_of_water is None else max(surface_of_water, surf)
         rho = _hydrostatic(pts[:, up], surf, rho0, B, g) if b.get("hydrostatic", True) else np.full(len(pts), rho0)
         xs.append(pts), types.append(np.full(len(pts), FLUID)), rhos.append(rho)
-        vs.append(np.tile((list(b.get("velocity") or []) + [0.0] * 3)[:3], (len(pts), 1)))
+        vel = np.tile((list(b.get("velocity") or []) + [0.0] * 3)[:3], (len(pts), 1))
+        if b.get("profile"):
+            zs, fs = zip(*b["profile"])
+            vel *= np.interp(pts[:, up], zs, fs)[:, None]
+        vs.append(vel)
     for i, q in enumerate(case.inflow, start=1):
         pts, rho, vel, spec = _inflow_buffer(case, q, i, B, g)
         surface_of_water = max(surface_of_water if surface_of_water is not None else -math.inf, spec["surface"])

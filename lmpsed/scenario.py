@@ -9,7 +9,7 @@ hand, the deck generator computes them from these physical parameters):
                  out-of-plane axis, so a flume's slope is a tilted gravity: direction = (sin a, -cos a))
 ``[fluid]``      SPH water: rest_density, sound_speed, spacing (ds), smoothing_ratio (h/ds), alpha
                  (artificial viscosity), viscosity ("artificial" or "morris" with dynamic_viscosity), and
-                 ``[[fluid.blocks]]`` of water (lo, hi, hydrostatic, surface)
+                 ``[[fluid.blocks]]`` of water (lo, hi, hydrostatic, surface, velocity, profile)
 ``[tank]``       shorthand for a rectangular tank: water block + side walls of fixed particles + a bottom of
                  the chosen kind (particles, mlj or kgrad); expands into fluid blocks and walls
 ``[[walls]]``    walls: ``kind = "particles"`` (layers of fixed fluid particles filling ``region``),
@@ -111,12 +111,21 @@ class FluidBlock(Strict):
     hydrostatic: bool = True
     surface: float | None = None   # free-surface height for the hydrostatic density (default: block top)
     velocity: Vec | None = None    # m/s, the block's initial velocity (default at rest)
+    # [[height, factor], ...]: the velocity times a piecewise-linear factor of the height (constant beyond the
+    # ends), e.g. a log-law start of a flume; as [[inflow]]'s profile
+    profile: list[Annotated[list[float], Field(min_length=2, max_length=2)]] | None = None
 
     @model_validator(mode="after")
     def _check(self):
         for i, (a, b) in enumerate(zip(self.lo, self.hi)):
             if not b > a:
                 raise ValueError(f"hi[{i}] = {b} must be greater than lo[{i}] = {a} (positive size)")
+        if self.profile is not None:
+            z = [p[0] for p in self.profile]
+            if len(z) < 2 or any(b <= a for a, b in zip(z, z[1:])):
+                raise ValueError("profile: at least 2 [height, factor] pairs with increasing heights")
+            if self.velocity is None:
+                raise ValueError("profile: needs the block's velocity (the profile's factors multiply it)")
         return self
 
 

@@ -75,6 +75,12 @@ SCHEMA = [
 ]
 SCHEMA[14] = ("fluid block velocity of the wrong dimension", lambda d: (d.pop("tank"), d["fluid"].update(
     blocks=[{"lo": [0.0, 0.0], "hi": [0.1, 0.1], "velocity": [0.4]}])), "fluid.blocks.0.velocity must have 2 components")
+SCHEMA.append(("fluid block profile without velocity", lambda d: (d.pop("tank"), d["fluid"].update(
+    blocks=[{"lo": [0.0, 0.0], "hi": [0.1, 0.1], "profile": [[0.0, 0.0], [0.1, 1.0]]}])),
+    "profile: needs the block's velocity"))
+SCHEMA.append(("fluid block profile with falling heights", lambda d: (d.pop("tank"), d["fluid"].update(
+    blocks=[{"lo": [0.0, 0.0], "hi": [0.1, 0.1], "velocity": [0.4, 0.0], "profile": [[0.1, 0.0], [0.0, 1.0]]}])),
+    "profile: at least 2 [height, factor] pairs with increasing heights"))
 
 # geometry the schema accepts but the builder refuses
 GEOMETRY = [

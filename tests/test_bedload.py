@@ -184,6 +184,24 @@ def test_block_stats():
     assert mean == 2.0 and err == pytest.approx(np.std([1.0, 3.0], ddof=1) / math.sqrt(2))
 
 
+def test_log_law_start():
+    # the 3D unresolved files start the water at u = (u_* / kappa) ln(30 y / k_s) above the bed's top (k_s = 2.5 d,
+    # u_* = sqrt(g H S)), at rest below; the lattice rows of the built water against the formula (between the
+    # profile's points the interpolation is linear in y, the log law concave: at most the chord's error)
+    case = load_case(CASES / "3d_unresolved_theta0.17.toml")
+    system = build_system(case)
+    fluid = system.type == 1
+    z, u = system.x[fluid, 2], system.v[fluid]
+    top, S = case.fluid.turbulence_bed, math.tan(case.gravity.slope)
+    ustar = math.sqrt(9.81 * cases.DEPTH * S)
+    assert np.all(u[z <= top + 2.5 * cases.DIAMETER / 30.0] == 0.0) and np.all(u[:, 1:] == 0.0)
+    above = z > top + 0.002
+    law = ustar / 0.41 * np.log(30.0 * (z[above] - top) / (2.5 * cases.DIAMETER))
+    assert np.allclose(u[above, 0], law, rtol=0.03)
+    assert u[above, 0].min() < law.min() * 1.03 and np.all(u[above, 0] <= law * (1 + 1e-9))   # chords lie below
+    assert u[z > top, 0].mean() == pytest.approx(cases.log_law_mean_velocity(S), rel=0.1)
+
+
 def test_case_files_are_the_generators(tmp_path):
     assert_generated_case_files(CASES, cases.write_case_files, tmp_path)
 

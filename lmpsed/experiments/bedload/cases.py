@@ -21,6 +21,10 @@ The choices, with their reasons:
 - ``*_unresolved_*``: the same with ``coupling.method = "unresolved"`` (pair sph/dem/drag: the grains immersed in
   the water's lattice, each with the pressure-gradient force -V grad p and Dallavalle's drag of the water's
   Shepard velocity, the water the opposite force; nothing calibrated);
+- the 3D ``*_unresolved_*`` files (the 3D sweep, December 24): Di Felice's hindrance (``coupling.hindrance``; the
+  2D sweep with it moved 7 times more grains at theta = 0.26 than without), the water started at the log law of
+  the momentum balance's u_* over the bed (:func:`log_law_start`; from rest the 3D water had reached 0.54 m/s of
+  the log law's 1.48 m/s after 2.3 s at theta = 0.25, still rising), cfl 0.125 (the settling cases' value);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -76,6 +80,19 @@ def log_law_mean_velocity(slope: float) -> float:
     return math.sqrt(G * DEPTH * slope) * 2.5 * math.log(11.0 * DEPTH / (2.5 * DIAMETER))
 
 
+def log_law_start(slope: float, bed_top: float, points: int = 12) -> tuple[list, list]:
+    """The water's initial velocity: u(y) = (u_* / kappa) ln(30 y / k_s) above the bed's top (y = z - bed_top,
+    k_s = 2.5 d, u_* = sqrt(g H S), kappa = 0.41; its depth average is :func:`log_law_mean_velocity`), at rest
+    below y = k_s / 30, as a block's ``velocity`` (u_* along x) and ``profile`` ([height, u / u_*] at ``points``
+    heights spaced geometrically from k_s / 30 to H)."""
+    ks, kappa = 2.5 * DIAMETER, 0.41
+    ustar = math.sqrt(G * DEPTH * slope)
+    y0 = ks / 30.0
+    ys = np.geomspace(y0, DEPTH, points)
+    prof = [[round(bed_top, 6), 0.0]] + [[round(bed_top + y, 6), round(math.log(y / y0) / kappa, 6)] for y in ys]
+    return [round(ustar, 6), 0.0, 0.0], prof
+
+
 def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> dict:
     ds = 0.5 * DIAMETER
     L, W = LENGTH[dim], WIDTH[dim]
@@ -89,6 +106,7 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
     n_up = int(round((surface + 0.02) / (0.5 * ds)))
     name = f"bedload_{dim}d{'' if coupling == 'mlj' else '_' + coupling}_theta{theta:g}"
     h = 1.5 * ds
+    sweep3d = dim == 3 and coupling == "unresolved"     # the 3D unresolved sweep's choices (module docstring)
     return {
         "case": {"name": name, "dimension": dim,
                  "description": f"bed-load flume, {dim}D, Shields number {theta:g} (slope {S:.4g}, depth {DEPTH} m)",
@@ -100,7 +118,8 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
                   "viscosity": "morris", "dynamic_viscosity": 1.0e-3,
                   "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas",
                   "turbulence": "mixing_length", "turbulence_bed": bed_top, "turbulence_depth": DEPTH,
-                  "blocks": [{"lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, surface), "surface": surface}]},
+                  "blocks": [{"lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, surface), "surface": surface,
+                              **(dict(zip(("velocity", "profile"), log_law_start(S, bed_top))) if sweep3d else {})}]},
         "walls": [{"kind": "mlj", "grains": False, "psi_eq": 0.5, "water_column": surface,
                    "region": {"style": "plane", "point": vec(0.0, 0.0, 0.0), "normal": vec(0.0, 0.0, 1.0)}}],
         "grains": [{"kind": "lattice", "lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, DIAMETER), "spacing": DIAMETER,
@@ -109,9 +128,9 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
         "material": MATERIAL,
         "coupling": ({"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
                       "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1}
-                     if coupling == "mlj" else {"method": coupling}),
+                     if coupling == "mlj" else {"method": coupling, **({"hindrance": "di_felice"} if sweep3d else {})}),
         # 3D: the spheres' contact time (t_c/20 = 9.8e-6 s) would set the step; sub-stepped, the water's CFL does
-        "run": {"time": TIME, "cfl": 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5,
+        "run": {"time": TIME, "cfl": 0.125 if sweep3d else 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5,
                 **({"grain_substeps": "auto"} if dim == 3 else {})},
         "output": {"profiles": [{"name": "column", "start": vec(L / 14.0, W / 2.0, 0.25 * ds),
                                  "end": vec(L * 13.0 / 14.0, W / 2.0, (n_up - 0.5) * 0.5 * ds),

@@ -105,6 +105,13 @@ class Region(Strict):
         return self
 
 
+def _check_profile(profile) -> None:
+    """A [[height, factor], ...] profile (fluid blocks, inlets): at least two points, heights increasing."""
+    z = [p[0] for p in profile]
+    if len(z) < 2 or any(b <= a for a, b in zip(z, z[1:])):
+        raise ValueError("profile: at least 2 [height, factor] pairs with increasing heights")
+
+
 class FluidBlock(Strict):
     lo: Vec
     hi: Vec
@@ -121,9 +128,7 @@ class FluidBlock(Strict):
             if not b > a:
                 raise ValueError(f"hi[{i}] = {b} must be greater than lo[{i}] = {a} (positive size)")
         if self.profile is not None:
-            z = [p[0] for p in self.profile]
-            if len(z) < 2 or any(b <= a for a, b in zip(z, z[1:])):
-                raise ValueError("profile: at least 2 [height, factor] pairs with increasing heights")
+            _check_profile(self.profile)
             if self.velocity is None:
                 raise ValueError("profile: needs the block's velocity (the profile's factors multiply it)")
         return self
@@ -239,9 +244,7 @@ class Inflow(Strict):
             if not b > a:
                 raise ValueError(f"hi[{i}] = {b} must be greater than lo[{i}] = {a} (positive size)")
         if self.profile is not None:
-            z = [p[0] for p in self.profile]
-            if len(z) < 2 or any(b <= a for a, b in zip(z, z[1:])):
-                raise ValueError("profile: at least 2 [height, factor] pairs with increasing heights")
+            _check_profile(self.profile)
         return self
 
 

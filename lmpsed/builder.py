@@ -138,7 +138,7 @@ class System:
         np.savez_compressed(folder / "system.npz", **{k: getattr(self, k) for k in self.ARRAYS})
 
 
-SAVED_COUPLING_DEFAULTS = {"hindrance": "none"}    # system.coupling's fields added since systems were first saved
+SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False}    # system.coupling's fields added since systems were first saved
 
 
 def load_system(folder) -> System:
@@ -289,7 +289,7 @@ def _settings(case: Case, system: System) -> None:
         system.fluid.water_level = None     # set by _add_fluid
     c = case.coupling
     system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode,
-                                      hindrance=c.hindrance)
+                                      hindrance=c.hindrance, fixed_grains_drag=c.fixed_grains_drag)
     m = case.material
     system.material = {"poisson": m.poisson, "friction": m.friction, "rolling_friction": m.rolling_friction,
                        "restitution": m.restitution, "impact_velocity": m.impact_velocity}

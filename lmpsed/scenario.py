@@ -379,6 +379,7 @@ class Coupling(Strict):
     # fluid fraction, from the grains' solid fraction around it; src_plugins/pair_sph_dem_drag.md) or "none"
     # (a single grain's)
     hindrance: Literal["none", "di_felice"] = "none"
+    fixed_grains_drag: bool = False   # unresolved: fixed grains (a rough base) hold the water in their pores by drag
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)

@@ -365,3 +365,19 @@ def test_hindrance_in_the_deck_and_a_run_saved_before_the_field(tmp_path):
     del saved["coupling"]["hindrance"]
     (tmp_path / "system.json").write_text(json.dumps(saved))
     assert [s for _, s in coupling_part(load_system(tmp_path)).pair_styles] == ["sph/dem/drag gradient corrected"]
+
+
+@pytest.mark.parametrize("held", [False, True])
+def test_fixed_base_in_the_drag(held):
+    # coupling.fixed_grains_drag puts the fixed base's type in pair sph/dem/drag (its drag holds the water in the
+    # base's pores), otherwise only the mobile grains' type; a system saved before the field builds without it
+    from lmpsed.builder import load_system
+    from lmpsed.deck.coupling import coupling_part
+
+    case = load_case(CASES / "3d_unresolved_theta0.17.toml", [f"coupling.fixed_grains_drag={str(held).lower()}"])
+    system = build_system(case)
+    fixed = {g.type for g in system.grains if g.fixed}
+    mobile = {g.type for g in system.grains if not g.fixed}
+    coupled = {int(c.split()[1]) for _, c in coupling_part(system).pair_coeffs if "sph/dem/drag" in c}
+    assert coupled == (fixed | mobile if held else mobile) and fixed and mobile
+    assert load_case(CASES / "3d_unresolved_theta0.17.toml").coupling.fixed_grains_drag   # the 3D sweep's choice

@@ -22,13 +22,15 @@ def coupling_part(system: System) -> Part:
 def _unresolved(system: System, part: Part) -> None:
     """Immersed grains (pair sph/dem/drag): pressure-gradient force and drag from the water around each grain, the
     drag's reaction on the water (reaction drag, the style's default); nu for the grain Reynolds number is the
-    water's (Morris viscosity) or 1e-6 m^2/s. Fixed grains take no part (a base under the water's floor: with them
-    in it, a 2D periodic flume over a base lost a particle through its floor within 0.2 s, without them it ran)."""
+    water's (Morris viscosity) or 1e-6 m^2/s. Fixed grains take no part unless ``coupling.fixed_grains_drag`` (a
+    base under the water's floor: with them in it, a 2D periodic flume over a base lost a particle through its floor
+    within 0.2 s, without them it ran; in the 3D flume they hold the water in the base's pores, which otherwise
+    slides over the frictionless floor)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     hindrance = " hindrance difelice" if system.coupling.hindrance == "di_felice" else ""
     part.pair_styles.append((60, "sph/dem/drag gradient corrected" + hindrance))   # exact for a linear pressure field
-    for g in (g for g in system.grains if not g.fixed):
+    for g in (g for g in system.grains if not g.fixed or system.coupling.fixed_grains_drag):
         part.pair_coeffs.append((60, f"{FLUID} {g.type} sph/dem/drag {der['kernel_support']:.10g} "
                                      f"{f.rest_density:.10g} {f.sound_speed:.10g} {nu:.10g}"))
 

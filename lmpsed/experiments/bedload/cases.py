@@ -24,7 +24,9 @@ The choices, with their reasons:
 - the 3D ``*_unresolved_*`` files (the 3D sweep, December 24): Di Felice's hindrance (``coupling.hindrance``; the
   2D sweep with it moved 7 times more grains at theta = 0.26 than without), the water started at the log law of
   the momentum balance's u_* over the bed (:func:`log_law_start`; from rest the 3D water had reached 0.54 m/s of
-  the log law's 1.48 m/s after 2.3 s at theta = 0.25, still rising), cfl 0.125 (the settling cases' value);
+  the log law's 1.48 m/s after 2.3 s at theta = 0.25, still rising), cfl 0.125 (the settling cases' value), and
+  the fixed base in the drag (``coupling.fixed_grains_drag``: without it the water in the base's pores slid over
+  the frictionless floor, accelerating at 0.35 m/s^2 to 0.41 m/s in 1.1 s at theta = 0.25; with it 0.04 m/s);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -128,7 +130,9 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
         "material": MATERIAL,
         "coupling": ({"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
                       "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1}
-                     if coupling == "mlj" else {"method": coupling, **({"hindrance": "di_felice"} if sweep3d else {})}),
+                     if coupling == "mlj" else {"method": coupling,
+                                                       **({"hindrance": "di_felice", "fixed_grains_drag": True}
+                                                          if sweep3d else {})}),
         # 3D: the spheres' contact time (t_c/20 = 9.8e-6 s) would set the step; sub-stepped, the water's CFL does
         "run": {"time": TIME, "cfl": 0.125 if sweep3d else 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5,
                 **({"grain_substeps": "auto"} if dim == 3 else {})},

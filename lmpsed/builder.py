@@ -138,7 +138,8 @@ class System:
         np.savez_compressed(folder / "system.npz", **{k: getattr(self, k) for k in self.ARRAYS})
 
 
-SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False}    # system.coupling's fields added since systems were first saved
+# system.coupling's fields added since systems were first saved
+SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False}
 
 
 def load_system(folder) -> System:
@@ -330,8 +331,7 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
         xs.append(pts), types.append(np.full(len(pts), FLUID)), rhos.append(rho)
         vel = np.tile((list(b.get("velocity") or []) + [0.0] * 3)[:3], (len(pts), 1))
         if b.get("profile"):
-            zs, fs = zip(*b["profile"])
-            vel *= np.interp(pts[:, up], zs, fs)[:, None]
+            vel *= profile_factor(b["profile"], pts[:, up])[:, None]
         vs.append(vel)
     for i, q in enumerate(case.inflow, start=1):
         pts, rho, vel, spec = _inflow_buffer(case, q, i, B, g)
@@ -357,6 +357,13 @@ def _add_fluid(case: Case, system: System) -> tuple[list, list]:
     return blocks, laws
 
 
+def profile_factor(profile, heights) -> np.ndarray:
+    """A [[height, factor], ...] profile (fluid blocks, inlets) at ``heights``: piecewise linear, constant beyond
+    its ends."""
+    zs, fs = zip(*profile)
+    return np.interp(heights, zs, fs)
+
+
 def vertical_gravity(case: Case) -> float:
     """The gravity component along -up (m/s^2): g cos(slope) in a tilted flume, which sets the hydrostatic density
     (4.39); the along-flow component drives the flow and does not compress the water."""
@@ -373,10 +380,7 @@ def _inflow_buffer(case: Case, q, index: int, B: float, g: float):
     ncol = int(round((q.hi[0] - q.lo[0]) / ds))
     surf = q.surface if q.surface is not None else q.hi[up]
     rho = _hydrostatic(pts[:, up], surf, rho0, B, g)
-    factor = np.ones(len(pts))
-    if q.profile:
-        zs, fs = zip(*q.profile)
-        factor = np.interp(pts[:, up], zs, fs)
+    factor = profile_factor(q.profile, pts[:, up]) if q.profile else np.ones(len(pts))
     vel = np.zeros((len(pts), 3))
     vel[:, 0] = q.velocity * factor
     spec = {"index": index, "lo": list(q.lo), "hi": list(q.hi), "plane": q.lo[0] + ncol * ds, "length": ncol * ds,

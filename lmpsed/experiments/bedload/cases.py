@@ -109,6 +109,8 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
     name = f"bedload_{dim}d{'' if coupling == 'mlj' else '_' + coupling}_theta{theta:g}"
     h = 1.5 * ds
     sweep3d = dim == 3 and coupling == "unresolved"     # the 3D unresolved sweep's choices (module docstring)
+    start = dict(zip(("velocity", "profile"), log_law_start(S, bed_top))) if sweep3d else {}
+    unresolved = {"method": coupling, **({"hindrance": "di_felice", "fixed_grains_drag": True} if sweep3d else {})}
     return {
         "case": {"name": name, "dimension": dim,
                  "description": f"bed-load flume, {dim}D, Shields number {theta:g} (slope {S:.4g}, depth {DEPTH} m)",
@@ -120,8 +122,7 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
                   "viscosity": "morris", "dynamic_viscosity": 1.0e-3,
                   "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas",
                   "turbulence": "mixing_length", "turbulence_bed": bed_top, "turbulence_depth": DEPTH,
-                  "blocks": [{"lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, surface), "surface": surface,
-                              **(dict(zip(("velocity", "profile"), log_law_start(S, bed_top))) if sweep3d else {})}]},
+                  "blocks": [{"lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, surface), "surface": surface, **start}]},
         "walls": [{"kind": "mlj", "grains": False, "psi_eq": 0.5, "water_column": surface,
                    "region": {"style": "plane", "point": vec(0.0, 0.0, 0.0), "normal": vec(0.0, 0.0, 1.0)}}],
         "grains": [{"kind": "lattice", "lo": vec(0.0, 0.0, 0.0), "hi": vec(L, W, DIAMETER), "spacing": DIAMETER,
@@ -130,9 +131,7 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
         "material": MATERIAL,
         "coupling": ({"method": "mlj", "d_w0_over_h": (h - 0.5 * DIAMETER) / h, "psi_eq": 0.5,
                       "reference_force": RHO_F * G * DEPTH * ds ** (dim - 1), "friction": 0.1, "friction_slope": 0.1}
-                     if coupling == "mlj" else {"method": coupling,
-                                                       **({"hindrance": "di_felice", "fixed_grains_drag": True}
-                                                          if sweep3d else {})}),
+                     if coupling == "mlj" else unresolved),
         # 3D: the spheres' contact time (t_c/20 = 9.8e-6 s) would set the step; sub-stepped, the water's CFL does
         "run": {"time": TIME, "cfl": 0.125 if sweep3d else 0.0625, "output_interval": OUTPUT, "thermo_interval": 0.5,
                 **({"grain_substeps": "auto"} if dim == 3 else {})},

@@ -139,7 +139,7 @@ class System:
 
 
 # system.coupling's fields added since systems were first saved
-SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False}
+SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False, "lift_coefficient": 0.0}
 
 
 def load_system(folder) -> System:
@@ -290,7 +290,8 @@ def _settings(case: Case, system: System) -> None:
         system.fluid.water_level = None     # set by _add_fluid
     c = case.coupling
     system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode,
-                                      hindrance=c.hindrance, fixed_grains_drag=c.fixed_grains_drag)
+                                      hindrance=c.hindrance, fixed_grains_drag=c.fixed_grains_drag,
+                                      lift_coefficient=c.lift_coefficient)
     m = case.material
     system.material = {"poisson": m.poisson, "friction": m.friction, "rolling_friction": m.rolling_friction,
                        "restitution": m.restitution, "impact_velocity": m.impact_velocity}

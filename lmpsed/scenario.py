@@ -380,6 +380,9 @@ class Coupling(Strict):
     # (a single grain's)
     hindrance: Literal["none", "di_felice"] = "none"
     fixed_grains_drag: bool = False   # unresolved: fixed grains (a rough base) hold the water in their pores by drag
+    # unresolved: C_L of the shear lift 0.5 rho C_L A (u_top^2 - u_bottom^2) on each grain (Wiberg & Smith 1985,
+    # Water Resour. Res. 21: C_L = 0.2), from the water's velocity gradient at the grain; 0 = no lift
+    lift_coefficient: Annotated[float, Field(ge=0, le=2)] = 0.0
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)

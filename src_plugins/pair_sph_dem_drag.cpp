@@ -24,6 +24,11 @@
    unit depth). Grains are the atoms with radius > 0, fluid atoms those
    with radius 0 (atom_style hybrid sphere sph, SPH particles as points).
 
+   With "lift C_L" the shear lift of Wiberg & Smith (1985) is added,
+   F_L = 2 rho0 C_L A r (t - (t.e) e), t = G^T u_r, e = u_r/|u_r|, G the
+   water's (corrected) velocity gradient at the grain: in a shear flow
+   0.5 rho0 C_L A (u_top^2 - u_bottom^2).
+
    With "hindrance difelice" the drag is multiplied by eps^-chi (Di Felice
    1994, Int. J. Multiphase Flow 20, eq. 9 and 13), eps = 1 - phi the fluid
    fraction at the grain: pass 0 gives each fluid atom the solid fraction
@@ -68,6 +73,7 @@ PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
   corrected = 0;
   react_all = 0;
   hindrance = 0;
+  lift = 0.0;
   comm_what = COMM_SUMS;
   phif = nullptr;
   cut = rho0 = csound = visc = bcoef = nullptr;
@@ -287,6 +293,14 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     s[SRHO] += w * r0;
     s[SNU] += w * visc[itype][jtype];
     if (hindrance) s[SPHI] += w * phif[fl];
+    if (lift > 0.0) {
+      for (int a = 0; a < 3; a++) {
+        const double va = v[fl][a] * vwfd;
+        s[GVXX + 3 * a] += va * delx;
+        s[GVXX + 3 * a + 1] += va * dely;
+        s[GVXX + 3 * a + 2] += va * delz;
+      }
+    }
     // M = sum_j V_j (x_j - x_g) (x) grad_g W = -sum_j V_j wfd del (x) del (~ identity in the bulk)
     s[MXX] -= vwfd * delx * delx;
     s[MYY] -= vwfd * dely * dely;
@@ -324,9 +338,32 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
       cdrag *= difelice_factor(eps, speed, ri, nue);
     }
     const double frac = (s[S] < 1.0) ? s[S] : 1.0;
-    const double fx = frac * (-vi * gpx + cdrag * urx);
-    const double fy = frac * (-vi * gpy + cdrag * ury);
-    const double fz = frac * (-vi * gpz + cdrag * urz);
+    double flx = 0.0, fly = 0.0, flz = 0.0;
+    if (lift > 0.0 && speed > 0.0) {
+      // the fluid's velocity gradient G_ab = dv_a/dx_b at the grain (corrected as the pressure gradient), then
+      // the shear lift 0.5 rho C_L A (|u_r(x + r n)|^2 - |u_r(x - r n)|^2) = 2 rho C_L A r n . G^T u_r over the
+      // directions n normal to u_r: F_L = 2 rho C_L A r (t - (t . e) e), t = G^T u_r, e = u_r / |u_r|
+      const double ubar[3] = {s[SVX] * sinv, s[SVY] * sinv, s[SVZ] * sinv};
+      const double ur[3] = {urx, ury, urz};
+      double t[3] = {0.0, 0.0, 0.0};
+      for (int a = 0; a < 3; a++) {
+        double gx = s[GVXX + 3 * a] - ubar[a] * s[G0X];
+        double gy = s[GVXX + 3 * a + 1] - ubar[a] * s[G0Y];
+        double gz = s[GVXX + 3 * a + 2] - ubar[a] * s[G0Z];
+        if (corrected) renormalise(s, dim, gx, gy, gz);
+        t[0] += ur[a] * gx;
+        t[1] += ur[a] * gy;
+        t[2] += ur[a] * gz;
+      }
+      const double te = (t[0] * urx + t[1] * ury + t[2] * urz) / (speed * speed);
+      const double cl = 2.0 * rho0e * lift * ai * ri;
+      flx = cl * (t[0] - te * urx);
+      fly = cl * (t[1] - te * ury);
+      flz = (dim == 3) ? cl * (t[2] - te * urz) : 0.0;
+    }
+    const double fx = frac * (-vi * gpx + cdrag * urx + flx);
+    const double fy = frac * (-vi * gpy + cdrag * ury + fly);
+    const double fz = frac * (-vi * gpz + cdrag * urz + flz);
     f[i][0] += fx;
     f[i][1] += fy;
     f[i][2] += fz;
@@ -383,8 +420,9 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
   corrected = 0;
   react_all = 0;
   hindrance = 0;
+  lift = 0.0;
   const char *use = "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] "
-                    "[reaction drag|all] [hindrance none|difelice]";
+                    "[reaction drag|all] [hindrance none|difelice] [lift C_L]";
   if (narg % 2) error->all(FLERR, use);
   for (int a = 0; a < narg; a += 2) {
     if (strcmp(arg[a], "gradient") == 0 && strcmp(arg[a + 1], "plain") == 0)
@@ -399,6 +437,10 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
       hindrance = 0;
     else if (strcmp(arg[a], "hindrance") == 0 && strcmp(arg[a + 1], "difelice") == 0)
       hindrance = 1;
+    else if (strcmp(arg[a], "lift") == 0) {
+      lift = utils::numeric(FLERR, arg[a + 1], false, lmp);
+      if (lift < 0.0) error->all(FLERR, "Pair sph/dem/drag: lift C_L = {} must be >= 0", lift);
+    }
     else
       error->all(FLERR, use);
   }

@@ -22,7 +22,7 @@ class PairSPHDEMDrag : public Pair {
  public:
   // per-grain sums of pass 1 (reverse-communicated with newton on)
   enum { S = 0, SVX, SVY, SVZ, SP, GPX, GPY, GPZ, G0X, G0Y, G0Z, SRHO, SNU, MXX, MYY, MZZ, MXY, MXZ, MYZ, SPHI,
-         NSUM };
+         GVXX, GVXY, GVXZ, GVYX, GVYY, GVYZ, GVZX, GVZY, GVZZ, NSUM };   // GV_ab: sum V_j v_j,a grad_b W
   static constexpr double SMIN = 1.0e-6;   // no force on a grain with a smaller Shepard sum
 
   PairSPHDEMDrag(class LAMMPS *);
@@ -52,6 +52,7 @@ class PairSPHDEMDrag : public Pair {
  protected:
   int react_all;      // 1: the water takes -F (drag and pressure-gradient force); 0: -F_drag only (model B)
   int hindrance;      // 1: Di Felice's hindrance from the local solid fraction (pass 0)
+  double lift;        // C_L of the shear lift 0.5 rho C_L A (u_top^2 - u_bottom^2) (Wiberg & Smith 1985); 0: none
   int comm_what;      // which per-atom array the forward / reverse communication carries (COMM_*)
   enum { COMM_SUMS, COMM_REACT, COMM_PHI };
   double *phif;       // per atom (fluid): sum over grains of V_g W, the solid fraction at the fluid atom

@@ -381,3 +381,25 @@ def test_fixed_base_in_the_drag(held):
     coupled = {int(c.split()[1]) for _, c in coupling_part(system).pair_coeffs if "sph/dem/drag" in c}
     assert coupled == (fixed | mobile if held else mobile) and fixed and mobile
     assert load_case(CASES / "3d_unresolved_theta0.17.toml").coupling.fixed_grains_drag   # the 3D sweep's choice
+
+
+def test_lift_in_the_deck(tmp_path):
+    # coupling.lift_coefficient > 0 adds "lift C_L" to pair sph/dem/drag (0: none, as before; a system saved before
+    # the field builds without it); a negative value is refused, the field named
+    import json
+
+    from lmpsed.builder import load_system
+    from lmpsed.deck.coupling import coupling_part
+
+    case = load_case(CASES / "3d_unresolved_theta0.17.toml", ["coupling.lift_coefficient=0.2"])
+    system = build_system(case)
+    assert [s for _, s in coupling_part(system).pair_styles] == [
+        "sph/dem/drag gradient corrected hindrance difelice lift 0.2"]
+    system.save(tmp_path)
+    saved = json.loads((tmp_path / "system.json").read_text())
+    del saved["coupling"]["lift_coefficient"]
+    (tmp_path / "system.json").write_text(json.dumps(saved))
+    assert [s for _, s in coupling_part(load_system(tmp_path)).pair_styles] == [
+        "sph/dem/drag gradient corrected hindrance difelice"]
+    with pytest.raises(Exception, match="lift_coefficient"):
+        load_case(CASES / "3d_unresolved_theta0.17.toml", ["coupling.lift_coefficient=-0.1"])

@@ -38,7 +38,7 @@ def dallavalle_cd(re):
 # system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
 # ---------------------------------------------------------------------------------------------------------
 def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all",
-          hindrance="none"):
+          hindrance="none", lift=0.0):
     """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone), run 0.
     swap: the fluid is type 2 and the grains type 1."""
     dim = sysd["dim"]
@@ -74,7 +74,7 @@ neighbor 0.002 bin
     for name, vals in (("radius", radius), ("rho", rho), ("rmass", rmass)):
         e.lmp.scatter_atoms(name, 1, 1, (ctypes.c_double * n)(*vals.tolist()))
     e.commands(pair or f"""
-pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction} hindrance {hindrance}
+pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction} hindrance {hindrance} lift {lift}
 pair_coeff * * none
 pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {H} {RHO0} {C0} {NU}
 """)
@@ -122,7 +122,7 @@ def grain_volume(r, dim):
     return 4 / 3 * np.pi * r**3 if dim == 3 else np.pi * r**2
 
 
-def reference(sysd, gradient="plain", hindrance=False):
+def reference(sysd, gradient="plain", hindrance=False, lift=0.0):
     """The force of every atom from the formulas of pair_sph_dem_drag.md, written out in numpy."""
     dim = sysd["dim"]
     xf, xg, vf, vg, rg = sysd["xf"], sysd["xg"], sysd["vf"], sysd["vg"], sysd["rg"]
@@ -147,10 +147,12 @@ def reference(sysd, gradient="plain", hindrance=False):
         with np.errstate(invalid="ignore", divide="ignore"):
             gw = np.where(r[:, None] > 0, lucy_dwdr(r, H, dim)[:, None] * d / r[:, None], 0.0)
         gradp = ((vol * (p - pbar))[:, None] * gw).sum(0)
+        gradv = ((vol[:, None] * (vf - uf))[:, :, None] * gw[:, None, :]).sum(0)   # G_ab = dv_a / dx_b
         if gradient == "corrected":
             m = -(vol[:, None, None] * d[:, :, None] * gw[:, None, :]).sum(0)   # sum V (x_j - x_g) (x) grad W
             if np.linalg.det(m) >= (1e-3 if dim == 3 else 1e-2):
                 gradp = np.linalg.solve(m, gradp)
+                gradv = np.linalg.solve(m, gradv.T).T
         ur = uf - vg[g]
         speed = np.linalg.norm(ur)
         vi = 4 / 3 * np.pi * rg[g] ** 3 if dim == 3 else np.pi * rg[g] ** 2
@@ -160,6 +162,9 @@ def reference(sysd, gradient="plain", hindrance=False):
             phi = (w * phif).sum() / s
             eps = 1 - phi if dim == 3 else 1 - 2 / np.sqrt(np.pi * np.sqrt(3)) * phi**1.5
             drag = drag * difelice(eps, 2 * rg[g] * speed / NU)
+        if lift > 0 and speed > 0:   # 2 rho C_L A r (t - (t.e) e), t = G^T u_r: Wiberg & Smith's over the normals
+            t, e = gradv.T @ ur, ur / speed
+            drag = drag + 2 * RHO0 * lift * ai * rg[g] * (t - (t @ e) * e)
         fg[g] = min(s, 1.0) * (-vi * gradp + drag)
         ff -= fg[g] * (w / s)[:, None]
     return ff, fg, shep
@@ -367,6 +372,74 @@ def test_hindrance_reference_and_momentum(dim):
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
 
 
+# ---------------------------------------------------------------------------------------------------------
+# (c') shear lift (pair_style ... lift C_L): Wiberg & Smith's 0.5 rho C_L A (u_top^2 - u_bottom^2)
+# ---------------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("dim", [3, 2])
+def test_lift_in_a_linear_shear(dim):
+    """A grain at rest in u_x = gamma (z - z0) (uniform density, corrected gradient): the lift is
+    0.5 rho C_L A ((u + r gamma)^2 - (u - r gamma)^2) with u the water's Shepard velocity at the grain, the
+    velocity gradient exact for the linear field (measured 2e-7 (3D), 3e-6 (2D) off: the Shepard residual); the drag along the stream is the one without lift; a grain
+    moving faster than the water is pushed down; the water takes the opposite."""
+    n = (8, 8, 12) if dim == 3 else (8, 12)
+    xf = lattice(n, dim)
+    L, Lz = 8 * DS, 12 * DS
+    gamma, z0, cl, r = 20.0, 0.02, 0.2, 0.004
+    grain = np.array([0.0413, 0.0378, 0.0606][:dim])
+    vf = np.zeros_like(xf)
+    vf[:, 0] = gamma * (xf[:, -1] - z0)
+    sysd = dict(dim=dim, lo=[0, 0, 0], hi=[L, L, Lz], boundary="p p f" if dim == 3 else "p f p", xf=xf,
+                rhof=np.full(len(xf), 1.002 * RHO0), vf=vf, xg=grain[None, :], vg=np.zeros((1, dim)),
+                rg=np.array([r]), mf=RHO0 * DS**dim)
+    if dim == 2:
+        sysd["hi"] = [L, Lz, 0]
+    f = run_forces(sysd, gradient="corrected", reaction="drag", lift=cl)
+    f0 = run_forces(sysd, gradient="corrected", reaction="drag")
+    ff_ref, fg_ref, shep = reference(sysd, gradient="corrected", lift=cl)
+    u = reference_shepard_velocity(sysd)[0]
+    assert u == pytest.approx(gamma * (grain[-1] - z0), rel=1e-2)
+    area = math.pi * r**2 if dim == 3 else 2 * r
+    want = min(shep[0], 1.0) * 0.5 * RHO0 * cl * area * ((u + r * gamma) ** 2 - (u - r * gamma) ** 2)
+    # the corrected gradient is exact for the linear field up to the Shepard residual (ubar - u(x_g)) sum V grad W
+    assert f[-1][dim - 1] == pytest.approx(want, rel=1e-5)
+    assert f[-1][0] == pytest.approx(f0[-1][0], rel=1e-12) and f0[-1][dim - 1] == pytest.approx(0, abs=1e-9 * want)
+    np.testing.assert_allclose(f[-1, :dim], fg_ref[0], rtol=0, atol=1e-10 * abs(f[-1]).max())
+    np.testing.assert_allclose(f[:-1].sum(0), -f[-1], rtol=0, atol=1e-12 * abs(f[-1]).max())
+    sysd["vg"] = np.array([[2 * u] + [0.0] * (dim - 1)])     # the grain overtakes the water: lift reversed
+    f2 = run_forces(sysd, gradient="corrected", reaction="drag", lift=cl)
+    assert f2[-1][dim - 1] == pytest.approx(-want, rel=1e-5)
+
+
+def reference_shepard_velocity(sysd):
+    """The water's Shepard velocity u_x at every grain (sum_j V_j W v_j / sum_j V_j W)."""
+    vol = sysd["mf"] / sysd["rhof"]
+    out = []
+    for g in range(len(sysd["xg"])):
+        w = vol * lucy_w(np.linalg.norm(min_image(sysd["xg"][g] - sysd["xf"], sysd), axis=1), H, sysd["dim"])
+        out.append((w * sysd["vf"][:, 0]).sum() / w.sum())
+    return np.array(out)
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_lift_reference_and_momentum(dim):
+    """The random system with lift and hindrance: per-atom forces against numpy, momentum conserved, newton on =
+    off; a uniform density (no pressure gradient), so that the lift is a measurable part of the force
+    (it changes the grains' forces by up to 36 % (3D), 15 % (2D))."""
+    sysd = random_system(dim)
+    sysd["rhof"] = np.full(len(sysd["xf"]), 1.002 * RHO0)
+    kw = dict(gradient="corrected", hindrance="difelice", lift=0.2)
+    f_on, f_off = run_forces(sysd, newton="on", **kw), run_forces(sysd, newton="off", **kw)
+    ff_ref, fg_ref, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2)
+    _, fg_nolift, _ = reference(sysd, gradient="corrected", hindrance=True)
+    ng = len(sysd["xg"])
+    assert (np.linalg.norm(fg_ref - fg_nolift, axis=1) / np.linalg.norm(fg_nolift, axis=1)).max() > 0.05
+    scale = np.abs(fg_ref).max()
+    np.testing.assert_allclose(f_on[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
+    assert np.abs(f_on.sum(0)).max() < 1e-12 * np.abs(f_on).sum(0).max()
+    np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
+
+
 def test_hindrance_factor_of_a_packed_bed():
     """The factor itself: at eps = 0.4 and Re = 1000 Di Felice's chi is 3.7 - 0.65 exp(-1.125) = 3.489, the drag
     24.5 times a single grain's; eps = 1 gives 1; below 0.2 it is held at 0.2."""
@@ -414,9 +487,11 @@ res = {{}}
 for dim in (3, 2):
     sysd = t.random_system(dim)
     for newton, gradient, hind in (("on", "plain", "none"), ("off", "plain", "none"), ("on", "corrected", "none"),
-                                   ("on", "plain", "difelice"), ("off", "plain", "difelice")):
+                                   ("on", "plain", "difelice"), ("off", "plain", "difelice"),
+                                   ("on", "corrected", "lift"), ("off", "corrected", "lift")):
         e = Engine()
-        t.build(e, sysd, newton=newton, processors="* 1 1", gradient=gradient, hindrance=hind)
+        t.build(e, sysd, newton=newton, processors="* 1 1", gradient=gradient,
+                hindrance="none" if hind == "lift" else hind, lift=0.2 if hind == "lift" else 0.0)
         key = f"{{dim}}{{newton}}{{gradient}}" + ("" if hind == "none" else hind)
         res["f" + key] = t.forces(e)
         res["nlocal" + key] = np.array(e.comm.allgather(e.lmp.extract_global("nlocal")))
@@ -435,7 +510,8 @@ def test_one_vs_two_ranks(tmp_path):
     r1 = run_ranks(tmp_path, 1)
     r2 = run_ranks(tmp_path, 2)
     for dim in (3, 2):
-        for key in ("onplain", "offplain", "oncorrected", "onplaindifelice", "offplaindifelice"):
+        for key in ("onplain", "offplain", "oncorrected", "onplaindifelice", "offplaindifelice",
+                    "oncorrectedlift", "offcorrectedlift"):
             nl = r2[f"nlocal{dim}{key}"]
             assert len(nl) == 2 and nl.min() > 100, nl
             a1, a2 = r1[f"f{dim}{key}"], r2[f"f{dim}{key}"]

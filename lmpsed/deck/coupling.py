@@ -25,10 +25,12 @@ def _unresolved(system: System, part: Part) -> None:
     water's (Morris viscosity) or 1e-6 m^2/s. Fixed grains take no part unless ``coupling.fixed_grains_drag`` (a
     base under the water's floor: with them in it, a 2D periodic flume over a base lost a particle through its floor
     within 0.2 s, without them it ran; in the 3D flume they hold the water in the base's pores, which otherwise
-    slides over the frictionless floor)."""
+    slides over the frictionless floor). ``coupling.lift_coefficient`` > 0 adds the shear lift (``lift C_L``)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     hindrance = " hindrance difelice" if system.coupling.hindrance == "di_felice" else ""
+    cl = system.coupling.lift_coefficient
+    hindrance += f" lift {cl:.10g}" if cl > 0 else ""
     part.pair_styles.append((60, "sph/dem/drag gradient corrected" + hindrance))   # exact for a linear pressure field
     for g in (g for g in system.grains if not g.fixed or system.coupling.fixed_grains_drag):
         part.pair_coeffs.append((60, f"{FLUID} {g.type} sph/dem/drag {der['kernel_support']:.10g} "

@@ -78,7 +78,7 @@ PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
   phif = nullptr;
   cut = rho0 = csound = visc = bcoef = nullptr;
   nmax = 0;
-  sums = react = nullptr;
+  sums = react = fwater = nullptr;
   comm_forward = 3;
   comm_reverse = NSUM;
 }
@@ -99,6 +99,7 @@ PairSPHDEMDrag::~PairSPHDEMDrag()
   memory->destroy(sums);
   memory->destroy(react);
   memory->destroy(phif);
+  memory->destroy(fwater);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -113,6 +114,8 @@ void PairSPHDEMDrag::grow_work()
     memory->create(react, nmax, 3, "pair:sph/dem/drag:react");
     memory->destroy(phif);
     memory->create(phif, nmax, "pair:sph/dem/drag:phif");
+    memory->destroy(fwater);
+    memory->create(fwater, nmax, 3, "pair:sph/dem/drag:fwater");
   }
 }
 
@@ -250,6 +253,7 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
     react[i][0] = react[i][1] = react[i][2] = 0.0;
   }
+  for (int i = 0; i < nlocal; i++) fwater[i][0] = fwater[i][1] = fwater[i][2] = 0.0;
 
   // pass 0 (hindrance): the solid fraction at every fluid atom, sum over its grains of V_g W
 
@@ -367,6 +371,9 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     f[i][0] += fx;
     f[i][1] += fy;
     f[i][2] += fz;
+    fwater[i][0] = fx;
+    fwater[i][1] = fy;
+    fwater[i][2] = fz;
     // the water's share: the drag alone (reaction drag, the default) or the whole force (reaction all)
     const double keep = react_all ? 0.0 : 1.0;
     react[i][0] = (fx + keep * frac * vi * gpx) * sinv;
@@ -582,9 +589,24 @@ void PairSPHDEMDrag::unpack_reverse_comm(int n, int *list, double *buf)
   }
 }
 
+/* ----------------------------------------------------------------------
+   per-atom output for fix pair: "force" = the water's force on each owned grain at the last step (3 columns;
+   0 for fluid atoms and grains without water)
+------------------------------------------------------------------------- */
+
+void *PairSPHDEMDrag::extract_peratom(const char *str, int &ncol)
+{
+  if (strcmp(str, "force") == 0) {
+    ncol = 3;
+    return (void *) fwater;
+  }
+  ncol = 0;
+  return nullptr;
+}
+
 /* ---------------------------------------------------------------------- */
 
 double PairSPHDEMDrag::memory_usage()
 {
-  return Pair::memory_usage() + (double) (NSUM + 4) * nmax * sizeof(double);
+  return Pair::memory_usage() + (double) (NSUM + 7) * nmax * sizeof(double);
 }

@@ -38,6 +38,7 @@ class PairSPHDEMDrag : public Pair {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
+  void *extract_peratom(const char *, int &) override;
 
   // C_D |u_r| of the Dallavalle drag, C_D = (0.63 + 4.8 / sqrt(Re))^2, Re = 2 r |u_r| / nu, written as
   // (0.63 sqrt|u_r| + 4.8 sqrt(nu / 2r))^2: regular at u_r = 0 (the Stokes-like limit 23.04 nu / 2r)
@@ -66,6 +67,7 @@ class PairSPHDEMDrag : public Pair {
   int nmax;           // size of the per-atom work arrays
   double **sums;      // per atom (grains): the NSUM sums of pass 1
   double **react;     // per atom (grains): F_i / S_i, the reaction per unit weight (forward-communicated)
+  double **fwater;    // per atom (owned grains): the water's force F_i of the last step (fix pair "force")
 
   void allocate();
   void grow_work();

@@ -130,13 +130,10 @@ def test_transport_measurement_on_grains_moving_at_known_velocity(tmp_path):
         assert e.variable("bl_moving_n") == n - n // 2
 
 
-def test_metrics_of_synthetic_series_follow_the_momentum_balance():
-    # series of a steady bed: a given solid profile (a block of phi = 0.6 up to z_b), the water's kernel sum up to
-    # z_s, a constant flux: bed level z_b, depth z_s - z_b, tau = rho g sin(a) h, theta, q* = q / sqrt((s-1) g d^3)
-    case = load_case(CASES / "2d_theta0.12.toml")
-    system = build_system(case)
+def synthetic_series(case, system, nt=50, zb=0.06, zs=0.108, q=2.0e-5):
+    """Series of a steady bed: a given solid profile (a block of phi = 0.6 up to z_b), the water's kernel sum up
+    to z_s, a constant flux q."""
     bl = system.instruments["bedload"]
-    nt, zb, zs, q = 50, 0.06, 0.108, 2.0e-5
     t = np.linspace(0.0, 2.0, nt)
     z = (np.arange(200) + 0.5) * (0.2 / 200)
     phi = np.where(z < zb, 0.6, 0.0)
@@ -157,6 +154,18 @@ def test_metrics_of_synthetic_series_follow_the_momentum_balance():
               "bedload/grain_count": np.full(nt, bl["grains"]), "bedload/fluid_count": np.full(nt, 500.0),
               "bedload/grain_top": np.full(nt, zb), "bedload/fluid_velocity": np.full(nt, 0.8),
               "bedload/entrained": np.ones(nt), "bedload/deposited": np.zeros(nt)}
+    return series
+
+
+def test_metrics_of_synthetic_series_follow_the_momentum_balance():
+    # the synthetic steady bed: bed level z_b, depth z_s - z_b, tau = rho g sin(a) h, theta, q* = q / sqrt((s-1) g d^3)
+    case = load_case(CASES / "2d_theta0.12.toml")
+    system = build_system(case)
+    bl = system.instruments["bedload"]
+    nt, zb, zs, q = 50, 0.06, 0.108, 2.0e-5
+    series = synthetic_series(case, system, nt, zb, zs, q)
+    t = series["time"]
+    ds = case.fluid.spacing
     m, ref = bedload.metrics(case, system, series)
     assert m["bed_level"] == pytest.approx(zb, abs=0.2 / 200)
     assert m["water_surface"] == pytest.approx(zs, abs=0.1 * ds)
@@ -176,6 +185,27 @@ def test_metrics_of_synthetic_series_follow_the_momentum_balance():
     th = m["shields_number"]
     assert ref["wong_parker_3_2"] == pytest.approx(3.97 * max(th - 0.0495, 0) ** 1.5, rel=1e-9)
     assert ref["meyer_peter_mueller"] == pytest.approx(8 * max(th - 0.047, 0) ** 1.5, rel=1e-9)
+
+
+def test_top_layer_stress_fraction():
+    # the water's force along the flow by height: tau_b A on the slab of the top grains' centres reads 1; the same
+    # force half of it a diameter and a half below the bed level reads 1/2
+    case = load_case(CASES / "2d_theta0.12.toml")
+    system = build_system(case)
+    bl = system.instruments["bedload"]
+    series = synthetic_series(case, system)
+    tau = bedload.metrics(case, system, series)[0]["bed_shear_stress"]
+    dz = bl["profile_top"] / bl["profile_bins"]
+    z = (np.arange(bl["profile_bins"]) + 0.5) * dz
+    prof = np.zeros((len(series["time"]), bl["profile_bins"], 2))
+    d = bl["diameter"]
+    top, deep = np.argmin(abs(z - (0.06 - d / 2))), np.argmin(abs(z - (0.06 - 1.5 * d)))
+    prof[:, top, 0] = tau * bl["area"]
+    series["bedload/fluid_force_profile"] = prof
+    assert bedload.metrics(case, system, series)[0]["top_layer_stress_fraction"] == pytest.approx(1.0, rel=1e-9)
+    prof[:, top, 0] /= 2
+    prof[:, deep, 0] = tau * bl["area"] / 2
+    assert bedload.metrics(case, system, series)[0]["top_layer_stress_fraction"] == pytest.approx(0.5, rel=1e-9)
 
 
 def test_block_stats():
@@ -403,3 +433,24 @@ def test_lift_in_the_deck(tmp_path):
         "sph/dem/drag gradient corrected hindrance difelice"]
     with pytest.raises(Exception, match="lift_coefficient"):
         load_case(CASES / "3d_unresolved_theta0.17.toml", ["coupling.lift_coefficient=-0.1"])
+
+
+def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
+    # unresolved coupling: the water's force on the mobile grains (pair sph/dem/drag through fix pair), in total and
+    # by the height of the grains' centres; the 2D file's water at rest and hydrostatic: the vertical force is the
+    # grains' buoyancy rho_f g V (measured -0.41 %: the Shepard sum min(S, 1) near the lattice), none along the flow,
+    # and the slabs add up to the totals
+    case = load_case(CASES / "2d_unresolved_theta0.12.toml")
+    system = build_system(case)
+    deck = make_deck(system, str(build_plugin()))
+    deck.write(tmp_path)
+    bl = system.instruments["bedload"]
+    buoyancy = case.fluid.rest_density * np.linalg.norm(case.gravity_vector()) * bl["volume"]
+    with Engine() as e:
+        e.commands(deck.setup_in(tmp_path))
+        e.command("run 0")
+        fx, fv, prof = e.variable("bl_ffx"), e.variable("bl_ffv"), e.global_array("bl_fwp")
+    assert fv == pytest.approx(buoyancy, rel=1e-2)
+    assert abs(fx) < 1e-5 * fv
+    assert prof.shape == (bl["profile_bins"], 2)
+    np.testing.assert_allclose(prof.sum(axis=0), [fx, fv], rtol=1e-10, atol=1e-12 * fv)

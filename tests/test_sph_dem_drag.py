@@ -549,3 +549,22 @@ def test_reaction_drag_in_a_uniform_stream_is_the_whole_reaction(dim):
     f_drag = run_forces(sysd, reaction="drag")
     np.testing.assert_allclose(f_drag, f_all, rtol=0, atol=1e-9 * np.abs(f_all[-1]).max())
     np.testing.assert_allclose(f_drag[:-1].sum(0), -f_drag[-1], rtol=0, atol=1e-12 * np.abs(f_all[-1]).max())
+
+
+def test_water_force_per_grain_for_fix_pair():
+    """fix pair ... sph/dem/drag force: the water's force on each grain (here the only force: equal to f), zero
+    for the fluid atoms; what the bed-load runs sum by height."""
+    sysd = random_system(3)
+    e = Engine()
+    try:
+        build(e, sysd, lift=0.2, hindrance="difelice", gradient="corrected")
+        e.commands("fix fp all pair 1 sph/dem/drag force 0\nrun 0")
+        n = e.lmp.get_natoms()
+        fw = np.array(e.lmp.gather("f_fp", 1, 3)[:3 * n]).reshape(n, 3)
+        f = forces(e)
+    finally:
+        e.close()
+    ng = len(sysd["xg"])
+    assert np.abs(fw[-ng:]).max() > 0
+    np.testing.assert_array_equal(fw[-ng:], f[-ng:])
+    assert not fw[:-ng].any()

@@ -17,7 +17,10 @@ In the run (deck part; time series in timeseries.h5 every output interval):
 - ``bedload/fluid_force_x``, ``bedload/fluid_force_vertical``: the water's central MLJ force on the mobile grains
   (``compute group/group``, the pair law's single(): the tangential friction is not in it), against the grains'
   buoyancy rho_f g V in the metrics (``fluid_force_vertical_over_buoyancy``: 1 when the pore water's pressure
-  carries them as a continuum's would);
+  carries them as a continuum's would); with the unresolved coupling the whole force of pair sph/dem/drag on the
+  mobile grains (pressure gradient, drag, lift: its per-atom ``force`` through ``fix pair``);
+- ``bedload/fluid_force_profile`` (array series, unresolved coupling): that force summed by the height of the
+  grains' centres on the solid profile's slabs (columns F_x, F_vertical);
 - ``bedload/solid_profile`` (array series): ``compute grain/profile`` over all grains (base included) on
   ``profile_bins`` slabs of the vertical from 0 to ``profile_top``: solid fraction and solid velocity by the exact
   slice volume of every grain (src_plugins/compute_grain_profile.md).
@@ -42,7 +45,10 @@ After the run, over the window ``[analysis] window`` (default: the second half o
   (no grain ever rose above the water's surface: a grain leaves the bed region only through the periodic boundary);
 - ``entrainment_rate`` and ``deposition_rate``: events per second and m^2 of bed (per m in 2D), an event a mobile
   grain whose speed crossed ``motion_threshold`` upward / downward between two consecutive samples (in the run:
-  ``bedload/entrained``, ``bedload/deposited`` per output interval).
+  ``bedload/entrained``, ``bedload/deposited`` per output interval);
+- ``top_layer_stress_fraction`` (unresolved coupling): the window's mean water force along x on the mobile grains
+  whose centres lie above bed_level - d, over tau_b times the bed's area (1 where the top layer takes the bed
+  shear stress and the water in the bed only its own weight's share).
 """
 from __future__ import annotations
 
@@ -154,6 +160,19 @@ def deck_part(system) -> Part:
               (20, "variable        bl_ffx equal c_bl_ff[1]"),
               (20, f"variable        bl_ffv equal c_bl_ff[{d}]")]
         part.variables += [(45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
+    elif system.coupling.method == "unresolved":
+        # the water's whole force on each mobile grain (pair sph/dem/drag's per-atom output, copied every step so
+        # that any sample may read it), summed and by the height of the grains' centres (the solid profile's slabs)
+        dz = bl["profile_top"] / bl["profile_bins"]
+        o += [(20, "fix             bl_fw bedgrains pair 1 sph/dem/drag force 0"),
+              (20, f"compute         bl_fwr bedgrains reduce sum f_bl_fw[1] f_bl_fw[{d}]"),
+              (20, "variable        bl_ffx equal c_bl_fwr[1]"),
+              (20, "variable        bl_ffv equal c_bl_fwr[2]"),
+              (20, f"compute         bl_fwc bedgrains chunk/atom bin/1d {up} 0.0 {dz:.12g} units box "
+                   f"bound {up} 0.0 {bl['profile_top']:.12g} discard yes"),
+              (20, f"compute         bl_fwp bedgrains reduce/chunk bl_fwc sum f_bl_fw[1] f_bl_fw[{d}]")]
+        part.variables += [(45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
+        part.arrays.append(("bedload/fluid_force_profile", "bl_fwp"))
     part.arrays.append(("bedload/solid_profile", "bl_solid"))
     return part
 
@@ -296,9 +315,23 @@ def metrics(case, system, series) -> tuple[dict, dict]:
         m["buoyancy"] = rho_f * g * bl["volume"]
         m["fluid_force_vertical_over_buoyancy"] = fv / m["buoyancy"]
         m["water_column_weight"] = rho_f * g * h * bl["area"]
+    if "bedload/fluid_force_profile" in series:
+        # where the water's force along the flow is taken: the grains whose centres lie above bed_level - d (the
+        # top layer) against the bed shear stress times the bed's area
+        z, fx, _ = force_profile(series, sel, bl).T
+        m["fluid_force_x_top_layer"] = float(fx[z >= bed - d].sum())
+        m["top_layer_stress_fraction"] = m["fluid_force_x_top_layer"] / (tau * bl["area"])
     ref = {"density_ratio_minus_1": s1, "grain_diameter": d, "transport_scale": scale}
     ref.update(laws(theta, d, rho_s, rho_f, g))
     return m, ref
+
+
+def force_profile(series, sel, bl) -> np.ndarray:
+    """The window's mean of the water's force on the mobile grains by the height of their centres: rows (z of the
+    slab's centre, sum F_x, sum F_vertical) [m, N, N]."""
+    f = np.asarray(series["bedload/fluid_force_profile"], float)[sel].mean(axis=0).reshape(-1, 2)
+    dz = bl["profile_top"] / bl["profile_bins"]
+    return np.column_stack([(np.arange(len(f)) + 0.5) * dz, f])
 
 
 def laws(theta, d, rho_s, rho_f, g) -> dict:
@@ -323,6 +356,11 @@ def final_arrays(case, system, series) -> dict:
         name = case.analysis.options["profile"]
         out["final/bedload/fluid_profile/mean"] = (fluid_profile(case, series, w, name),
                                                    {"window": list(w), "columns": "z,vx,kernel_sum"})
+        if "bedload/fluid_force_profile" in series:
+            out["final/bedload/fluid_force_profile/mean"] = (
+                force_profile(series, sel, system.instruments["bedload"]),
+                {"window": list(w), "columns": "z,force_x,force_vertical", "definition": "sum over the mobile "
+                 "grains whose centres lie in the slab of the water's force (pair sph/dem/drag)"})
     return out
 
 

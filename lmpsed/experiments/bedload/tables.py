@@ -48,7 +48,8 @@ def critical_shields(theta, qstar, moving=MOVING) -> dict:
 
 def table(rows: list[dict]) -> str:
     head = ["run", "dim", "coupling", "theta (target)", "theta", "h (m)", "q_s (m^2/s)", "q*", "+- q*", "MPM", "WP 3/2",
-            "WP 1.6", "q* / WP 3/2", "moving", "entrain (1/s m)", "steady", "window (s)", "grains / fluid change",
+            "WP 1.6", "q* / WP 3/2", "moving", "entrain (1/s m)", "top layer / tau_b A", "steady", "window (s)",
+            "grains / fluid change",
             "wall (s)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
@@ -59,7 +60,8 @@ def table(rows: list[dict]) -> str:
                  fmt(m.get("flow_depth")), fmt(m.get("transport_rate")), fmt(q),
                  fmt(m.get("transport_rate_dimensionless_uncertainty"), ".2g"), fmt(ref.get("meyer_peter_mueller")),
                  fmt(wp), fmt(ref.get("wong_parker_1_6")), fmt(q / wp if wp else None),
-                 fmt(m.get("grains_in_motion_fraction")), fmt(m.get("entrainment_rate")), fmt(m.get("steady")),
+                 fmt(m.get("grains_in_motion_fraction")), fmt(m.get("entrainment_rate")),
+                 fmt(m.get("top_layer_stress_fraction")), fmt(m.get("steady")),
                  "-".join(fmt(x, ".3g") for x in m.get("window", [])),
                  f"{m.get('grain_count_change')} / {m.get('fluid_count_change')}", fmt(m.get("wall_time_s"), ".0f")]
         lines.append("| " + " | ".join(cells) + " |")

@@ -27,6 +27,9 @@ The choices, with their reasons:
   the log law's 1.48 m/s after 2.3 s at theta = 0.25, still rising), cfl 0.125 (the settling cases' value), and
   the fixed base in the drag (``coupling.fixed_grains_drag``: without it the water in the base's pores slid over
   the frictionless floor, accelerating at 0.35 m/s^2 to 0.41 m/s in 1.1 s at theta = 0.25; with it 0.04 m/s);
+  and the shear lift of Wiberg & Smith (1985) with their C_L = 0.2 (``coupling.lift_coefficient``: the unresolved
+  model had no lift; with it the 3-s probes moved 2.1 times more at theta 0.24, and the bed at 0.17, at rest
+  without it, moved: q* 0.048; docs/bedload.md);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -42,6 +45,7 @@ DEPTH = 0.05                                 # m of water above the bed's top
 LENGTH = {2: 0.3, 3: 0.12}
 WIDTH = {2: 0.0, 3: 0.06}
 HOLD = 0.5                                   # s: the bed held while the water settles into it
+LIFT = 0.2                                   # C_L of Wiberg & Smith (1985), the 3D unresolved sweep's shear lift
 TIME, OUTPUT = 10.0, 0.02
 RHO_F, G = 1000.0, 9.81
 MATERIAL = {"name": "pier-scour gravel (thesis 6.3)", "youngs_modulus": 4.0e8, "poisson": 0.25, "friction": 0.45,
@@ -110,7 +114,8 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
     h = 1.5 * ds
     sweep3d = dim == 3 and coupling == "unresolved"     # the 3D unresolved sweep's choices (module docstring)
     start = dict(zip(("velocity", "profile"), log_law_start(S, bed_top))) if sweep3d else {}
-    unresolved = {"method": coupling, **({"hindrance": "di_felice", "fixed_grains_drag": True} if sweep3d else {})}
+    unresolved = {"method": coupling,
+                  **({"hindrance": "di_felice", "fixed_grains_drag": True, "lift_coefficient": LIFT} if sweep3d else {})}
     return {
         "case": {"name": name, "dimension": dim,
                  "description": f"bed-load flume, {dim}D, Shields number {theta:g} (slope {S:.4g}, depth {DEPTH} m)",

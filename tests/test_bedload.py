@@ -103,13 +103,19 @@ def test_row_of_touching_discs_and_its_bed_level():
 
 
 
+def written_deck(name, folder):
+    """The committed case file ``name``, its system and its deck written to ``folder``."""
+    case = load_case(CASES / name)
+    system = build_system(case)
+    deck = make_deck(system, str(build_plugin()))
+    deck.write(folder)
+    return case, system, deck
+
+
 def test_transport_measurement_on_grains_moving_at_known_velocity(tmp_path):
     # the bed's mobile grains all moving at u = 0.2 m/s: the flux q_s = sum m u / (rho_s L) = N (pi r^2) u / L exactly
     # (per unit width), all of them in motion; half of them stopped: q_s halves and as many depositions are counted
-    case = load_case(CASES / "2d_theta0.12.toml")
-    system = build_system(case)
-    deck = make_deck(system, str(build_plugin()))
-    deck.write(tmp_path)
+    case, system, deck = written_deck("2d_theta0.12.toml", tmp_path)
     bl = system.instruments["bedload"]
     bed = system.grains[1]
     n, r, L = len(bed.centers), bed.radius, case.domain.hi[0]
@@ -440,10 +446,7 @@ def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
     # by the height of the grains' centres; the 2D file's water at rest and hydrostatic: the vertical force is the
     # grains' buoyancy rho_f g V (measured -0.41 %: the Shepard sum min(S, 1) near the lattice), none along the flow,
     # and the slabs add up to the totals
-    case = load_case(CASES / "2d_unresolved_theta0.12.toml")
-    system = build_system(case)
-    deck = make_deck(system, str(build_plugin()))
-    deck.write(tmp_path)
+    case, system, deck = written_deck("2d_unresolved_theta0.12.toml", tmp_path)
     bl = system.instruments["bedload"]
     buoyancy = case.fluid.rest_density * np.linalg.norm(case.gravity_vector()) * bl["volume"]
     with Engine() as e:

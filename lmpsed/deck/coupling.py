@@ -28,10 +28,10 @@ def _unresolved(system: System, part: Part) -> None:
     slides over the frictionless floor). ``coupling.lift_coefficient`` > 0 adds the shear lift (``lift C_L``)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
-    hindrance = " hindrance difelice" if system.coupling.hindrance == "di_felice" else ""
-    cl = system.coupling.lift_coefficient
-    hindrance += f" lift {cl:.10g}" if cl > 0 else ""
-    part.pair_styles.append((60, "sph/dem/drag gradient corrected" + hindrance))   # exact for a linear pressure field
+    c = system.coupling
+    options = (" hindrance difelice" if c.hindrance == "di_felice" else "") + \
+        (f" lift {c.lift_coefficient:.10g}" if c.lift_coefficient > 0 else "")
+    part.pair_styles.append((60, "sph/dem/drag gradient corrected" + options))   # exact for a linear pressure field
     for g in (g for g in system.grains if not g.fixed or system.coupling.fixed_grains_drag):
         part.pair_coeffs.append((60, f"{FLUID} {g.type} sph/dem/drag {der['kernel_support']:.10g} "
                                      f"{f.rest_density:.10g} {f.sound_speed:.10g} {nu:.10g}"))

@@ -159,11 +159,10 @@ def deck_part(system) -> Part:
         o += [(20, "compute         bl_ff bedgrains group/group fluid pair yes"),
               (20, "variable        bl_ffx equal c_bl_ff[1]"),
               (20, f"variable        bl_ffv equal c_bl_ff[{d}]")]
-        part.variables += [(45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
     elif system.coupling.method == "unresolved":
         # the water's whole force on each mobile grain (pair sph/dem/drag's per-atom output, copied every step so
         # that any sample may read it), summed and by the height of the grains' centres (the solid profile's slabs)
-        dz = bl["profile_top"] / bl["profile_bins"]
+        dz = slab_height(bl)
         o += [(20, "fix             bl_fw bedgrains pair 1 sph/dem/drag force 0"),
               (20, f"compute         bl_fwr bedgrains reduce sum f_bl_fw[1] f_bl_fw[{d}]"),
               (20, "variable        bl_ffx equal c_bl_fwr[1]"),
@@ -171,8 +170,9 @@ def deck_part(system) -> Part:
               (20, f"compute         bl_fwc bedgrains chunk/atom bin/1d {up} 0.0 {dz:.12g} units box "
                    f"bound {up} 0.0 {bl['profile_top']:.12g} discard yes"),
               (20, f"compute         bl_fwp bedgrains reduce/chunk bl_fwc sum f_bl_fw[1] f_bl_fw[{d}]")]
-        part.variables += [(45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
         part.arrays.append(("bedload/fluid_force_profile", "bl_fwp"))
+    if system.coupling.method in ("mlj", "unresolved"):
+        part.variables += [(45, "bedload/fluid_force_x", "bl_ffx"), (45, "bedload/fluid_force_vertical", "bl_ffv")]
     part.arrays.append(("bedload/solid_profile", "bl_solid"))
     return part
 
@@ -330,8 +330,12 @@ def force_profile(series, sel, bl) -> np.ndarray:
     """The window's mean of the water's force on the mobile grains by the height of their centres: rows (z of the
     slab's centre, sum F_x, sum F_vertical) [m, N, N]."""
     f = np.asarray(series["bedload/fluid_force_profile"], float)[sel].mean(axis=0).reshape(-1, 2)
-    dz = bl["profile_top"] / bl["profile_bins"]
-    return np.column_stack([(np.arange(len(f)) + 0.5) * dz, f])
+    return np.column_stack([(np.arange(len(f)) + 0.5) * slab_height(bl), f])
+
+
+def slab_height(bl) -> float:
+    """The height of the profiles' slabs (solid fraction, water force by height), m."""
+    return bl["profile_top"] / bl["profile_bins"]
 
 
 def laws(theta, d, rho_s, rho_f, g) -> dict:

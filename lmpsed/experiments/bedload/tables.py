@@ -49,8 +49,7 @@ def critical_shields(theta, qstar, moving=MOVING) -> dict:
 def table(rows: list[dict]) -> str:
     head = ["run", "dim", "coupling", "theta (target)", "theta", "h (m)", "q_s (m^2/s)", "q*", "+- q*", "MPM", "WP 3/2",
             "WP 1.6", "q* / WP 3/2", "moving", "entrain (1/s m)", "top layer / tau_b A", "steady", "window (s)",
-            "grains / fluid change",
-            "wall (s)"]
+            "grains / fluid change", "wall (s)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         m, ref = r["metrics"], r.get("reference", {})

@@ -113,7 +113,8 @@ void FixRestartForces::init()
 
 void FixRestartForces::check_order(int fatal)
 {
-  static const char *exempt[] = {"sph/xsph", "sph/shift", "enforce2d", "restart/forces", "grain/substep"};
+  // (fix pair copies a pair style's per-atom values at post_force and leaves f alone)
+  static const char *exempt[] = {"sph/xsph", "sph/shift", "enforce2d", "restart/forces", "grain/substep", "pair"};
   const auto &fixes = modify->get_fix_list();
   int me = -1;
   for (int i = 0; i < (int) fixes.size(); i++)

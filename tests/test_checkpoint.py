@@ -30,6 +30,9 @@ BED = ROOT / "cases" / "bedload" / "2d_theta0.12.toml"
 # neighbour list (a symmetric quantity; fixed upstream), which a resume's fresh list does for some contacts
 # (src_plugins/fix_restart_forces.md, "Contact history")
 BED_SETS = ["run.time=0.08", "grains.1.hold_until=0.02", "run.output_interval=0.001", "material.rolling_friction=0"]
+UNRESOLVED = ROOT / "cases" / "bedload" / "2d_unresolved_theta0.12.toml"
+UNRESOLVED_SETS = ["run.time=0.08", "grains.1.hold_until=0.02", "run.output_interval=0.001",
+                   "coupling.hindrance=di_felice", "coupling.lift_coefficient=0.2"]
 BP_SETS = ["run.time=0.2", "grains.0.hold_until=0.05", "fluid.shifting=2", "fluid.density_diffusion=0.1",
            "fluid.density_diffusion_variant=fourtakas", "fluid.density_diffusion_limiter=global", "run.cfl=0.125"]
 
@@ -151,6 +154,19 @@ def test_periodic_bed_resumes(tmp_path):
     _run(BED, full, BED_SETS)
     _run(BED, full2, BED_SETS, np_=2)
     state = _killed_after_checkpoint(BED, cut, BED_SETS, min_step=1000)         # released at step 640
+    _resume(cut)
+    _compare(full, full2, cut, state, ["transport_rate", "bed_level"])
+
+
+@pytest.mark.mpi
+def test_unresolved_bed_resumes(tmp_path):
+    # the unresolved coupling (pair sph/dem/drag with hindrance and lift) and the water's force on the grains read
+    # through fix pair at every step (its post_force copies, it adds nothing: fix restart/forces lets it follow)
+    full, full2, cut = tmp_path / "full", tmp_path / "full2", tmp_path / "cut"
+    _run(UNRESOLVED, full, UNRESOLVED_SETS)
+    assert "sph/dem/drag force 0" in (full / "in.lmpsed").read_text()
+    _run(UNRESOLVED, full2, UNRESOLVED_SETS, np_=2)
+    state = _killed_after_checkpoint(UNRESOLVED, cut, UNRESOLVED_SETS, min_step=1000)      # released at step 640
     _resume(cut)
     _compare(full, full2, cut, state, ["transport_rate", "bed_level"])
 

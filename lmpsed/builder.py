@@ -246,6 +246,10 @@ def build_system(case: Case) -> System:
 
     d = case.dimension
     derived: dict = {"gravity_vector": case.gravity_vector()}
+    if case.gravity.spinup is not None:      # the tilt at the start (Gravity.slope_at): the deck turns it
+        sp = case.gravity.spinup
+        derived["gravity_spinup"] = {"slope": sp.slope, "until": sp.until, "ramp": sp.ramp,
+                                     "final_slope": case.gravity.slope}
     system = System(d, list(case.domain.lo), list(case.domain.hi), list(case.domain.periodic or [False] * d),
                     np.zeros((0, 3)), np.zeros(0, int), np.zeros(0), np.zeros(0), np.zeros(0), derived=derived)
     _settings(case, system)

@@ -75,10 +75,29 @@ class Domain(Strict):
         return self
 
 
+class Spinup(Strict):
+    """A steeper tilt at the start: gravity at ``slope`` until ``until``, then turned linearly to the case's
+    gravity.slope over ``ramp`` s (a bed set moving before the flow is eased to the slope measured: the transport
+    of a bed in motion, which a bed at rest need not reach)."""
+    slope: Annotated[float, Field(ge=-0.5, le=0.5)]     # rad
+    until: Pos                                           # s
+    ramp: NonNeg = 0.5                                   # s
+
+
 class Gravity(Strict):
     magnitude: NonNeg = 9.81
     direction: Vec | None = None
     slope: Annotated[float, Field(ge=-0.5, le=0.5)] | None = None  # rad (tan ~ angle for small slopes)
+    spinup: Spinup | None = None
+
+    def slope_at(self, t: float) -> float:
+        """The tilt (rad) at time t: the spin-up's, turned linearly to ``slope`` over its ramp."""
+        a = self.slope or 0.0
+        if self.spinup is None:
+            return a
+        sp = self.spinup
+        frac = 1.0 if t >= sp.until + sp.ramp else 0.0 if t <= sp.until else (t - sp.until) / sp.ramp
+        return sp.slope + (a - sp.slope) * frac
 
 
 class Region(Strict):
@@ -516,6 +535,7 @@ class Case(Strict):
                 raise ValueError("gravity.direction must not be the zero vector")
         if self.gravity.direction is not None and self.gravity.slope is not None:
             raise ValueError("gravity: give either direction or slope, not both")
+        _check_spinup(self)
         if self.tank is not None:
             if self.fluid is None:
                 raise ValueError("tank needs a [fluid] table (sound_speed, spacing)")
@@ -652,6 +672,20 @@ def _check_open_boundaries(case: "Case") -> None:
                 raise ValueError(f"domain: the periodic axis {'xyz'[k]} is {case.domain.hi[k] - case.domain.lo[k]:g} m "
                                  f"= {n:.6g} fluid.spacing; allowed: a whole number of fluid.spacing = {ds:g} m (the "
                                  "lattice must continue across the seam)")
+
+
+def _check_spinup(case) -> None:
+    sp = case.gravity.spinup
+    if sp is None:
+        return
+    if case.gravity.slope is None:
+        raise ValueError("gravity.spinup needs gravity.slope (the tilt it is turned to)")
+    if not sp.until + sp.ramp < case.run.time:
+        raise ValueError(f"gravity.spinup: until + ramp = {sp.until + sp.ramp:g} s must be below run.time = "
+                         f"{case.run.time:g} s")
+    if case.analysis.window and case.analysis.window[0] < sp.until + sp.ramp:
+        raise ValueError(f"analysis.window starts at {case.analysis.window[0]:g} s, inside gravity.spinup "
+                         f"(until + ramp = {sp.until + sp.ramp:g} s): it must start after")
 
 
 def _check_water_disjoint(case: "Case") -> None:

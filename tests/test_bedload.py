@@ -103,9 +103,9 @@ def test_row_of_touching_discs_and_its_bed_level():
 
 
 
-def written_deck(name, folder):
-    """The committed case file ``name``, its system and its deck written to ``folder``."""
-    case = load_case(CASES / name)
+def written_deck(name, folder, sets=()):
+    """The committed case file ``name`` (with --set overrides), its system and its deck written to ``folder``."""
+    case = load_case(CASES / name, list(sets))
     system = build_system(case)
     deck = make_deck(system, str(build_plugin()))
     deck.write(folder)
@@ -457,3 +457,31 @@ def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
     assert abs(fx) < 1e-5 * fv
     assert prof.shape == (bl["profile_bins"], 2)
     np.testing.assert_allclose(prof.sum(axis=0), [fx, fv], rtol=1e-10, atol=1e-12 * fv)
+
+
+def test_spinup_turns_the_tilt(tmp_path):
+    # gravity.spinup: the tilt at the spin-up's slope until `until`, then linearly to gravity.slope over `ramp`; the
+    # deck's fix gravity follows Gravity.slope_at at every time (LAMMPS' clock set by reset_timestep); the default
+    # averaging window starts after the ramp; a spin-up past the run's end or inside the window is refused
+    sets = ["gravity.spinup.slope=0.075", "gravity.spinup.until=2", "gravity.spinup.ramp=0.5"]
+    case, system, deck = written_deck("2d_unresolved_theta0.12.toml", tmp_path, sets)
+    g = case.gravity
+    assert "gravity 9.81 vector v_g_along v_g_up 0" in deck.setup_in(tmp_path)
+    lines = [ln for ln in deck.setup_in(tmp_path).splitlines() if ln.split()[:2] in (
+        ["variable", "g_slope"], ["variable", "g_along"], ["variable", "g_up"], ["fix", "gravity"])]
+    assert len(lines) == 4
+    with Engine(plugin=False) as e:    # the deck's gravity on one free disc of 1 kg
+        grain_box(e, 2, 0.1, 0.1, [(0.05, 0.05, 0.0, 0.01)])
+        e.commands(["set atom 1 mass 1.0", "group mobile id 1", *lines, "fix plane all enforce2d"])
+        for t in (0.0, 1.0, 2.0, 2.1, 2.25, 2.5, 3.0, 9.0):
+            e.commands([f"reset_timestep 0 time {t}", "run 0"])
+            f = e.lmp.numpy.extract_atom("f")[0]
+            np.testing.assert_allclose(f[:2], 9.81 * np.array([math.sin(g.slope_at(t)), -math.cos(g.slope_at(t))]),
+                                       rtol=1e-12)
+    assert g.slope_at(1.0) == 0.075 and g.slope_at(2.25) == pytest.approx(0.5 * (0.075 + g.slope))
+    assert g.slope_at(2.5) == g.slope_at(9.0) == g.slope
+    assert bedload.window(case, {"time": np.linspace(0, 4, 5)}) == (2.5, 4.0)
+    with pytest.raises(Exception, match="run.time"):
+        load_case(CASES / "2d_unresolved_theta0.12.toml", sets + ["run.time=2.4"])
+    with pytest.raises(Exception, match="analysis.window"):
+        load_case(CASES / "2d_unresolved_theta0.12.toml", sets + ["analysis.window=[2,10]"])

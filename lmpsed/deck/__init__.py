@@ -172,7 +172,18 @@ def _base_part(system: System) -> Part:
         part.masses.append(f"mass {system.inflow_type} {fluid_mass:.12g}")
     g_vec = system.derived["gravity_vector"]
     gmag = math.sqrt(sum(c * c for c in g_vec))
-    if gmag > 0:
+    sp = system.derived.get("gravity_spinup")
+    if gmag > 0 and sp is not None:     # the tilt turned from the spin-up's to the slope's (Gravity.slope_at)
+        a0, a, up = sp["slope"], sp["final_slope"], system.dimension - 1
+        t0, t1 = sp["until"], sp["until"] + sp["ramp"]
+        frac = f"ternary(time<={t0:.12g},0,ternary(time>={t1:.12g},1,(time-{t0:.12g})/{max(t1 - t0, 1e-12):.12g}))"
+        part.fixes += [(39, f"variable        g_slope equal {a0:.12g}+({a - a0:.12g})*{frac}"),
+                       (39, "variable        g_along equal sin(v_g_slope)"),
+                       (39, "variable        g_up equal -cos(v_g_slope)")]
+        comp = ["v_g_along", "0", "0"]
+        comp[up] = "v_g_up"
+        part.fixes.append((40, f"fix             gravity mobile gravity {gmag:.10g} vector {' '.join(comp)}"))
+    elif gmag > 0:
         part.fixes.append((40, f"fix             gravity mobile gravity {gmag:.10g} vector "
                                f"{g_vec[0] / gmag:.10g} {g_vec[1] / gmag:.10g} {g_vec[2] / gmag:.10g}"))
     # the last step's forces and density rates into restart files, back at a resume's set-up (after every force

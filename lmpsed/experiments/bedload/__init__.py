@@ -201,7 +201,8 @@ def window(case, series) -> tuple[float, float]:
         return tuple(case.analysis.window)
     t = np.asarray(series["time"])
     end = float(t[-1]) if len(t) else 0.0
-    return (0.5 * end, end)
+    sp = case.gravity.spinup           # not before the tilt has reached the slope measured
+    return (max(0.5 * end, sp.until + sp.ramp if sp else 0.0), end)
 
 
 def _sel(series, w):

@@ -266,6 +266,8 @@ def build_system(case: Case) -> System:
         _body_fitted_fluid(case, system, blocks)
     if case.coupling.method != "unresolved":      # unresolved: the grains are immersed in the water's lattice
         _remove_fluid_inside_grains(system, _fluid_clearance(case, system))
+    elif case.fluid is not None:
+        derived["coupling_support"] = _coupling_support(case, derived["kernel_support"])
     if case.coupling.method == "boundary_particles" and system.grains:
         _add_grain_surfaces(case, system)
     if system.grains:
@@ -304,6 +306,18 @@ def _settings(case: Case, system: System) -> None:
                                  dump_interval=r.dump_interval, dump_every=o.dump_every,
                                  dump_quantities=list(o.dump_quantities), vtk=o.vtk)
     system.timeseries = dict(o.timeseries)
+
+
+def _coupling_support(case: Case, kernel_support: float) -> float:
+    """The unresolved coupling's averaging radius: ``coupling.coarse_graining_radius``, not below the water's kernel
+    support (a smaller one would sample fewer water particles than the SPH sums do), or that support."""
+    radius = case.coupling.coarse_graining_radius
+    if radius is None:
+        return kernel_support
+    if radius < kernel_support * (1.0 - 1e-12):
+        raise ValueError(f"coupling.coarse_graining_radius = {radius:g} m: must be >= the water's kernel support "
+                         f"2h = {kernel_support:g} m (fluid.spacing {case.fluid.spacing:g} m) and <= 0.5 m")
+    return float(radius)
 
 
 def _add_fluid(case: Case, system: System) -> tuple[list, list]:

@@ -402,6 +402,11 @@ class Coupling(Strict):
     # unresolved: C_L of the shear lift 0.5 rho C_L A (u_top^2 - u_bottom^2) on each grain (Wiberg & Smith 1985,
     # Water Resour. Res. 21: C_L = 0.2), from the water's velocity gradient at the grain; 0 = no lift
     lift_coefficient: Annotated[float, Field(ge=0, le=2)] = 0.0
+    # unresolved: support radius [m] of the kernel over which a grain takes the water's velocity, pressure gradient
+    # and solid fraction (the averaging volume of CFD-DEM's locally averaged equations, Anderson & Jackson 1967);
+    # None = the water's kernel support 2h. Fixed, it makes the coupling the same model at every ds (a support below
+    # a grain's diameter puts a grain's own volume at its centre: solid fraction > 1); >= 2h, <= 0.5 m
+    coarse_graining_radius: Annotated[float, Field(gt=0, le=0.5)] | None = None
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)
@@ -429,6 +434,9 @@ class Coupling(Strict):
     def _check(self):
         if self.cutoff_over_h is not None and self.cutoff_over_h < self.d_w0_over_h:
             raise ValueError(f"cutoff_over_h = {self.cutoff_over_h} must be >= d_w0_over_h = {self.d_w0_over_h}")
+        if self.coarse_graining_radius is not None and self.method != "unresolved":
+            raise ValueError(f"coupling.coarse_graining_radius = {self.coarse_graining_radius}: only with "
+                             f"coupling.method = 'unresolved' (here {self.method!r})")
         if self.stiffness is not None and self.reference_force != "dynamic":      # (a saved case has the default)
             raise ValueError("coupling.stiffness and coupling.reference_force: give one of them (the law's k, or "
                              "the force from which k follows)")

@@ -441,6 +441,34 @@ def test_lift_in_the_deck(tmp_path):
         load_case(CASES / "3d_unresolved_theta0.17.toml", ["coupling.lift_coefficient=-0.1"])
 
 
+def test_coarse_graining_radius_in_the_deck(tmp_path):
+    # coupling.coarse_graining_radius is the support of pair sph/dem/drag's coefficients (default the water's 2h, as
+    # a system saved before the field builds); below 2h, or with another coupling method, refused, the field named
+    import json
+
+    from lmpsed.builder import load_system
+    from lmpsed.deck.coupling import coupling_part
+
+    def supports(system):
+        return {float(c.split()[3]) for _, c in coupling_part(system).pair_coeffs if "sph/dem/drag" in c}
+
+    fine = ["fluid.spacing=0.0025"]
+    assert supports(build_system(load_case(CASES / "2d_unresolved_theta0.12.toml"))) == {0.015}
+    assert supports(build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", fine))) == {0.0075}
+    system = build_system(load_case(CASES / "2d_unresolved_theta0.12.toml",
+                                    fine + ["coupling.coarse_graining_radius=0.015"]))
+    assert supports(system) == {0.015}
+    system.save(tmp_path)
+    saved = json.loads((tmp_path / "system.json").read_text())
+    del saved["derived"]["coupling_support"]
+    (tmp_path / "system.json").write_text(json.dumps(saved))
+    assert supports(load_system(tmp_path)) == {0.0075}
+    with pytest.raises(ValueError, match=r"coupling.coarse_graining_radius = 0.01 m: must be >= .* 2h = 0.015"):
+        build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", ["coupling.coarse_graining_radius=0.01"]))
+    with pytest.raises(Exception, match="coarse_graining_radius.*only with coupling.method = 'unresolved'"):
+        load_case(CASES / "2d_theta0.12.toml", ["coupling.coarse_graining_radius=0.02"])
+
+
 def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
     # unresolved coupling: the water's force on the mobile grains (pair sph/dem/drag through fix pair), in total and
     # by the height of the grains' centres; the 2D file's water at rest and hydrostatic: the vertical force is the

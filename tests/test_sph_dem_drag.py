@@ -38,9 +38,9 @@ def dallavalle_cd(re):
 # system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
 # ---------------------------------------------------------------------------------------------------------
 def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all",
-          hindrance="none", lift=0.0):
-    """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone), run 0.
-    swap: the fluid is type 2 and the grains type 1."""
+          hindrance="none", lift=0.0, support=H):
+    """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone, its kernel
+    support `support`), run 0. swap: the fluid is type 2 and the grains type 1."""
     dim = sysd["dim"]
     lo, hi = sysd["lo"], sysd["hi"]
     xf, xg = sysd["xf"], sysd["xg"]
@@ -76,7 +76,7 @@ neighbor 0.002 bin
     e.commands(pair or f"""
 pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction} hindrance {hindrance} lift {lift}
 pair_coeff * * none
-pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {H} {RHO0} {C0} {NU}
+pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {support} {RHO0} {C0} {NU}
 """)
     e.command("run 0")
 
@@ -446,6 +446,36 @@ def test_hindrance_factor_of_a_packed_bed():
     assert difelice(0.4, 1000.0) == pytest.approx(0.4 ** -(3.7 - 0.65 * np.exp(-1.125)), rel=1e-12)
     assert difelice(0.4, 1000.0) == pytest.approx(24.46, abs=0.01)
     assert difelice(1.0, 10.0) == 1.0 and difelice(0.1, 10.0) == difelice(0.2, 10.0)
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_hindrance_sees_the_packing_when_the_kernel_spans_grains(dim):
+    """The solid fraction that the hindrance sees is the packing's only where the kernel averages over several
+    grains (coupling.coarse_graining_radius): a periodic cubic (square) packing of grains, spacing a = 10 mm, r =
+    4.5 mm (solid fraction 0.382 in 3D, 0.636 in 2D), at rest in a uniform stream on a water lattice of ds = a/4.
+    With the support 1.5 a every grain's drag is the single grain's times Di Felice's factor at the packing's eps
+    (the kernel sum of the grains' volumes at a grain: the packing's fraction to 1.4e-4, measured); with the
+    water's own support 3 ds = 0.75 a, less than a diameter, a grain's own volume crowds its centre (solid fraction
+    0.77 (3D), 0.97 (2D): eps held at 0.2) and the drag is 28 (3D) / 33 (2D) times too large."""
+    a, r, ds, U = 0.01, 0.0045, 0.0025, 0.05
+    L = 4 * a
+    xg = lattice((4,) * dim, dim) * (a / DS) + 0.0011
+    xf = lattice((16,) * dim, dim) * (ds / DS)
+    vf = np.zeros_like(xf)
+    vf[:, 0] = U
+    sysd = dict(dim=dim, lo=[0, 0, 0], hi=[L, L, L], boundary="p p p", xf=xf, rhof=np.full(len(xf), RHO0),
+                vf=vf, xg=xg, vg=np.zeros_like(xg), rg=np.full(len(xg), r), mf=RHO0 * ds**dim)
+    re = 2 * r * U / NU
+    area = math.pi * r**2 if dim == 3 else 2 * r
+    single = 0.5 * RHO0 * dallavalle_cd(re) * area * U**2
+    phi = grain_volume(r, dim) / a**dim
+    eps = 1 - phi if dim == 3 else 1 - 2 / np.sqrt(np.pi * np.sqrt(3)) * phi**1.5
+    want = single * difelice(eps, re)
+    assert want / single > 3.0                                   # the hindrance matters: 5.0 (3D), 6.8 (2D)
+    fx = run_forces(sysd, hindrance="difelice", support=1.5 * a)[len(xf):, 0]
+    np.testing.assert_allclose(fx, want, rtol=1e-3)     # 1.4e-4 in phi: 2e-4 (3D), 5.4e-4 (2D) in the drag
+    narrow = run_forces(sysd, hindrance="difelice", support=3 * ds)[len(xf):, 0]
+    assert narrow.min() > 10 * want                              # 28 (3D), 33 (2D) times: eps held at 0.2
 
 
 def test_hybrid_overlay_and_type_order():

@@ -204,8 +204,8 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     """Skin and binning from the cut-offs, the parts' exclusions, one static load balance and, where the water
     moves, a dynamic one.
 
-    Binned lists are sized by the longest cut-off; when a grain's cut-off (fluid-grain D_w + r_s, or the granular
-    contact 2 r_s) is much longer than the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid
+    Binned lists are sized by the longest cut-off; when a grain's cut-off (fluid-grain D_w + r_s, the granular
+    contact 2 r_s, or the unresolved coupling's averaging radius) is much longer than the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid
     search small (AA3D, r_s = 3 ds: a list build 3.5-4.5x cheaper in the AA3D speed benchmark).
     Domain decomposition: the default even grid splits the box, not the particles (AA3D on 2 ranks: the z cut
     leaves 46656 / 34273 atoms, and sph/delta's two communications inside the pair step make the light rank wait);
@@ -224,9 +224,10 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     der, grains = system.derived, system.grains
     skin = 0.3 * der.get("spacing", min((g.radius for g in grains), default=0.01))
     sph_cut = der.get("kernel_support", 0.0)
+    coupling_cut = der.get("coupling_support", 0.0)     # unresolved coupling: its averaging radius
     mlj_cut = max((g.mlj.get("D_w", 0.0) + g.radius for g in grains if g.mlj), default=0.0)
     contact_cut = 2.0 * max((g.radius for g in grains), default=0.0) if contacts_between_grains(system) else 0.0
-    style = "multi" if sph_cut and max(mlj_cut, contact_cut) > 1.5 * sph_cut else "bin"
+    style = "multi" if sph_cut and max(mlj_cut, contact_cut, coupling_cut) > 1.5 * sph_cut else "bin"
     dims = "xyz" if system.dimension == 3 else "xy"
     lines = ([f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"] + part.neighbor
              + [f"balance         1.0 shift {dims} 20 1.01"])

@@ -267,7 +267,8 @@ def build_system(case: Case) -> System:
     if case.coupling.method != "unresolved":      # unresolved: the grains are immersed in the water's lattice
         _remove_fluid_inside_grains(system, _fluid_clearance(case, system))
     elif case.fluid is not None:
-        derived["coupling_support"] = _coupling_support(case, derived["kernel_support"])
+        diameter = 2.0 * max((g.radius for g in system.grains), default=0.0)
+        derived["coupling_support"] = _coupling_support(case, derived["kernel_support"], diameter)
     if case.coupling.method == "boundary_particles" and system.grains:
         _add_grain_surfaces(case, system)
     if system.grains:
@@ -308,12 +309,15 @@ def _settings(case: Case, system: System) -> None:
     system.timeseries = dict(o.timeseries)
 
 
-def _coupling_support(case: Case, kernel_support: float) -> float:
+def _coupling_support(case: Case, kernel_support: float, diameter: float) -> float:
     """The unresolved coupling's averaging radius: ``coupling.coarse_graining_radius``, not below the water's kernel
-    support (a smaller one would sample fewer water particles than the SPH sums do), or that support."""
+    support (a smaller one would sample fewer water particles than the SPH sums do); by default the larger of that
+    support and 1.5 grain diameters (the largest grain's), the radius over which the kernel sum of a packing's grain
+    volumes is its solid fraction (to 1.4e-4 on a cubic packing, tests/test_sph_dem_drag.py): a support below a
+    diameter puts a grain's own volume at its centre (solid fraction 1.19 in the 2D bed at ds = d/4, 2h = 0.75 d)."""
     radius = case.coupling.coarse_graining_radius
     if radius is None:
-        return kernel_support
+        return max(kernel_support, 1.5 * diameter)
     if radius < kernel_support * (1.0 - 1e-12):
         raise ValueError(f"coupling.coarse_graining_radius = {radius:g} m: must be >= the water's kernel support "
                          f"2h = {kernel_support:g} m (fluid.spacing {case.fluid.spacing:g} m) and <= 0.5 m")

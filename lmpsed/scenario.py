@@ -404,8 +404,9 @@ class Coupling(Strict):
     lift_coefficient: Annotated[float, Field(ge=0, le=2)] = 0.0
     # unresolved: support radius [m] of the kernel over which a grain takes the water's velocity, pressure gradient
     # and solid fraction (the averaging volume of CFD-DEM's locally averaged equations, Anderson & Jackson 1967);
-    # None = the water's kernel support 2h. Fixed, it makes the coupling the same model at every ds (a support below
-    # a grain's diameter puts a grain's own volume at its centre: solid fraction > 1); >= 2h, <= 0.5 m
+    # None = the larger of the water's kernel support 2h and 1.5 grain diameters. Fixed, it makes the coupling the
+    # same model at every ds (a support below a grain's diameter puts a grain's own volume at its centre: solid
+    # fraction > 1); >= 2h, <= 0.5 m
     coarse_graining_radius: Annotated[float, Field(gt=0, le=0.5)] | None = None
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),

@@ -442,8 +442,9 @@ def test_lift_in_the_deck(tmp_path):
 
 
 def test_coarse_graining_radius_in_the_deck(tmp_path):
-    # coupling.coarse_graining_radius is the support of pair sph/dem/drag's coefficients (default the water's 2h, as
-    # a system saved before the field builds); below 2h, or with another coupling method, refused, the field named
+    # coupling.coarse_graining_radius is the support of pair sph/dem/drag's coefficients, by default max(2h, 1.5 d):
+    # the files' 2h = 1.5 d at ds = d/2, 1.5 d at d/4 (2h = 0.75 d); a system saved before the field builds with 2h;
+    # below 2h, or with another coupling method, refused, the field named
     import json
 
     from lmpsed.builder import load_system
@@ -454,10 +455,11 @@ def test_coarse_graining_radius_in_the_deck(tmp_path):
 
     fine = ["fluid.spacing=0.0025"]
     assert supports(build_system(load_case(CASES / "2d_unresolved_theta0.12.toml"))) == {0.015}
-    assert supports(build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", fine))) == {0.0075}
+    assert supports(build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", fine))) == {0.015}
+    assert supports(build_system(load_case(CASES / "3d_unresolved_theta0.12.toml"))) == {0.015}
     system = build_system(load_case(CASES / "2d_unresolved_theta0.12.toml",
-                                    fine + ["coupling.coarse_graining_radius=0.015"]))
-    assert supports(system) == {0.015}
+                                    fine + ["coupling.coarse_graining_radius=0.02"]))
+    assert supports(system) == {0.02}
     system.save(tmp_path)
     saved = json.loads((tmp_path / "system.json").read_text())
     del saved["derived"]["coupling_support"]

@@ -118,6 +118,12 @@ def difelice(eps, re):
     return max(eps, 0.2) ** -chi if eps < 1 else 1.0
 
 
+def fluid_fraction(phi, dim):
+    """eps from the kernel's solid fraction: 1 - phi in 3D; in 2D the discs' area fraction mapped to the
+    3D-equivalent (pair_sph_dem_drag.md)."""
+    return 1 - phi if dim == 3 else 1 - 2 / np.sqrt(np.pi * np.sqrt(3)) * phi**1.5
+
+
 def grain_volume(r, dim):
     return 4 / 3 * np.pi * r**3 if dim == 3 else np.pi * r**2
 
@@ -160,8 +166,7 @@ def reference(sysd, gradient="plain", hindrance=False, lift=0.0):
         drag = 0.5 * RHO0 * dallavalle_cd(2 * rg[g] * speed / NU) * ai * speed * ur if speed > 0 else 0 * ur
         if hindrance:
             phi = (w * phif).sum() / s
-            eps = 1 - phi if dim == 3 else 1 - 2 / np.sqrt(np.pi * np.sqrt(3)) * phi**1.5
-            drag = drag * difelice(eps, 2 * rg[g] * speed / NU)
+            drag = drag * difelice(fluid_fraction(phi, dim), 2 * rg[g] * speed / NU)
         if lift > 0 and speed > 0:   # 2 rho C_L A r (t - (t.e) e), t = G^T u_r: Wiberg & Smith's over the normals
             t, e = gradv.T @ ur, ur / speed
             drag = drag + 2 * RHO0 * lift * ai * rg[g] * (t - (t @ e) * e)
@@ -468,9 +473,7 @@ def test_hindrance_sees_the_packing_when_the_kernel_spans_grains(dim):
     re = 2 * r * U / NU
     area = math.pi * r**2 if dim == 3 else 2 * r
     single = 0.5 * RHO0 * dallavalle_cd(re) * area * U**2
-    phi = grain_volume(r, dim) / a**dim
-    eps = 1 - phi if dim == 3 else 1 - 2 / np.sqrt(np.pi * np.sqrt(3)) * phi**1.5
-    want = single * difelice(eps, re)
+    want = single * difelice(fluid_fraction(grain_volume(r, dim) / a**dim, dim), re)
     assert want / single > 3.0                                   # the hindrance matters: 5.0 (3D), 6.8 (2D)
     fx = run_forces(sysd, hindrance="difelice", support=1.5 * a)[len(xf):, 0]
     np.testing.assert_allclose(fx, want, rtol=1e-3)     # 1.4e-4 in phi: 2e-4 (3D), 5.4e-4 (2D) in the drag

@@ -205,8 +205,9 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     moves, a dynamic one.
 
     Binned lists are sized by the longest cut-off; when a grain's cut-off (fluid-grain D_w + r_s, the granular
-    contact 2 r_s, or the unresolved coupling's averaging radius) is much longer than the SPH support, per-type-pair stencils ("multi") keep the fluid-fluid
-    search small (AA3D, r_s = 3 ds: a list build 3.5-4.5x cheaper in the AA3D speed benchmark).
+    contact 2 r_s, or the unresolved coupling's averaging radius) is much longer than the SPH support,
+    per-type-pair stencils ("multi") keep the fluid-fluid search small (AA3D, r_s = 3 ds: a list build 3.5-4.5x
+    cheaper in the AA3D speed benchmark).
     Domain decomposition: the default even grid splits the box, not the particles (AA3D on 2 ranks: the z cut
     leaves 46656 / 34273 atoms, and sph/delta's two communications inside the pair step make the light rank wait);
     one static shift balance by atom count before the first run gives the same results up to round-off and

@@ -140,7 +140,7 @@ class System:
 
 # system.coupling's fields added since systems were first saved
 SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False, "lift_coefficient": 0.0,
-                           "velocity_averaging": "kernel"}
+                           "velocity_averaging": "kernel", "fluctuations": None}
 
 
 def load_system(folder) -> System:
@@ -305,7 +305,8 @@ def _settings(case: Case, system: System) -> None:
     system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode,
                                       hindrance=c.hindrance, fixed_grains_drag=c.fixed_grains_drag,
                                       lift_coefficient=c.lift_coefficient,
-                                      velocity_averaging=c.velocity_averaging)
+                                      velocity_averaging=c.velocity_averaging,
+                                      fluctuations=_fluctuations(case))
     m = case.material
     system.material = {"poisson": m.poisson, "friction": m.friction, "rolling_friction": m.rolling_friction,
                        "restitution": m.restitution, "impact_velocity": m.impact_velocity}
@@ -314,6 +315,24 @@ def _settings(case: Case, system: System) -> None:
                                  dump_interval=r.dump_interval, dump_every=o.dump_every,
                                  dump_quantities=list(o.dump_quantities), vtk=o.vtk)
     system.timeseries = dict(o.timeseries)
+
+
+def _fluctuations(case: Case) -> dict | None:
+    """``coupling.turbulent_fluctuations``: the friction velocity u* = sqrt(g H sin(slope)) of the water column's
+    weight along the slope (H = fluid.turbulence_depth), the bed level and H of the mixing length, the seed."""
+    c, f, g = case.coupling, case.fluid, case.gravity
+    if not c.turbulent_fluctuations:
+        return None
+    if f is None or f.turbulence != "mixing_length":
+        raise ValueError("coupling.turbulent_fluctuations = true needs fluid.turbulence = 'mixing_length' (its "
+                         f"turbulence_bed and turbulence_depth place the fluctuations; here "
+                         f"{getattr(f, 'turbulence', None)!r})")
+    if not g.slope or g.slope <= 0.0:
+        raise ValueError(f"coupling.turbulent_fluctuations = true needs gravity.slope > 0 (rad, 0 < slope <= 0.5; "
+                         f"here {g.slope}): u* = sqrt(g H sin(slope)) is the water column's weight along the slope")
+    ustar = math.sqrt(g.magnitude * f.turbulence_depth * math.sin(g.slope))
+    return {"friction_velocity": ustar, "bed": f.turbulence_bed, "depth": f.turbulence_depth,
+            "seed": c.fluctuation_seed}
 
 
 def _coupling_support(case: Case, kernel_support: float, diameter: float) -> float:

@@ -413,6 +413,12 @@ class Coupling(Strict):
     # at the grain's height: the horizontally averaged velocity of DEM-RANS transport models, without the water
     # that the grain's own drag slows; a domain periodic along the bed only)
     velocity_averaging: Literal["kernel", "layer"] = "kernel"
+    # unresolved: the near-bed turbulent fluctuation of the water's velocity at each grain, which the mixing-length
+    # water does not resolve (Nezu & Nakagawa 1993 intensities from u* = sqrt(g H sin(slope)), H and the bed level
+    # of fluid.turbulence_*; time scale kappa d / u*; src_plugins/pair_sph_dem_drag.md): needs gravity.slope > 0
+    # and fluid.turbulence = "mixing_length"; fluctuation_seed picks the realisation
+    turbulent_fluctuations: bool = False
+    fluctuation_seed: Annotated[int, Field(ge=1, le=2**31 - 1)] = 1
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)
@@ -446,6 +452,9 @@ class Coupling(Strict):
         if self.velocity_averaging != "kernel" and self.method != "unresolved":
             raise ValueError(f"coupling.velocity_averaging = {self.velocity_averaging!r}: only with "
                              f"coupling.method = 'unresolved' (here {self.method!r}); allowed: 'kernel', 'layer'")
+        if self.turbulent_fluctuations and self.method != "unresolved":
+            raise ValueError(f"coupling.turbulent_fluctuations = true: only with coupling.method = 'unresolved' "
+                             f"(here {self.method!r})")
         if self.stiffness is not None and self.reference_force != "dynamic":      # (a saved case has the default)
             raise ValueError("coupling.stiffness and coupling.reference_force: give one of them (the law's k, or "
                              "the force from which k follows)")

@@ -39,6 +39,15 @@
    drag reaction slows. For flows homogeneous along the bed (a periodic
    flume) only; the reaction stays local (momentum is conserved).
 
+   With "fluctuations U YB H SEED" the water's velocity at each grain gets a
+   random near-bed turbulent fluctuation (the mixing-length water has none):
+   amplitudes of Nezu & Nakagawa (1993) from the friction velocity U and
+   the height above the bed level YB (depth H), the streamwise and
+   bed-normal parts correlated by the shear stress, time scale kappa d / U
+   (the eddy turnover of the log layer one grain diameter d above the bed),
+   a stateless sum of random modes per grain (the same on any number of
+   ranks and across restarts); the water takes the opposite of the drag.
+
    With "hindrance difelice" the drag is multiplied by eps^-chi (Di Felice
    1994, Int. J. Multiphase Flow 20, eq. 9 and 13), eps = 1 - phi the fluid
    fraction at the grain: pass 0 gives each fluid atom the solid fraction
@@ -65,8 +74,10 @@
 #include "memory.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "update.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <mpi.h>
 
@@ -87,11 +98,13 @@ PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
   lift = 0.0;
   layer = 0.0;
   layer_axis = -1;
+  fl_ustar = fl_bed = fl_depth = 0.0;
+  fl_seed = 0;
   comm_what = COMM_SUMS;
   phif = nullptr;
   cut = rho0 = csound = visc = bcoef = nullptr;
   nmax = 0;
-  sums = react = fwater = nullptr;
+  sums = react = fwater = fluct = nullptr;
   comm_forward = 3;
   comm_reverse = NSUM;
 }
@@ -113,6 +126,7 @@ PairSPHDEMDrag::~PairSPHDEMDrag()
   memory->destroy(react);
   memory->destroy(phif);
   memory->destroy(fwater);
+  memory->destroy(fluct);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -129,6 +143,8 @@ void PairSPHDEMDrag::grow_work()
     memory->create(phif, nmax, "pair:sph/dem/drag:phif");
     memory->destroy(fwater);
     memory->create(fwater, nmax, 3, "pair:sph/dem/drag:fwater");
+    memory->destroy(fluct);
+    memory->create(fluct, nmax, 3, "pair:sph/dem/drag:fluct");
   }
 }
 
@@ -311,9 +327,13 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
     react[i][0] = react[i][1] = react[i][2] = 0.0;
   }
-  for (int i = 0; i < nlocal; i++) fwater[i][0] = fwater[i][1] = fwater[i][2] = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    fwater[i][0] = fwater[i][1] = fwater[i][2] = 0.0;
+    fluct[i][0] = fluct[i][1] = fluct[i][2] = 0.0;
+  }
   const int axis = (layer_axis >= 0) ? layer_axis : dim - 1;
   if (layer > 0.0) layer_profile(axis);
+  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
 
   // pass 0 (hindrance): the solid fraction at every fluid atom, sum over its grains of V_g W
 
@@ -392,6 +412,16 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     // the water's velocity at the grain: the kernel's Shepard average, or the profile's at its height (layer)
     double uf[3] = {s[SVX] * sinv, s[SVY] * sinv, s[SVZ] * sinv};
     if (layer > 0.0) layer_velocity(atom->x[i][axis], axis, uf);
+    if (fl_ustar > 0.0) {
+      // the turbulent fluctuation at the grain, along x, the lateral axis and the bed-normal axis
+      double du[3];
+      fluctuation(fl_seed, atom->tag[i], now, atom->x[i][axis] - fl_bed, ri, fl_ustar, fl_depth, dim, du);
+      const int lateral = 3 - axis;     // axis is y or z (checked): the lateral one is the other of y, z
+      fluct[i][0] = du[0];
+      fluct[i][axis] = du[2];
+      if (dim == 3) fluct[i][lateral] = du[1];
+      for (int a = 0; a < 3; a++) uf[a] += fluct[i][a];
+    }
     const double urx = uf[0] - v[i][0];
     const double ury = uf[1] - v[i][1];
     const double urz = uf[2] - v[i][2];
@@ -493,10 +523,24 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
   lift = 0.0;
   layer = 0.0;
   layer_axis = -1;
+  fl_ustar = fl_bed = fl_depth = 0.0;
+  fl_seed = 0;
   const char *use = "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] "
-                    "[reaction drag|all] [hindrance none|difelice] [lift C_L] [layer DZ] [axis x|y|z]";
-  if (narg % 2) error->all(FLERR, use);
+                    "[reaction drag|all] [hindrance none|difelice] [lift C_L] [layer DZ] [axis x|y|z] "
+                    "[fluctuations U YB H SEED]";
   for (int a = 0; a < narg; a += 2) {
+    if (strcmp(arg[a], "fluctuations") == 0) {
+      if (a + 4 >= narg) error->all(FLERR, use);
+      fl_ustar = utils::numeric(FLERR, arg[a + 1], false, lmp);
+      fl_bed = utils::numeric(FLERR, arg[a + 2], false, lmp);
+      fl_depth = utils::numeric(FLERR, arg[a + 3], false, lmp);
+      fl_seed = utils::bnumeric(FLERR, arg[a + 4], false, lmp);
+      if (fl_ustar <= 0.0) error->all(FLERR, "Pair sph/dem/drag: fluctuations U = {} must be > 0 (m/s)", fl_ustar);
+      if (fl_depth <= 0.0) error->all(FLERR, "Pair sph/dem/drag: fluctuations H = {} must be > 0 (m)", fl_depth);
+      a += 3;
+      continue;
+    }
+    if (a + 1 >= narg) error->all(FLERR, use);
     if (strcmp(arg[a], "gradient") == 0 && strcmp(arg[a + 1], "plain") == 0)
       corrected = 0;
     else if (strcmp(arg[a], "gradient") == 0 && strcmp(arg[a + 1], "corrected") == 0)
@@ -568,6 +612,8 @@ void PairSPHDEMDrag::init_style()
     error->all(FLERR, "Pair sph/dem/drag requires ghost velocities: comm_modify vel yes");
   if (domain->dimension == 2 && layer_axis == 2)
     error->all(FLERR, "Pair sph/dem/drag: layer axis z in 2D (the bed-normal axis is x or y)");
+  if (fl_ustar > 0.0 && layer_axis == 0)
+    error->all(FLERR, "Pair sph/dem/drag: fluctuations need the flow along x and the bed-normal axis y or z");
   const int n = atom->ntypes;
   fluid_type.assign(n + 1, 0);
   for (int i = 1; i <= n; i++)
@@ -677,6 +723,10 @@ void *PairSPHDEMDrag::extract_peratom(const char *str, int &ncol)
     ncol = 3;
     return (void *) fwater;
   }
+  if (strcmp(str, "fluctuation") == 0) {
+    ncol = 3;
+    return (void *) fluct;
+  }
   ncol = 0;
   return nullptr;
 }
@@ -685,5 +735,52 @@ void *PairSPHDEMDrag::extract_peratom(const char *str, int &ncol)
 
 double PairSPHDEMDrag::memory_usage()
 {
-  return Pair::memory_usage() + (double) (NSUM + 7) * nmax * sizeof(double);
+  return Pair::memory_usage() + (double) (NSUM + 10) * nmax * sizeof(double);
+}
+
+/* ----------------------------------------------------------------------
+   keyword fluctuations: the random modes (splitmix64 hashes of seed, tag,
+   component and mode: no state, no random-number stream to carry)
+------------------------------------------------------------------------- */
+
+static inline uint64_t splitmix64(uint64_t x)
+{
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+static inline double uniform01(uint64_t h)
+{
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+double PairSPHDEMDrag::unit_process(long long seed, long long tag, int component, double tau)
+{
+  const uint64_t base = splitmix64(splitmix64(static_cast<uint64_t>(seed)) ^ static_cast<uint64_t>(tag));
+  const uint64_t c = splitmix64(base + static_cast<uint64_t>(component));
+  const double wscale = atan(W_MAX);
+  double sum = 0.0;
+  for (int k = 0; k < NMODES; k++) {
+    const double w = tan(wscale * uniform01(splitmix64(c + 2 * k)));      // |Cauchy|, truncated at W_MAX
+    const double phase = 2.0 * M_PI * uniform01(splitmix64(c + 2 * k + 1));
+    sum += cos(w * tau + phase);
+  }
+  return sum * sqrt(2.0 / NMODES);
+}
+
+void PairSPHDEMDrag::fluctuation(long long seed, long long tag, double t, double y, double r, double ustar,
+                                 double depth, int dim, double *du)
+{
+  const double xi = (y < 0.0) ? 0.0 : ((y > depth) ? 1.0 : y / depth);
+  const double amp = ustar * ((y < 0.0) ? exp(y / (2.0 * r)) : exp(-xi));
+  // -<u'w'> = u*^2 (1 - xi): the correlation coefficient of the streamwise and bed-normal parts
+  const double corr = -(1.0 - xi) * exp(2.0 * xi) / (D_U * D_W);
+  const double tau = t * ustar / (KAPPA * 2.0 * r);
+  const double a = unit_process(seed, tag, 0, tau);
+  const double b = unit_process(seed, tag, 1, tau);
+  du[0] = D_U * amp * a;
+  du[1] = (dim == 3) ? D_V * amp * unit_process(seed, tag, 2, tau) : 0.0;
+  du[2] = D_W * amp * (corr * a + sqrt(1.0 - corr * corr) * b);
 }

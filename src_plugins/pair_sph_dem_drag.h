@@ -51,6 +51,21 @@ class PairSPHDEMDrag : public Pair {
   // the 3D-equivalent fluid fraction of a 2D packing of discs at area fraction phi: 1 - 2 / sqrt(pi sqrt 3) phi^1.5
   static double eps_of_disc_fraction(double phi);
   static constexpr double EPS_MIN = 0.2;
+  // keyword fluctuations: a zero-mean, unit-variance random process of time tau = t / T for one grain (tag) and
+  // one component, the sum of NMODES cosines sqrt(2 / NMODES) cos(w_k tau + phi_k) whose phases are uniform and
+  // whose frequencies are Cauchy-distributed (truncated at W_MAX): autocorrelation ~ exp(-|tau|), the spectrum of
+  // an Ornstein-Uhlenbeck process. Stateless: a function of (seed, tag, component, tau) only, so the same on any
+  // number of ranks and after a restart.
+  static double unit_process(long long seed, long long tag, int component, double tau);
+  static constexpr int NMODES = 32;
+  static constexpr double W_MAX = 100.0;
+  // Nezu & Nakagawa (1993): u'/u* = 2.30 exp(-xi), v'/u* = 1.63 exp(-xi), w'/u* = 1.27 exp(-xi), xi = y / H
+  static constexpr double D_U = 2.30, D_V = 1.63, D_W = 1.27, KAPPA = 0.41;
+  // the fluctuation (along x, the lateral axis, the bed-normal axis) at height y above the bed of a grain of
+  // radius r: amplitudes of Nezu & Nakagawa, decaying as exp(y / 2r) below the bed, the streamwise and bed-normal
+  // components correlated so that -<u'w'> = u*^2 (1 - xi) (the shear stress of uniform flow)
+  static void fluctuation(long long seed, long long tag, double t, double y, double r, double ustar,
+                          double depth, int dim, double *du);
 
  protected:
   int react_all;      // 1: the water takes -F (drag and pressure-gradient force); 0: -F_drag only (model B)
@@ -59,6 +74,9 @@ class PairSPHDEMDrag : public Pair {
   double layer;       // > 0: bin width [m] of the water's velocity profile along layer_axis over the whole domain,
                       // which the drag and the lift then take at the grain's height (keyword layer); 0: the kernel's
   int layer_axis;     // 0, 1, 2 = x, y, z; -1: the default (y in 2D, z in 3D)
+  double fl_ustar;    // keyword fluctuations: friction velocity u* [m/s] (> 0: on), bed level, flow depth [m],
+  double fl_bed, fl_depth;    // seed of the random modes
+  long long fl_seed;
   std::vector<double> profile;     // per bin: sum V_j, sum V_j v_j (x, y, z) of the fluid atoms (all ranks)
   std::vector<char> fluid_type;    // per type: 1 if it is in a pair of this style (a fluid atom when radius 0)
   int comm_what;      // which per-atom array the forward / reverse communication carries (COMM_*)
@@ -75,6 +93,8 @@ class PairSPHDEMDrag : public Pair {
   double **sums;      // per atom (grains): the NSUM sums of pass 1
   double **react;     // per atom (grains): F_i / S_i, the reaction per unit weight (forward-communicated)
   double **fwater;    // per atom (owned grains): the water's force F_i of the last step (fix pair "force")
+  double **fluct;     // per atom (owned grains): the fluctuation added to the water's velocity (fix pair
+                      // "fluctuation"; 0 without the keyword)
 
   void allocate();
   void grow_work();

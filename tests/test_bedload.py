@@ -492,6 +492,31 @@ def test_velocity_averaging_layer_in_the_deck():
                                ["coupling.method=unresolved", "coupling.velocity_averaging=layer"]))
 
 
+def test_turbulent_fluctuations_in_the_deck():
+    # coupling.turbulent_fluctuations: pair sph/dem/drag's "fluctuations u* bed H seed" with u* = sqrt(g H sin(slope))
+    # of the file (theta 0.12: slope 0.036, H 0.05 m -> u* = sqrt(theta (s - 1) g d) = 0.1329 m/s), the mixing
+    # length's bed and depth, the seed; off by default; refused without the unresolved coupling, without the
+    # mixing length, without a slope, with the field named
+    from lmpsed.deck.coupling import coupling_part
+
+    def style(overrides=()):
+        system = build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", list(overrides)))
+        return next(s for _, s in coupling_part(system).pair_styles if s.startswith("sph/dem/drag"))
+
+    case = load_case(CASES / "2d_unresolved_theta0.12.toml")
+    assert "fluctuations" not in style()
+    words = style(["coupling.turbulent_fluctuations=true", "coupling.fluctuation_seed=5"]).split()
+    ustar, bed, depth, seed = words[words.index("fluctuations") + 1:]
+    assert float(ustar) == pytest.approx(math.sqrt(0.12 * 1.5 * 9.81 * 0.01), rel=2e-3)
+    assert (float(bed), float(depth), seed) == (case.fluid.turbulence_bed, 0.05, "5")
+    with pytest.raises(Exception, match="turbulent_fluctuations = true: only with coupling.method = 'unresolved'"):
+        load_case(CASES / "2d_theta0.12.toml", ["coupling.turbulent_fluctuations=true"])
+    with pytest.raises(ValueError, match="turbulent_fluctuations = true needs fluid.turbulence = 'mixing_length'"):
+        style(["coupling.turbulent_fluctuations=true", "fluid.turbulence=none"])
+    with pytest.raises(ValueError, match=r"turbulent_fluctuations = true needs gravity.slope > 0"):
+        style(["coupling.turbulent_fluctuations=true", "gravity.slope=0"])
+
+
 def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
     # unresolved coupling: the water's force on the mobile grains (pair sph/dem/drag through fix pair), in total and
     # by the height of the grains' centres; the 2D file's water at rest and hydrostatic: the vertical force is the

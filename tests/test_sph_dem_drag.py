@@ -38,7 +38,7 @@ def dallavalle_cd(re):
 # system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
 # ---------------------------------------------------------------------------------------------------------
 def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all",
-          hindrance="none", lift=0.0, support=H, layer=0.0):
+          hindrance="none", lift=0.0, support=H, layer=0.0, fluctuations=""):
     """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone, its kernel
     support `support`), run 0. swap: the fluid is type 2 and the grains type 1."""
     dim = sysd["dim"]
@@ -75,7 +75,7 @@ neighbor 0.002 bin
         e.lmp.scatter_atoms(name, 1, 1, (ctypes.c_double * n)(*vals.tolist()))
     e.commands(pair or f"""
 pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction} hindrance {hindrance} lift {lift} \
-{f'layer {layer}' if layer else ''}
+{f'layer {layer}' if layer else ''} {f'fluctuations {fluctuations}' if fluctuations else ''}
 pair_coeff * * none
 pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {support} {RHO0} {C0} {NU}
 """)
@@ -567,6 +567,81 @@ def test_hybrid_overlay_and_type_order():
 
 
 # ---------------------------------------------------------------------------------------------------------
+# keyword fluctuations: the near-bed turbulent fluctuation added to the water's velocity at each grain
+# ---------------------------------------------------------------------------------------------------------
+D_U, D_V, D_W, KAPPA = 2.30, 1.63, 1.27, 0.41       # Nezu & Nakagawa (1993) intensities over u*
+
+
+def fluctuation_samples(dim, ustar, bed, depth, heights, per_height, steps, every):
+    """Grains at rest in still water of uniform density (no pressure gradient, no mean drag), ``per_height`` of
+    them at each height (distinct tags: independent realisations); the fluctuation (fix pair) and the force on
+    every grain each ``every`` steps over ``steps``: arrays (samples, grains, 3)."""
+    n = (6, 6, 8) if dim == 3 else (6, 8)
+    xf = lattice(n, dim)
+    L = [k * DS for k in n]
+    xy = [0.5 * L[0] + 1e-3, 0.5 * L[1] + 1.3e-3][: dim - 1]
+    xg = np.array([xy + [z] for z in heights for _ in range(per_height)])
+    r = 0.004
+    sysd = dict(dim=dim, lo=[0, 0, 0], hi=L + [0.0] * (3 - dim), boundary="p p p", xf=xf,
+                rhof=np.full(len(xf), 1.002 * RHO0), vf=np.zeros_like(xf), xg=xg, vg=np.zeros_like(xg),
+                rg=np.full(len(xg), r), mf=RHO0 * DS**dim)
+    T = KAPPA * 2 * r / ustar
+    e = Engine()
+    try:
+        build(e, sysd, gradient="corrected", fluctuations=f"{ustar} {bed} {depth} 7")
+        e.commands(f"timestep {T / every / 4}\nfix fp all pair 1 sph/dem/drag fluctuation 0 force 0\nrun 0")
+        n_all = e.lmp.get_natoms()
+        du, fw = [], []
+        for _ in range(steps):
+            e.command(f"run {every} pre no post no")
+            a = np.array(e.lmp.gather("f_fp", 1, 6)[:6 * n_all]).reshape(n_all, 6)[len(xf):]
+            du.append(a[:, :3])
+            fw.append(a[:, 3:])
+    finally:
+        e.close()
+    return np.array(du), np.array(fw), r, T
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_fluctuations_have_the_stated_statistics_and_drag(dim):
+    """The fluctuation at heights xi = y/H of 0.2 and 0.6 above the bed and one grain radius below it: variances
+    (D u* exp(-xi))^2 (below the bed exp(y / 2r) of the bed's), -<u'w'> = u*^2 (1 - xi), autocorrelation at a lag
+    T = kappa d / u* of exp(-1) (the truncated Cauchy spectrum's 0.370), zero mean; 2D has no lateral part; the
+    force on each grain is the drag law's at the water's velocity plus the fluctuation (the water still)."""
+    ustar, bed, depth, r = 0.05, 0.03, 0.05, 0.004
+    ys = [0.2 * depth, 0.6 * depth, -r]
+    heights = [bed + y for y in ys]
+    du, fw, r, T = fluctuation_samples(dim, ustar, bed, depth, heights, per_height=150, steps=80, every=16)
+    ax = dim - 1
+    for k, y in enumerate(ys):
+        g = slice(150 * k, 150 * (k + 1))
+        u, w = du[:, g, 0].ravel(), du[:, g, ax].ravel()
+        xi = max(y, 0) / depth
+        amp = ustar * (math.exp(-xi) if y >= 0 else math.exp(y / (2 * r)))
+        assert np.std(u) / (D_U * amp) == pytest.approx(1.0, abs=0.06), (y, np.std(u) / (D_U * amp))
+        assert np.std(w) / (D_W * amp) == pytest.approx(1.0, abs=0.06), (y, np.std(w) / (D_W * amp))
+        assert abs(u.mean()) < 0.06 * np.std(u)
+        stress = -np.mean(u * w) / amp**2 * math.exp(-2 * xi)        # -<u'w'> / u*^2 above the bed
+        assert stress == pytest.approx(1 - xi, abs=0.08), (y, stress)
+        if dim == 3:
+            assert np.std(du[:, g, 1]) / (D_V * amp) == pytest.approx(1.0, abs=0.06)
+        else:
+            assert not du[:, g, 2].any()                         # no lateral part (y is the bed normal)
+        # autocorrelation at lag T (4 samples): exp(-1), 0.370 with the spectrum truncated at 100 / T
+        a = du[:, g, 0] / (D_U * amp)
+        assert np.mean(a[4:] * a[:-4]) == pytest.approx(0.370, abs=0.06)
+    # the force: the drag of the fluctuation alone, 0.5 rho C_D A |u'| u' (Dallavalle, no pressure gradient)
+    area = math.pi * r**2 if dim == 3 else 2 * r
+    speed = np.linalg.norm(du, axis=2)
+    cd_speed = (0.63 * np.sqrt(speed) + 4.8 * math.sqrt(NU / (2 * r))) ** 2
+    want = 0.5 * RHO0 * area * cd_speed[..., None] * du
+    frac = np.linalg.norm(fw, axis=2) / np.linalg.norm(want, axis=2)
+    assert np.all(np.abs(frac - 1) < 4e-3)                       # min(S, 1): the lattice's Shepard sum, 1 - 3e-3
+    # up to the rounding of p_j - pbar at p = 3.6 kPa (as in the uniform stream)
+    np.testing.assert_allclose(fw, frac[..., None] * want, rtol=1e-9, atol=1e-8 * np.abs(fw).max())
+
+
+# ---------------------------------------------------------------------------------------------------------
 # (d) 1 vs 2 ranks
 # ---------------------------------------------------------------------------------------------------------
 MPI_SCRIPT = r'''
@@ -582,11 +657,12 @@ for dim in (3, 2):
     for newton, gradient, hind in (("on", "plain", "none"), ("off", "plain", "none"), ("on", "corrected", "none"),
                                    ("on", "plain", "difelice"), ("off", "plain", "difelice"),
                                    ("on", "corrected", "lift"), ("off", "corrected", "lift"),
-                                   ("on", "corrected", "layer"), ("off", "corrected", "layer")):
+                                   ("on", "corrected", "layer"), ("off", "corrected", "layer"),
+                                   ("on", "corrected", "fluct")):
         e = Engine()
         t.build(e, sysd, newton=newton, processors="* 1 1", gradient=gradient,
-                hindrance="none" if hind in ("lift", "layer") else hind, lift=0.2 if hind == "lift" else 0.0,
-                layer=0.01 if hind == "layer" else 0.0)
+                hindrance=hind if hind in ("none", "difelice") else "none", lift=0.2 if hind == "lift" else 0.0,
+                layer=0.01 if hind == "layer" else 0.0, fluctuations="0.05 0.02 0.05 3" if hind == "fluct" else "")
         key = f"{{dim}}{{newton}}{{gradient}}" + ("" if hind == "none" else hind)
         res["f" + key] = t.forces(e)
         res["nlocal" + key] = np.array(e.comm.allgather(e.lmp.extract_global("nlocal")))
@@ -606,7 +682,7 @@ def test_one_vs_two_ranks(tmp_path):
     r2 = run_ranks(tmp_path, 2)
     for dim in (3, 2):
         for key in ("onplain", "offplain", "oncorrected", "onplaindifelice", "offplaindifelice",
-                    "oncorrectedlift", "offcorrectedlift", "oncorrectedlayer", "offcorrectedlayer"):
+                    "oncorrectedlift", "offcorrectedlift", "oncorrectedlayer", "offcorrectedlayer", "oncorrectedfluct"):
             nl = r2[f"nlocal{dim}{key}"]
             assert len(nl) == 2 and nl.min() > 100, nl
             a1, a2 = r1[f"f{dim}{key}"], r2[f"f{dim}{key}"]

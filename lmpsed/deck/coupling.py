@@ -28,13 +28,17 @@ def _unresolved(system: System, part: Part) -> None:
     slides over the frictionless floor). ``coupling.lift_coefficient`` > 0 adds the shear lift (``lift C_L``); the
     pairs' support is the builder's ``coupling_support`` (``coupling.coarse_graining_radius``, default max(2h, 1.5 d);
     a system saved before it: 2h); ``coupling.velocity_averaging = "layer"``: the drag's water velocity from the
-    domain's profile across the bed in bins of the water's spacing (``layer ds``)."""
+    domain's profile across the bed in bins of the water's spacing (``layer ds``); ``coupling.turbulent_fluctuations``:
+    the near-bed turbulent fluctuations of the water's velocity (``fluctuations u* bed H seed``)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     c = system.coupling
     options = (" hindrance difelice" if c.hindrance == "di_felice" else "") + \
         (f" lift {c.lift_coefficient:.10g}" if c.lift_coefficient > 0 else "") + \
         (f" layer {f.spacing:.10g}" if c.velocity_averaging == "layer" else "")
+    fl = getattr(c, "fluctuations", None)
+    if fl:
+        options += f" fluctuations {fl['friction_velocity']:.10g} {fl['bed']:.10g} {fl['depth']:.10g} {fl['seed']}"
     support = der.get("coupling_support", der["kernel_support"])
     part.pair_styles.append((60, "sph/dem/drag gradient corrected" + options))   # exact for a linear pressure field
     for g in (g for g in system.grains if not g.fixed or system.coupling.fixed_grains_drag):

@@ -392,7 +392,9 @@ def test_hindrance_in_the_deck_and_a_run_saved_before_the_field(tmp_path):
     from lmpsed.builder import load_system
     from lmpsed.deck.coupling import coupling_part
 
-    case = load_case(CASES / "2d_unresolved_theta0.12.toml", ["coupling.hindrance=di_felice"])
+    case = load_case(CASES / "2d_unresolved_theta0.12.toml", ["coupling.hindrance=di_felice",
+                                                              "coupling.lift_coefficient=0",
+                                                              "coupling.turbulent_fluctuations=false"])
     system = build_system(case)
     styles = [s for _, s in coupling_part(system).pair_styles]
     assert styles == ["sph/dem/drag gradient corrected hindrance difelice"]
@@ -427,7 +429,8 @@ def test_lift_in_the_deck(tmp_path):
     from lmpsed.builder import load_system
     from lmpsed.deck.coupling import coupling_part
 
-    case = load_case(CASES / "3d_unresolved_theta0.17.toml", ["coupling.lift_coefficient=0.2"])
+    case = load_case(CASES / "3d_unresolved_theta0.17.toml", ["coupling.lift_coefficient=0.2",
+                                                              "coupling.turbulent_fluctuations=false"])
     system = build_system(case)
     assert [s for _, s in coupling_part(system).pair_styles] == [
         "sph/dem/drag gradient corrected hindrance difelice lift 0.2"]
@@ -482,8 +485,8 @@ def test_velocity_averaging_layer_in_the_deck():
         return next(s for _, s in coupling_part(system).pair_styles if s.startswith("sph/dem/drag"))
 
     assert "layer" not in style()
-    assert style(["coupling.velocity_averaging=layer"]).endswith(" layer 0.005")
-    assert style(["coupling.velocity_averaging=layer", "fluid.spacing=0.0025"]).endswith(" layer 0.0025")
+    assert " layer 0.005 " in style(["coupling.velocity_averaging=layer"])
+    assert " layer 0.0025 " in style(["coupling.velocity_averaging=layer", "fluid.spacing=0.0025"])
     with pytest.raises(Exception, match="velocity_averaging = 'layer': only with coupling.method = 'unresolved'"):
         load_case(CASES / "2d_theta0.12.toml", ["coupling.velocity_averaging=layer"])
     with pytest.raises(ValueError, match=r"velocity_averaging = 'layer' needs a domain periodic along the bed.*"
@@ -492,37 +495,48 @@ def test_velocity_averaging_layer_in_the_deck():
                                ["coupling.method=unresolved", "coupling.velocity_averaging=layer"]))
 
 
-def test_turbulent_fluctuations_in_the_deck():
-    # coupling.turbulent_fluctuations: pair sph/dem/drag's "fluctuations u* bed H seed" with u* = sqrt(g H sin(slope))
-    # of the file (theta 0.12: slope 0.036, H 0.05 m -> u* = sqrt(theta (s - 1) g d) = 0.1329 m/s), the mixing
-    # length's bed and depth, the seed; off by default; refused without the unresolved coupling, without the
-    # mixing length, without a slope, with the field named
+def test_turbulent_fluctuations_in_the_deck(tmp_path):
+    # coupling.turbulent_fluctuations (on in the unresolved files): pair sph/dem/drag's "fluctuations u* bed H seed"
+    # with u* = sqrt(g H sin(slope)) of the file (theta 0.12: slope 0.036, H 0.05 m -> u* = sqrt(theta (s - 1) g d)
+    # = 0.1329 m/s), the mixing length's bed and depth, the seed; a system saved before the field builds without
+    # it; refused without the unresolved coupling, without the mixing length, without a slope, the field named
+    import json
+
+    from lmpsed.builder import load_system
     from lmpsed.deck.coupling import coupling_part
 
-    def style(overrides=()):
-        system = build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", list(overrides)))
-        return next(s for _, s in coupling_part(system).pair_styles if s.startswith("sph/dem/drag"))
+    def style(overrides=(), path="2d_unresolved_theta0.12.toml"):
+        system = build_system(load_case(CASES / path, list(overrides)))
+        return next(s for _, s in coupling_part(system).pair_styles if s.startswith("sph/dem/drag")), system
 
     case = load_case(CASES / "2d_unresolved_theta0.12.toml")
-    assert "fluctuations" not in style()
-    words = style(["coupling.turbulent_fluctuations=true", "coupling.fluctuation_seed=5"]).split()
+    assert case.coupling.turbulent_fluctuations and load_case(CASES / "3d_unresolved_theta0.08.toml").coupling.\
+        turbulent_fluctuations
+    assert "fluctuations" not in style(["coupling.turbulent_fluctuations=false"])[0]
+    line, system = style(["coupling.fluctuation_seed=5"])
+    words = line.split()
     ustar, bed, depth, seed = words[words.index("fluctuations") + 1:]
     assert float(ustar) == pytest.approx(math.sqrt(0.12 * 1.5 * 9.81 * 0.01), rel=2e-3)
     assert (float(bed), float(depth), seed) == (case.fluid.turbulence_bed, 0.05, "5")
+    system.save(tmp_path)
+    saved = json.loads((tmp_path / "system.json").read_text())
+    del saved["coupling"]["fluctuations"]
+    (tmp_path / "system.json").write_text(json.dumps(saved))
+    assert "fluctuations" not in next(s for _, s in coupling_part(load_system(tmp_path)).pair_styles)
     with pytest.raises(Exception, match="turbulent_fluctuations = true: only with coupling.method = 'unresolved'"):
         load_case(CASES / "2d_theta0.12.toml", ["coupling.turbulent_fluctuations=true"])
     with pytest.raises(ValueError, match="turbulent_fluctuations = true needs fluid.turbulence = 'mixing_length'"):
-        style(["coupling.turbulent_fluctuations=true", "fluid.turbulence=none"])
+        style(["fluid.turbulence=none"])
     with pytest.raises(ValueError, match=r"turbulent_fluctuations = true needs gravity.slope > 0"):
-        style(["coupling.turbulent_fluctuations=true", "gravity.slope=0"])
+        style(["gravity.slope=0"])
 
 
 def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
     # unresolved coupling: the water's force on the mobile grains (pair sph/dem/drag through fix pair), in total and
     # by the height of the grains' centres; the 2D file's water at rest and hydrostatic: the vertical force is the
     # grains' buoyancy rho_f g V (measured -0.41 %: the Shepard sum min(S, 1) near the lattice), none along the flow,
-    # and the slabs add up to the totals
-    case, system, deck = written_deck("2d_unresolved_theta0.12.toml", tmp_path)
+    # and the slabs add up to the totals (the turbulent fluctuations off: with them still water drags the grains)
+    case, system, deck = written_deck("2d_unresolved_theta0.12.toml", tmp_path, ["coupling.turbulent_fluctuations=false"])
     bl = system.instruments["bedload"]
     buoyancy = case.fluid.rest_density * np.linalg.norm(case.gravity_vector()) * bl["volume"]
     with Engine() as e:

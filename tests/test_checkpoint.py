@@ -165,11 +165,13 @@ def test_periodic_bed_resumes(tmp_path):
 
 @pytest.mark.mpi
 def test_unresolved_bed_resumes(tmp_path):
-    # the unresolved coupling (pair sph/dem/drag with hindrance and lift) and the water's force on the grains read
+    # the unresolved coupling (pair sph/dem/drag with hindrance, lift and the file's turbulent fluctuations, which are
+    # a function of the simulation time that the restart file carries) and the water's force on the grains read
     # through fix pair at every step (its post_force copies, it adds nothing: fix restart/forces lets it follow)
     full, full2, cut = tmp_path / "full", tmp_path / "full2", tmp_path / "cut"
     _run(UNRESOLVED, full, UNRESOLVED_SETS)
     assert "sph/dem/drag force 0" in (full / "in.lmpsed").read_text()
+    assert " fluctuations " in (full / "in.lmpsed").read_text()
     _run(UNRESOLVED, full2, UNRESOLVED_SETS, np_=2)
     state = _killed_after_checkpoint(UNRESOLVED, cut, UNRESOLVED_SETS, min_step=1000)      # released at step 640
     _resume(cut)

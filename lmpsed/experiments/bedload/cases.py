@@ -30,6 +30,11 @@ The choices, with their reasons:
   and the shear lift of Wiberg & Smith (1985) with their C_L = 0.2 (``coupling.lift_coefficient``: the unresolved
   model had no lift; with it the 3-s probes moved 2.1 times more at theta 0.24, and the bed at 0.17, at rest
   without it, moved: q* 0.048; docs/bedload.md);
+- every ``*_unresolved_*`` file, 2D and 3D (December 24, night): Di Felice's hindrance, the shear lift, and the
+  near-bed turbulent fluctuations of the water's velocity at each grain (``coupling.turbulent_fluctuations``:
+  Nezu & Nakagawa's (1993) intensities from the slope's u*, time scale kappa d / u*; the mixing-length water
+  carries the mean flow only, and without them the 2D threshold read 0.12 over three beds, two velocity
+  averagings and three flume lengths, the 3D one 0.118; docs/bedload.md);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -114,8 +119,8 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
     h = 1.5 * ds
     sweep3d = dim == 3 and coupling == "unresolved"     # the 3D unresolved sweep's choices (module docstring)
     start = dict(zip(("velocity", "profile"), log_law_start(S, bed_top))) if sweep3d else {}
-    unresolved = {"method": coupling,
-                  **({"hindrance": "di_felice", "fixed_grains_drag": True, "lift_coefficient": LIFT} if sweep3d else {})}
+    unresolved = {"method": coupling, "hindrance": "di_felice", **({"fixed_grains_drag": True} if sweep3d else {}),
+                  "lift_coefficient": LIFT, "turbulent_fluctuations": True}
     return {
         "case": {"name": name, "dimension": dim,
                  "description": f"bed-load flume, {dim}D, Shields number {theta:g} (slope {S:.4g}, depth {DEPTH} m)",

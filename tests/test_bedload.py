@@ -505,8 +505,8 @@ def test_turbulent_fluctuations_in_the_deck(tmp_path):
     from lmpsed.builder import load_system
     from lmpsed.deck.coupling import coupling_part
 
-    def style(overrides=(), path="2d_unresolved_theta0.12.toml"):
-        system = build_system(load_case(CASES / path, list(overrides)))
+    def style(overrides=()):
+        system = build_system(load_case(CASES / "2d_unresolved_theta0.12.toml", list(overrides)))
         return next(s for _, s in coupling_part(system).pair_styles if s.startswith("sph/dem/drag")), system
 
     case = load_case(CASES / "2d_unresolved_theta0.12.toml")

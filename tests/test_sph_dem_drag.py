@@ -572,7 +572,7 @@ def test_hybrid_overlay_and_type_order():
 D_U, D_V, D_W, KAPPA = 2.30, 1.63, 1.27, 0.41       # Nezu & Nakagawa (1993) intensities over u*
 
 
-def fluctuation_samples(dim, ustar, bed, depth, heights, per_height, steps, every):
+def fluctuation_samples(dim, ustar, bed, depth, r, heights, per_height, steps, every):
     """Grains at rest in still water of uniform density (no pressure gradient, no mean drag), ``per_height`` of
     them at each height (distinct tags: independent realisations); the fluctuation (fix pair) and the force on
     every grain each ``every`` steps over ``steps``: arrays (samples, grains, 3)."""
@@ -581,7 +581,6 @@ def fluctuation_samples(dim, ustar, bed, depth, heights, per_height, steps, ever
     L = [k * DS for k in n]
     xy = [0.5 * L[0] + 1e-3, 0.5 * L[1] + 1.3e-3][: dim - 1]
     xg = np.array([xy + [z] for z in heights for _ in range(per_height)])
-    r = 0.004
     sysd = dict(dim=dim, lo=[0, 0, 0], hi=L + [0.0] * (3 - dim), boundary="p p p", xf=xf,
                 rhof=np.full(len(xf), 1.002 * RHO0), vf=np.zeros_like(xf), xg=xg, vg=np.zeros_like(xg),
                 rg=np.full(len(xg), r), mf=RHO0 * DS**dim)
@@ -599,7 +598,7 @@ def fluctuation_samples(dim, ustar, bed, depth, heights, per_height, steps, ever
             fw.append(a[:, 3:])
     finally:
         e.close()
-    return np.array(du), np.array(fw), r, T
+    return np.array(du), np.array(fw)
 
 
 @pytest.mark.parametrize("dim", [3, 2])
@@ -611,7 +610,7 @@ def test_fluctuations_have_the_stated_statistics_and_drag(dim):
     ustar, bed, depth, r = 0.05, 0.03, 0.05, 0.004
     ys = [0.2 * depth, 0.6 * depth, -r]
     heights = [bed + y for y in ys]
-    du, fw, r, T = fluctuation_samples(dim, ustar, bed, depth, heights, per_height=150, steps=80, every=16)
+    du, fw = fluctuation_samples(dim, ustar, bed, depth, r, heights, per_height=150, steps=80, every=16)
     ax = dim - 1
     for k, y in enumerate(ys):
         g = slice(150 * k, 150 * (k + 1))

@@ -36,7 +36,7 @@ def _unresolved(system: System, part: Part) -> None:
     options = (" hindrance difelice" if c.hindrance == "di_felice" else "") + \
         (f" lift {c.lift_coefficient:.10g}" if c.lift_coefficient > 0 else "") + \
         (f" layer {f.spacing:.10g}" if c.velocity_averaging == "layer" else "")
-    fl = getattr(c, "fluctuations", None)
+    fl = c.fluctuations
     if fl:
         options += f" fluctuations {fl['friction_velocity']:.10g} {fl['bed']:.10g} {fl['depth']:.10g} {fl['seed']}"
     support = der.get("coupling_support", der["kernel_support"])

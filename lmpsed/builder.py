@@ -319,7 +319,8 @@ def _settings(case: Case, system: System) -> None:
 
 def _fluctuations(case: Case) -> dict | None:
     """``coupling.turbulent_fluctuations``: the friction velocity u* = sqrt(g H sin(slope)) of the water column's
-    weight along the slope (H = fluid.turbulence_depth), the bed level and H of the mixing length, the seed."""
+    weight along the slope (H = fluid.turbulence_depth), the bed level and H of the mixing length, the seed, the
+    factors on the time scale and the decay length into the bed."""
     c, f, g = case.coupling, case.fluid, case.gravity
     if not c.turbulent_fluctuations:
         return None
@@ -332,7 +333,8 @@ def _fluctuations(case: Case) -> dict | None:
                          f"here {g.slope}): u* = sqrt(g H sin(slope)) is the water column's weight along the slope")
     ustar = math.sqrt(g.magnitude * f.turbulence_depth * math.sin(g.slope))
     return {"friction_velocity": ustar, "bed": f.turbulence_bed, "depth": f.turbulence_depth,
-            "seed": c.fluctuation_seed}
+            "seed": c.fluctuation_seed, "time_factor": c.fluctuation_time_factor,
+            "decay_factor": c.fluctuation_decay_factor}
 
 
 def _coupling_support(case: Case, kernel_support: float, diameter: float) -> float:

@@ -416,9 +416,13 @@ class Coupling(Strict):
     # unresolved: the near-bed turbulent fluctuation of the water's velocity at each grain, which the mixing-length
     # water does not resolve (Nezu & Nakagawa 1993 intensities from u* = sqrt(g H sin(slope)), H and the bed level
     # of fluid.turbulence_*; time scale kappa d / u*; src_plugins/pair_sph_dem_drag.md): needs gravity.slope > 0
-    # and fluid.turbulence = "mixing_length"; fluctuation_seed picks the realisation
+    # and fluid.turbulence = "mixing_length"; fluctuation_seed picks the realisation; the two model choices made
+    # there as factors, for measuring what they do: fluctuation_time_factor multiplies the time scale kappa d / u*,
+    # fluctuation_decay_factor the amplitudes' decay length d into the bed
     turbulent_fluctuations: bool = False
     fluctuation_seed: Annotated[int, Field(ge=1, le=2**31 - 1)] = 1
+    fluctuation_time_factor: Annotated[float, Field(gt=0, le=100)] = 1.0
+    fluctuation_decay_factor: Annotated[float, Field(gt=0, le=100)] = 1.0
     no_slip: bool = False     # boundary_particles: surface velocity seen by the fluid 2 v_b - <v_f> (Adami et al. 2012)
     # where the no-slip velocity enters: "viscous" (the viscous term only, as Adami et al. 2012; pair sph/noslip),
     # "full" (vest itself: the viscous term and the continuity equation, lmpsed's first version)
@@ -455,6 +459,10 @@ class Coupling(Strict):
         if self.turbulent_fluctuations and self.method != "unresolved":
             raise ValueError(f"coupling.turbulent_fluctuations = true: only with coupling.method = 'unresolved' "
                              f"(here {self.method!r})")
+        for name in ("fluctuation_time_factor", "fluctuation_decay_factor"):
+            if getattr(self, name) != 1.0 and not self.turbulent_fluctuations:
+                raise ValueError(f"coupling.{name} = {getattr(self, name)}: only with "
+                                 f"coupling.turbulent_fluctuations = true")
         if self.stiffness is not None and self.reference_force != "dynamic":      # (a saved case has the default)
             raise ValueError("coupling.stiffness and coupling.reference_force: give one of them (the law's k, or "
                              "the force from which k follows)")

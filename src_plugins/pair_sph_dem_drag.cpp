@@ -47,6 +47,8 @@
    (the eddy turnover of the log layer one grain diameter d above the bed),
    a stateless sum of random modes per grain (the same on any number of
    ranks and across restarts); the water takes the opposite of the drag.
+   "time_factor F" multiplies that time scale, "decay_factor F" the decay
+   length d of the amplitudes into the bed (both 1 by default).
 
    With "hindrance difelice" the drag is multiplied by eps^-chi (Di Felice
    1994, Int. J. Multiphase Flow 20, eq. 9 and 13), eps = 1 - phi the fluid
@@ -415,7 +417,8 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     if (fl_ustar > 0.0) {
       // the turbulent fluctuation at the grain, along x, the lateral axis and the bed-normal axis
       double du[3];
-      fluctuation(fl_seed, atom->tag[i], now, atom->x[i][axis] - fl_bed, ri, fl_ustar, fl_depth, dim, du);
+      fluctuation(fl_seed, atom->tag[i], now, atom->x[i][axis] - fl_bed, ri, fl_ustar, fl_depth, fl_time, fl_decay,
+                  dim, du);
       const int lateral = 3 - axis;     // axis is y or z (checked): the lateral one is the other of y, z
       fluct[i][0] = du[0];
       fluct[i][axis] = du[2];
@@ -525,9 +528,10 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
   layer_axis = -1;
   fl_ustar = fl_bed = fl_depth = 0.0;
   fl_seed = 0;
+  fl_time = fl_decay = 1.0;
   const char *use = "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] "
                     "[reaction drag|all] [hindrance none|difelice] [lift C_L] [layer DZ] [axis x|y|z] "
-                    "[fluctuations U YB H SEED]";
+                    "[fluctuations U YB H SEED] [time_factor F] [decay_factor F]";
   for (int a = 0; a < narg; a += 2) {
     if (strcmp(arg[a], "fluctuations") == 0) {
       if (a + 4 >= narg) error->all(FLERR, use);
@@ -562,7 +566,15 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
     } else if (strcmp(arg[a], "axis") == 0 && strlen(arg[a + 1]) == 1 && arg[a + 1][0] >= 'x' &&
                arg[a + 1][0] <= 'z')
       layer_axis = arg[a + 1][0] - 'x';
-    else
+    else if (strcmp(arg[a], "time_factor") == 0) {
+      fl_time = utils::numeric(FLERR, arg[a + 1], false, lmp);
+      if (fl_time <= 0.0 || fl_time > 100.0)
+        error->all(FLERR, "Pair sph/dem/drag: time_factor = {} must be in (0, 100]", fl_time);
+    } else if (strcmp(arg[a], "decay_factor") == 0) {
+      fl_decay = utils::numeric(FLERR, arg[a + 1], false, lmp);
+      if (fl_decay <= 0.0 || fl_decay > 100.0)
+        error->all(FLERR, "Pair sph/dem/drag: decay_factor = {} must be in (0, 100]", fl_decay);
+    } else
       error->all(FLERR, use);
   }
 }
@@ -771,13 +783,13 @@ double PairSPHDEMDrag::unit_process(long long seed, long long tag, int component
 }
 
 void PairSPHDEMDrag::fluctuation(long long seed, long long tag, double t, double y, double r, double ustar,
-                                 double depth, int dim, double *du)
+                                 double depth, double ft, double fd, int dim, double *du)
 {
   const double xi = (y < 0.0) ? 0.0 : ((y > depth) ? 1.0 : y / depth);
-  const double amp = ustar * ((y < 0.0) ? exp(y / (2.0 * r)) : exp(-xi));
+  const double amp = ustar * ((y < 0.0) ? exp(y / (fd * 2.0 * r)) : exp(-xi));
   // -<u'w'> = u*^2 (1 - xi): the correlation coefficient of the streamwise and bed-normal parts
   const double corr = -(1.0 - xi) * exp(2.0 * xi) / (D_U * D_W);
-  const double tau = t * ustar / (KAPPA * 2.0 * r);
+  const double tau = t * ustar / (ft * KAPPA * 2.0 * r);
   const double a = unit_process(seed, tag, 0, tau);
   const double b = unit_process(seed, tag, 1, tau);
   du[0] = D_U * amp * a;

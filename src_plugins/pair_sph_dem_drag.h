@@ -62,10 +62,11 @@ class PairSPHDEMDrag : public Pair {
   // Nezu & Nakagawa (1993): u'/u* = 2.30 exp(-xi), v'/u* = 1.63 exp(-xi), w'/u* = 1.27 exp(-xi), xi = y / H
   static constexpr double D_U = 2.30, D_V = 1.63, D_W = 1.27, KAPPA = 0.41;
   // the fluctuation (along x, the lateral axis, the bed-normal axis) at height y above the bed of a grain of
-  // radius r: amplitudes of Nezu & Nakagawa, decaying as exp(y / 2r) below the bed, the streamwise and bed-normal
-  // components correlated so that -<u'w'> = u*^2 (1 - xi) (the shear stress of uniform flow)
+  // radius r: amplitudes of Nezu & Nakagawa, decaying as exp(y / (fd 2r)) below the bed, the streamwise and
+  // bed-normal components correlated so that -<u'w'> = u*^2 (1 - xi) (the shear stress of uniform flow), time
+  // scale ft kappa 2r / u* (ft, fd: keywords time_factor, decay_factor; 1 by default)
   static void fluctuation(long long seed, long long tag, double t, double y, double r, double ustar,
-                          double depth, int dim, double *du);
+                          double depth, double ft, double fd, int dim, double *du);
 
  protected:
   int react_all;      // 1: the water takes -F (drag and pressure-gradient force); 0: -F_drag only (model B)
@@ -77,6 +78,8 @@ class PairSPHDEMDrag : public Pair {
   double fl_ustar;    // keyword fluctuations: friction velocity u* [m/s] (> 0: on), bed level, flow depth [m],
   double fl_bed, fl_depth;    // seed of the random modes
   long long fl_seed;
+  double fl_time, fl_decay;   // keywords time_factor, decay_factor: the time scale / kappa d / u*, the decay length
+                              // into the bed / d (1 by default)
   std::vector<double> profile;     // per bin: sum V_j, sum V_j v_j (x, y, z) of the fluid atoms (all ranks)
   std::vector<char> fluid_type;    // per type: 1 if it is in a pair of this style (a fluid atom when radius 0)
   int comm_what;      // which per-atom array the forward / reverse communication carries (COMM_*)

@@ -498,8 +498,8 @@ def test_velocity_averaging_layer_in_the_deck():
 def test_turbulent_fluctuations_in_the_deck(tmp_path):
     # coupling.turbulent_fluctuations (on in the unresolved files): pair sph/dem/drag's "fluctuations u* bed H seed"
     # with u* = sqrt(g H sin(slope)) of the file (theta 0.12: slope 0.036, H 0.05 m -> u* = sqrt(theta (s - 1) g d)
-    # = 0.1329 m/s), the mixing length's bed and depth, the seed; a system saved before the field builds without
-    # it; refused without the unresolved coupling, without the mixing length, without a slope, the field named
+    # = 0.1329 m/s), the mixing length's bed and depth, the seed, the factors on the time scale and the decay; a
+    # system saved before the field builds without it; refused without the unresolved coupling, without the mixing length, without a slope, the field named
     import json
 
     from lmpsed.builder import load_system
@@ -518,6 +518,12 @@ def test_turbulent_fluctuations_in_the_deck(tmp_path):
     ustar, bed, depth, seed = words[words.index("fluctuations") + 1:]
     assert float(ustar) == pytest.approx(math.sqrt(0.12 * 1.5 * 9.81 * 0.01), rel=2e-3)
     assert (float(bed), float(depth), seed) == (case.fluid.turbulence_bed, 0.05, "5")
+    # the model's two choices as factors: written only where they differ from 1, refused without the fluctuations
+    words = style(["coupling.fluctuation_time_factor=2.5", "coupling.fluctuation_decay_factor=0.5"])[0].split()
+    assert words[words.index("fluctuations") + 5:] == ["time_factor", "2.5", "decay_factor", "0.5"]
+    with pytest.raises(Exception, match="fluctuation_time_factor = 2.0: only with coupling.turbulent_fluctuations"):
+        load_case(CASES / "2d_unresolved_theta0.12.toml",
+                  ["coupling.turbulent_fluctuations=false", "coupling.fluctuation_time_factor=2"])
     system.save(tmp_path)
     saved = json.loads((tmp_path / "system.json").read_text())
     del saved["coupling"]["fluctuations"]

@@ -572,10 +572,11 @@ def test_hybrid_overlay_and_type_order():
 D_U, D_V, D_W, KAPPA = 2.30, 1.63, 1.27, 0.41       # Nezu & Nakagawa (1993) intensities over u*
 
 
-def fluctuation_samples(dim, ustar, bed, depth, r, heights, per_height, steps, every):
+def fluctuation_samples(dim, ustar, bed, depth, r, heights, per_height, steps, every, time_factor=1.0, extra=""):
     """Grains at rest in still water of uniform density (no pressure gradient, no mean drag), ``per_height`` of
     them at each height (distinct tags: independent realisations); the fluctuation (fix pair) and the force on
-    every grain each ``every`` steps over ``steps``: arrays (samples, grains, 3)."""
+    every grain each ``every`` steps over ``steps`` (4 samples per time scale ``time_factor`` kappa d / u*):
+    arrays (samples, grains, 3). ``extra``: more pair_style keywords."""
     n = (6, 6, 8) if dim == 3 else (6, 8)
     xf = lattice(n, dim)
     L = [k * DS for k in n]
@@ -584,10 +585,10 @@ def fluctuation_samples(dim, ustar, bed, depth, r, heights, per_height, steps, e
     sysd = dict(dim=dim, lo=[0, 0, 0], hi=L + [0.0] * (3 - dim), boundary="p p p", xf=xf,
                 rhof=np.full(len(xf), 1.002 * RHO0), vf=np.zeros_like(xf), xg=xg, vg=np.zeros_like(xg),
                 rg=np.full(len(xg), r), mf=RHO0 * DS**dim)
-    T = KAPPA * 2 * r / ustar
+    T = time_factor * KAPPA * 2 * r / ustar
     e = Engine()
     try:
-        build(e, sysd, gradient="corrected", fluctuations=f"{ustar} {bed} {depth} 7")
+        build(e, sysd, gradient="corrected", fluctuations=f"{ustar} {bed} {depth} 7 {extra}")
         e.commands(f"timestep {T / every / 4}\nfix fp all pair 1 sph/dem/drag fluctuation 0 force 0\nrun 0")
         n_all = e.lmp.get_natoms()
         du, fw = [], []
@@ -638,6 +639,22 @@ def test_fluctuations_have_the_stated_statistics_and_drag(dim):
     assert np.all(np.abs(frac - 1) < 4e-3)                       # min(S, 1): the lattice's Shepard sum, 1 - 3e-3
     # up to the rounding of p_j - pbar at p = 3.6 kPa (as in the uniform stream)
     np.testing.assert_allclose(fw, frac[..., None] * want, rtol=1e-9, atol=1e-8 * np.abs(fw).max())
+
+
+def test_fluctuation_time_and_decay_factors():
+    """time_factor 2.5 and decay_factor 0.5: the autocorrelation falls to exp(-1) (0.370) at a lag of 2.5 kappa d
+    / u* (at half that lag exp(-0.5)), the amplitude one radius below the bed is exp(-r / (0.5 d)) of the bed's,
+    and above the bed the amplitude does not change (2D)."""
+    ustar, bed, depth, r = 0.05, 0.03, 0.05, 0.004
+    ys = [0.2 * depth, -r]
+    du, _ = fluctuation_samples(2, ustar, bed, depth, r, [bed + y for y in ys], per_height=150, steps=80,
+                                every=16, time_factor=2.5, extra="time_factor 2.5 decay_factor 0.5")
+    for k, (y, amp) in enumerate(zip(ys, [ustar * math.exp(-0.2), ustar * math.exp(-r / (0.5 * 2 * r))])):
+        a = du[:, 150 * k:150 * (k + 1), 0] / (D_U * amp)
+        assert np.std(a) == pytest.approx(1.0, abs=0.06), (y, np.std(a))
+        assert np.mean(a[4:] * a[:-4]) == pytest.approx(0.370, abs=0.06)      # lag 4 samples = 2.5 kappa d / u*
+        # lag 2 samples = 1.25 kappa d / u*: exp(-0.5) = 0.61 (with the factor ignored exp(-1.25) = 0.29)
+        assert np.mean(a[2:] * a[:-2]) > 0.5
 
 
 # ---------------------------------------------------------------------------------------------------------

@@ -29,7 +29,8 @@ def _unresolved(system: System, part: Part) -> None:
     pairs' support is the builder's ``coupling_support`` (``coupling.coarse_graining_radius``, default max(2h, 1.5 d);
     a system saved before it: 2h); ``coupling.velocity_averaging = "layer"``: the drag's water velocity from the
     domain's profile across the bed in bins of the water's spacing (``layer ds``); ``coupling.turbulent_fluctuations``:
-    the near-bed turbulent fluctuations of the water's velocity (``fluctuations u* bed H seed``)."""
+    the near-bed turbulent fluctuations of the water's velocity (``fluctuations u* bed H seed``, with
+    ``time_factor`` / ``decay_factor`` where the case's factors differ from 1)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     c = system.coupling
@@ -39,6 +40,9 @@ def _unresolved(system: System, part: Part) -> None:
     fl = c.fluctuations
     if fl:
         options += f" fluctuations {fl['friction_velocity']:.10g} {fl['bed']:.10g} {fl['depth']:.10g} {fl['seed']}"
+        for key in ("time_factor", "decay_factor"):       # (a system saved before them: 1)
+            if fl.get(key, 1.0) != 1.0:
+                options += f" {key} {fl[key]:.10g}"
     support = der.get("coupling_support", der["kernel_support"])
     part.pair_styles.append((60, "sph/dem/drag gradient corrected" + options))   # exact for a linear pressure field
     for g in (g for g in system.grains if not g.fixed or system.coupling.fixed_grains_drag):

@@ -541,8 +541,10 @@ def test_water_force_on_the_bed_at_rest_is_its_buoyancy(tmp_path):
     # unresolved coupling: the water's force on the mobile grains (pair sph/dem/drag through fix pair), in total and
     # by the height of the grains' centres; the 2D file's water at rest and hydrostatic: the vertical force is the
     # grains' buoyancy rho_f g V (measured -0.41 %: the Shepard sum min(S, 1) near the lattice), none along the flow,
-    # and the slabs add up to the totals (the turbulent fluctuations off: with them still water drags the grains)
-    case, system, deck = written_deck("2d_unresolved_theta0.12.toml", tmp_path, ["coupling.turbulent_fluctuations=false"])
+    # and the slabs add up to the totals (the turbulent fluctuations off: with them still water drags the grains;
+    # the water's block without the file's log-law start)
+    still = ["coupling.turbulent_fluctuations=false", "fluid.blocks=[{lo=[0.0,0.0],hi=[0.3,0.105],surface=0.105}]"]
+    case, system, deck = written_deck("2d_unresolved_theta0.12.toml", tmp_path, still)
     bl = system.instruments["bedload"]
     buoyancy = case.fluid.rest_density * np.linalg.norm(case.gravity_vector()) * bl["volume"]
     with Engine() as e:

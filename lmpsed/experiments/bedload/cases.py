@@ -12,7 +12,7 @@ The choices, with their reasons:
 - water: ds = d/2 (the thesis' low-resolution force model, section 6.1), h = 1.5 ds, depth H = 0.05 m (5 d, 10 ds)
   above the bed's top; water's viscosity (Morris) and the mixing-length eddy viscosity (l = kappa y sqrt(1 - y/H), y
   above the bed's top), density diffusion 0.1; sound speed 12 x the log-law mean velocity (at least 15 m/s);
-  starts at rest, the bed held for the first HOLD s;
+  starts at rest (the ``*_unresolved_*`` files: at the log law, below), the bed held for the first HOLD s;
 - coupling: the thesis' low-resolution MLJ law, d_w0 = h - r_s, d_weq = d_w0 / 2, mu_v = eta = 0.1 (section 6.1),
   with the hydrostatic reference force at the bed's top, F = rho_f g H ds^(dim-1) (nothing calibrated); the water
   fills the pores (lattice points outside the grains): with the pores laid out dry instead
@@ -34,7 +34,8 @@ The choices, with their reasons:
   near-bed turbulent fluctuations of the water's velocity at each grain (``coupling.turbulent_fluctuations``:
   Nezu & Nakagawa's (1993) intensities from the slope's u*, time scale kappa d / u*; the mixing-length water
   carries the mean flow only, and without them the 2D threshold read 0.12 over three beds, two velocity
-  averagings and three flume lengths, the 3D one 0.118; docs/bedload.md);
+  averagings and three flume lengths, the 3D one 0.118; docs/bedload.md); the 2D ones start at the log law too
+  (December 25: from rest the water was still speeding up by 2.4-11 % over the window [5, 10] s, no window steady);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -118,7 +119,8 @@ def case_dict(dim: int, theta: float, bed_top: float, coupling: str = "mlj") -> 
     name = f"bedload_{dim}d{'' if coupling == 'mlj' else '_' + coupling}_theta{theta:g}"
     h = 1.5 * ds
     sweep3d = dim == 3 and coupling == "unresolved"     # the 3D unresolved sweep's choices (module docstring)
-    start = dict(zip(("velocity", "profile"), log_law_start(S, bed_top))) if sweep3d else {}
+    velocity, profile = log_law_start(S, bed_top)
+    start = {"velocity": vec(*velocity), "profile": profile} if coupling == "unresolved" else {}
     unresolved = {"method": coupling, "hindrance": "di_felice", **({"fixed_grains_drag": True} if sweep3d else {}),
                   "lift_coefficient": LIFT, "turbulent_fluctuations": True}
     return {

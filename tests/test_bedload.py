@@ -499,7 +499,8 @@ def test_turbulent_fluctuations_in_the_deck(tmp_path):
     # coupling.turbulent_fluctuations (on in the unresolved files): pair sph/dem/drag's "fluctuations u* bed H seed"
     # with u* = sqrt(g H sin(slope)) of the file (theta 0.12: slope 0.036, H 0.05 m -> u* = sqrt(theta (s - 1) g d)
     # = 0.1329 m/s), the mixing length's bed and depth, the seed, the factors on the time scale and the decay; a
-    # system saved before the field builds without it; refused without the unresolved coupling, without the mixing length, without a slope, the field named
+    # system saved before the field builds without it; refused without the unresolved coupling, without the mixing
+    # length, without a slope, the field named
     import json
 
     from lmpsed.builder import load_system

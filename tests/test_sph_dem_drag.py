@@ -406,8 +406,9 @@ def test_hindrance_reference_and_momentum(dim):
 def test_lift_in_a_linear_shear(dim):
     """A grain at rest in u_x = gamma (z - z0) (uniform density, corrected gradient): the lift is
     0.5 rho C_L A ((u + r gamma)^2 - (u - r gamma)^2) with u the water's Shepard velocity at the grain, the
-    velocity gradient exact for the linear field (measured 2e-7 (3D), 3e-6 (2D) off: the Shepard residual); the drag along the stream is the one without lift; a grain
-    moving faster than the water is pushed down; the water takes the opposite."""
+    velocity gradient exact for the linear field (measured 2e-7 (3D), 3e-6 (2D) off: the Shepard residual); the
+    drag along the stream is the one without lift; a grain moving faster than the water is pushed down; the water
+    takes the opposite."""
     n = (8, 8, 12) if dim == 3 else (8, 12)
     xf = lattice(n, dim)
     L, Lz = 8 * DS, 12 * DS

@@ -36,6 +36,8 @@ The choices, with their reasons:
   carries the mean flow only, and without them the 2D threshold read 0.12 over three beds, two velocity
   averagings and three flume lengths, the 3D one 0.118; docs/bedload.md); the 2D ones start at the log law too
   (December 25: from rest the water was still speeding up by 2.4-11 % over the window [5, 10] s, no window steady);
+- the 3D points: theta 0.08, 0.1, 0.12, 0.17, 0.25 (0.1 added December 25: the 0.08 file's measured theta is
+  0.079-0.080, below the issue's interval [0.08, 0.25], which then held three points, not four);
 - outputs: the probe grid ``column`` (7 verticals over the period, ds/2 apart) for the surface and the water's
   profile; averaging window the second half of the run.
 """
@@ -56,7 +58,7 @@ TIME, OUTPUT = 10.0, 0.02
 RHO_F, G = 1000.0, 9.81
 MATERIAL = {"name": "pier-scour gravel (thesis 6.3)", "youngs_modulus": 4.0e8, "poisson": 0.25, "friction": 0.45,
             "restitution": 0.5}
-SHIELDS = {2: (0.02, 0.03, 0.05, 0.08, 0.12, 0.17, 0.25), 3: (0.08, 0.12, 0.17, 0.25)}
+SHIELDS = {2: (0.02, 0.03, 0.05, 0.08, 0.12, 0.17, 0.25), 3: (0.08, 0.1, 0.12, 0.17, 0.25)}
 # the thesis' low-resolution MLJ law, and the unresolved coupling (pair sph/dem/drag: buoyancy and drag)
 COUPLINGS = {2: ("mlj", "unresolved"), 3: ("mlj", "unresolved")}
 

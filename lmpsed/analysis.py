@@ -3,6 +3,24 @@ the case's experiment plug-in (:mod:`lmpsed.experiments`, its ``metrics`` hook).
 from __future__ import annotations
 
 
+def find_run_files(root, name: str = "results.json") -> list:
+    """Every file ``name`` under ``root``, at any depth, sorted; symlinked folders are followed (a set of runs
+    gathered by links is reported like one of copies), each real folder once (no loop through a link to a parent)."""
+    import os
+    from pathlib import Path
+
+    found, seen = [], set()
+    for folder, dirs, files in os.walk(root, followlinks=True):
+        real = os.path.realpath(folder)
+        if real in seen:
+            dirs[:] = []
+            continue
+        seen.add(real)
+        if name in files:
+            found.append(Path(folder) / name)
+    return sorted(found)
+
+
 def analyse_case(case, system, series) -> tuple[dict, dict]:
     """``(metrics, reference)`` for the case's ``[analysis] kind``."""
     from . import experiments

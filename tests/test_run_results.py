@@ -99,3 +99,24 @@ def test_reanalyse_recomputes_the_metrics_from_the_runs_files(tmp_path, monkeypa
     assert json.loads((tmp_path / "bad" / "results.json").read_text())["status"] == "ok"
     from lmpsed.runner import read_final            # the run's final particle snapshot is still there
     assert read_final(tmp_path / "bad" / "timeseries.h5")["final/x"].shape == (len(load_system(tmp_path / "bad").x), 3)
+
+
+def test_reports_follow_linked_run_folders(tmp_path):
+    # a set of runs gathered by symlinks is found like one of copies; a link back to a parent is not a loop
+    import json
+    import os
+
+    from lmpsed.analysis import find_run_files
+    from lmpsed.experiments.channel.tables import collect
+
+    runs, gathered = tmp_path / "runs", tmp_path / "set"
+    for name in ("a", "b", "c"):
+        (runs / name).mkdir(parents=True)
+        (runs / name / "results.json").write_text(json.dumps({"experiment": "bedload", "metrics": {"x": 1}}))
+    gathered.mkdir()
+    os.symlink(runs / "a", gathered / "a")
+    os.symlink(runs / "c", gathered / "c")
+    os.symlink(gathered, gathered / "c" / "back")          # a cycle through the link
+    assert [f.parent.name for f in find_run_files(gathered)] == ["a", "c"]
+    assert sorted(r["_label"] for r in collect(gathered, "bedload")) == ["a", "c"]
+    assert len(find_run_files(runs)) == 3

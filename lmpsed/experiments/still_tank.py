@@ -266,8 +266,10 @@ def report(runs, out) -> list:
     import json
     from pathlib import Path
 
+    from ..analysis import find_run_files
+
     results = {}
-    for f in sorted(Path(runs).rglob("results.json")):
+    for f in find_run_files(runs):
         r = json.loads(f.read_text())
         if r.get("experiment", r.get("parameters", {}).get("analysis", {}).get("kind")) == NAME:
             results[str(f.parent.relative_to(runs)) if f.parent != Path(runs) else f.parent.name] = r

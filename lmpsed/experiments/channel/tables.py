@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from ...analysis import find_run_files
+
 
 def collect(runs, experiment: str = "channel", with_metrics: bool = False) -> list[dict]:
     """Every ``results.json`` under ``runs`` of ``experiment`` (also the other experiments' reports use it), with
@@ -13,7 +15,7 @@ def collect(runs, experiment: str = "channel", with_metrics: bool = False) -> li
     run still going has none)."""
     out = []
     runs = Path(runs)
-    for f in sorted(runs.rglob("results.json")):
+    for f in find_run_files(runs):
         try:
             r = json.loads(f.read_text())
         except (OSError, json.JSONDecodeError):

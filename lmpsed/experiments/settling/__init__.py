@@ -603,10 +603,10 @@ def build_report(runs, out) -> list:
     """``lmpsed report settling``: every run folder under ``runs`` (any depth) whose results.json is a
     settling run -> ``out/settling.md`` and ``out/settling_velocity.png``; a folder with an ``ensemble.json``
     is one ensemble row (its members are not listed one by one)."""
-    from pathlib import Path
+    from ...analysis import find_run_files
 
-    ens_files = sorted(Path(runs).rglob("ensemble.json"))
+    ens_files = find_run_files(runs, "ensemble.json")
     ens_dirs = {f.parent for f in ens_files}
-    dirs = sorted(d for d in {p.parent for p in Path(runs).rglob("results.json")} if d.parent not in ens_dirs)
+    dirs = sorted(d for d in {p.parent for p in find_run_files(runs)} if d.parent not in ens_dirs)
     md, png, _ = write_report(dirs, out, ensemble_files=ens_files)
     return [md, png]

@@ -112,14 +112,24 @@ def written_deck(name, folder, sets=()):
     return case, system, deck
 
 
-def test_transport_measurement_on_grains_moving_at_known_velocity(tmp_path):
-    # the bed's mobile grains all moving at u = 0.2 m/s: the flux q_s = sum m u / (rho_s L) = N (pi r^2) u / L exactly
-    # (per unit width), all of them in motion; half of them stopped: q_s halves and as many depositions are counted
-    case, system, deck = written_deck("2d_theta0.12.toml", tmp_path)
+def grain_volume(diameter, dim):
+    """pi r^2 per unit length in 2D (LAMMPS' disc), 4/3 pi r^3 in 3D."""
+    r = np.asarray(diameter) / 2
+    return float(np.sum(math.pi * r ** 2 if dim == 2 else 4.0 / 3.0 * math.pi * r ** 3))
+
+
+@pytest.mark.parametrize("name", ["2d_theta0.12.toml", "3d_unresolved_theta0.12.toml"])
+def test_transport_measurement_on_grains_moving_at_known_velocity(tmp_path, name):
+    # the bed's mobile grains all moving at u = 0.2 m/s: the flux q_s = sum m u / (rho_s L W) = V u / (L W) exactly
+    # per unit width (2D: W = 1, V of the discs per unit length), all of them in motion; half of them stopped: q_s
+    # falls by their volume's share and as many are counted still
+    case, system, deck = written_deck(name, tmp_path)
     bl = system.instruments["bedload"]
     bed = system.grains[1]
-    n, r, L = len(bed.centers), bed.radius, case.domain.hi[0]
-    vol = float(np.sum(math.pi * (system.diameter[system.type == bed.type] / 2) ** 2))
+    dim = case.dimension
+    n = len(bed.centers)
+    L = (case.domain.hi[0] - case.domain.lo[0]) * ((case.domain.hi[1] - case.domain.lo[1]) if dim == 3 else 1.0)
+    vol = grain_volume(system.diameter[system.type == bed.type], dim)
     u = 0.2
     with Engine() as e:
         e.commands(deck.setup_in(tmp_path))
@@ -131,7 +141,7 @@ def test_transport_measurement_on_grains_moving_at_known_velocity(tmp_path):
         half = ids[: n // 2]
         e.command(f"group slow id {' '.join(str(i) for i in half)}")
         e.commands(["velocity slow set 0 0 0 units box", "run 0"])
-        slow_vol = float(np.sum(math.pi * (system.diameter[half - 1] / 2) ** 2))
+        slow_vol = grain_volume(system.diameter[half - 1], dim)
         assert e.variable("bl_flux") == pytest.approx((vol - slow_vol) * u / L, rel=1e-12)
         assert e.variable("bl_moving_n") == n - n // 2
 

@@ -304,12 +304,17 @@ def test_report_from_results(tmp_path):
         (d / "results.json").write_text(json.dumps({
             "experiment": "bedload", "parameters": {"case": {"dimension": 2}, "coupling": {"method": "mlj"}},
             "metrics": {"shields_number": th, "transport_rate_dimensionless": q, "window": [5, 10],
-                        "transport_rate_dimensionless_uncertainty": 0.0},
+                        "transport_rate_dimensionless_uncertainty": 0.0, "steady": th > 0.15},
             "reference": bedload.laws(th, 0.01, 2500.0, 1000.0, 9.81)}))
     md, png = write_report(tmp_path, tmp_path / "report")
     text = md.read_text()
     assert "0.0495 (2 points: no uncertainty)" in text and "all at rest (q* < 0.001): yes" in text
+    assert "(within a factor 2: 2 of 2; steady windows: 1 of 2)" in text
     assert png.exists()
+    import shutil
+    shutil.rmtree(tmp_path / "p0")                         # no point below theta = 0.03: nothing to call at rest
+    text = write_report(tmp_path, tmp_path / "report")[0].read_text()
+    assert "points below theta = 0.03: none\n" in text and "all at rest" not in text
 
 
 @pytest.mark.parametrize("clearance", ["radius", "equilibrium"])

@@ -85,15 +85,18 @@ def write_report(runs, out) -> list:
         at_rest = [r["_label"] for r in sub if r["metrics"]["shields_number"] < 0.03]
         rest_ok = all(r["metrics"]["transport_rate_dimensionless"] < MOVING for r in sub
                       if r["metrics"]["shields_number"] < 0.03)
-        wp = [r["metrics"]["transport_rate_dimensionless"] / r["reference"]["wong_parker_3_2"] for r in sub
-              if 0.08 <= r["metrics"]["shields_number"] <= 0.25 and r["reference"].get("wong_parker_3_2")]
+        band = [r for r in sub
+                if 0.08 <= r["metrics"]["shields_number"] <= 0.25 and r["reference"].get("wong_parker_3_2")]
+        wp = [r["metrics"]["transport_rate_dimensionless"] / r["reference"]["wong_parker_3_2"] for r in band]
+        steady = sum(bool(r["metrics"].get("steady")) for r in band)
         md += [f"## {dim}D, coupling {coupling}", "",
                f"- q* / Wong-Parker 3/2 at theta in [0.08, 0.25]: " + (", ".join(f"{x:.3g}" for x in wp) or "no point")
-               + (f" (within a factor 2: {sum(0.5 <= x <= 2.0 for x in wp)} of {len(wp)})" if wp else ""),
+               + (f" (within a factor 2: {sum(0.5 <= x <= 2.0 for x in wp)} of {len(wp)}; steady windows: {steady} of "
+                  f"{len(wp)})" if wp else ""),
                f"- critical Shields number (q*^(2/3) linear in theta over the {c['points']} points with q* > {MOVING}, "
                f"extrapolated to q* = 0): " + _critical_text(c),
-               f"- points below theta = 0.03: {', '.join(at_rest) or 'none'}; all at rest (q* < {MOVING}): "
-               f"{'yes' if rest_ok else 'no'}", ""]
+               f"- points below theta = 0.03: " + (f"{', '.join(at_rest)}; all at rest (q* < {MOVING}): "
+                                                   f"{'yes' if rest_ok else 'no'}" if at_rest else "none"), ""]
     (out / "bedload_report.md").write_text("\n".join(md))
     paths = [out / "bedload_report.md"]
     if rows:

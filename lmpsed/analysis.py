@@ -16,6 +16,7 @@ def find_run_files(root, name: str = "results.json") -> list:
             dirs[:] = []
             continue
         seen.add(real)
+        dirs.sort()                                   # the same walk, and the same label for a linked copy, each time
         if name in files:
             found.append(Path(folder) / name)
     return sorted(found)

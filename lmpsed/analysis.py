@@ -22,6 +22,14 @@ def find_run_files(root, name: str = "results.json") -> list:
     return sorted(found)
 
 
+def run_label(folder, root) -> str:
+    """A run's name in a report: its folder's path below ``root``, or the folder's name when it is ``root``."""
+    from pathlib import Path
+
+    folder, root = Path(folder), Path(root)
+    return str(folder.relative_to(root)) if folder != root else folder.name
+
+
 def analyse_case(case, system, series) -> tuple[dict, dict]:
     """``(metrics, reference)`` for the case's ``[analysis] kind``."""
     from . import experiments

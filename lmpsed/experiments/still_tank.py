@@ -266,13 +266,13 @@ def report(runs, out) -> list:
     import json
     from pathlib import Path
 
-    from ..analysis import find_run_files
+    from ..analysis import find_run_files, run_label
 
     results = {}
     for f in find_run_files(runs):
         r = json.loads(f.read_text())
         if r.get("experiment", r.get("parameters", {}).get("analysis", {}).get("kind")) == NAME:
-            results[str(f.parent.relative_to(runs)) if f.parent != Path(runs) else f.parent.name] = r
+            results[run_label(f.parent, runs)] = r
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     text = ["# Still tank (Vetsch 2012, section 5.2.2)", "",

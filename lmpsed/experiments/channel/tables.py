@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ...analysis import find_run_files
+from ...analysis import find_run_files, run_label
 
 
 def collect(runs, experiment: str = "channel", with_metrics: bool = False) -> list[dict]:
@@ -22,7 +22,7 @@ def collect(runs, experiment: str = "channel", with_metrics: bool = False) -> li
             continue
         if r.get("experiment") == experiment and (r.get("metrics") or not with_metrics):
             r["_dir"] = str(f.parent)
-            r["_label"] = str(f.parent.relative_to(runs)) if f.parent != Path(runs) else f.parent.name
+            r["_label"] = run_label(f.parent, runs)
             out.append(r)
     return out
 

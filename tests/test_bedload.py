@@ -303,6 +303,7 @@ def test_report_from_results(tmp_path):
         q = 3.97 * max(th - 0.0495, 0) ** 1.5
         (d / "results.json").write_text(json.dumps({
             "experiment": "bedload", "parameters": {"case": {"dimension": 2}, "coupling": {"method": "mlj"}},
+            "wall_time_s": 100.0 * (k + 1), "simulated_time": 10.0, "nprocs": 1,
             "metrics": {"shields_number": th, "transport_rate_dimensionless": q, "window": [5, 10],
                         "transport_rate_dimensionless_uncertainty": 0.0, "steady": th > 0.15},
             "reference": bedload.laws(th, 0.01, 2500.0, 1000.0, 9.81)}))
@@ -310,6 +311,7 @@ def test_report_from_results(tmp_path):
     text = md.read_text()
     assert "0.0495 (2 points: no uncertainty)" in text and "all at rest (q* < 0.001): yes" in text
     assert "(within a factor 2: 2 of 2; steady windows: 1 of 2)" in text
+    assert "- cost: 3 runs, 600 s wall in all (0.17 h), 30 s simulated, 1 rank(s) per run\n" in text
     assert png.exists()
     import shutil
     shutil.rmtree(tmp_path / "p0")                         # no point below theta = 0.03: nothing to call at rest

@@ -96,12 +96,25 @@ def write_report(runs, out) -> list:
                f"- critical Shields number (q*^(2/3) linear in theta over the {c['points']} points with q* > {MOVING}, "
                f"extrapolated to q* = 0): " + _critical_text(c),
                f"- points below theta = 0.03: " + (f"{', '.join(at_rest)}; all at rest (q* < {MOVING}): "
-                                                   f"{'yes' if rest_ok else 'no'}" if at_rest else "none"), ""]
+                                                   f"{'yes' if rest_ok else 'no'}" if at_rest else "none"),
+               "- " + _cost_text(sub), ""]
     (out / "bedload_report.md").write_text("\n".join(md))
     paths = [out / "bedload_report.md"]
     if rows:
         paths.append(_plot(rows, out / "bedload_report.png"))
     return paths
+
+
+def _cost_text(rows: list[dict]) -> str:
+    """The sweep's cost: its runs' wall times added up (a resumed run's pieces together), with the time they
+    simulated and the ranks they ran on (results.json's ``wall_time_s``, ``simulated_time``, ``nprocs``)."""
+    walls = [r.get("wall_time_s", r["metrics"].get("wall_time_s")) for r in rows]
+    known = [float(w) for w in walls if w is not None]
+    sim = sum(float(r.get("simulated_time") or 0.0) for r in rows)
+    ranks = sorted({int(r.get("nprocs") or 1) for r in rows})
+    missing = f"; {len(walls) - len(known)} without a wall time" if len(known) < len(walls) else ""
+    return (f"cost: {len(rows)} runs, {sum(known):,.0f} s wall in all ({sum(known) / 3600:.2f} h{missing}), "
+            f"{sim:g} s simulated, {'/'.join(map(str, ranks))} rank(s) per run")
 
 
 def _critical_text(c: dict) -> str:

@@ -140,7 +140,7 @@ class System:
 
 # system.coupling's fields added since systems were first saved
 SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False, "lift_coefficient": 0.0,
-                           "velocity_averaging": "kernel", "fluctuations": None}
+                           "velocity_averaging": "kernel", "fluctuations": None, "drag_factor": 1.0}
 
 
 def load_system(folder) -> System:
@@ -304,7 +304,7 @@ def _settings(case: Case, system: System) -> None:
                          f"{[True] * (case.dimension - 1) + [False]} (or velocity_averaging = 'kernel')")
     system.coupling = SimpleNamespace(method=c.method, no_slip=c.no_slip, no_slip_mode=c.no_slip_mode,
                                       hindrance=c.hindrance, fixed_grains_drag=c.fixed_grains_drag,
-                                      lift_coefficient=c.lift_coefficient,
+                                      lift_coefficient=c.lift_coefficient, drag_factor=c.drag_factor,
                                       velocity_averaging=c.velocity_averaging,
                                       fluctuations=_fluctuations(case))
     m = case.material

@@ -402,6 +402,11 @@ class Coupling(Strict):
     # unresolved: C_L of the shear lift 0.5 rho C_L A (u_top^2 - u_bottom^2) on each grain (Wiberg & Smith 1985,
     # Water Resour. Res. 21: C_L = 0.2), from the water's velocity gradient at the grain; 0 = no lift
     lift_coefficient: Annotated[float, Field(ge=0, le=2)] = 0.0
+    # unresolved: the drag (with its fluctuations; not the lift, not the pressure-gradient force) times this factor
+    # (pair sph/dem/drag drag_factor): for measuring how the flow near a bed of grains depends on the drag closure
+    # (a bed's exposed grains are sheltered by their neighbours, which a single grain's drag lacks); 1 = the closure
+    # as written, (0, 10]
+    drag_factor: Annotated[float, Field(gt=0, le=10)] = 1.0
     # unresolved: support radius [m] of the kernel over which a grain takes the water's velocity, pressure gradient
     # and solid fraction (the averaging volume of CFD-DEM's locally averaged equations, Anderson & Jackson 1967);
     # None = the larger of the water's kernel support 2h and 1.5 grain diameters. Fixed, it makes the coupling the

@@ -431,7 +431,7 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     const double speed = sqrt(urx * urx + ury * ury + urz * urz);
     const double vi = (dim == 3) ? 4.0 / 3.0 * M_PI * ri * ri * ri : M_PI * ri * ri;
     const double ai = (dim == 3) ? M_PI * ri * ri : 2.0 * ri;
-    double cdrag = 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
+    double cdrag = drag_factor * 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
     if (hindrance) {
       const double phi = s[SPHI] * sinv;
       const double eps = (dim == 3) ? 1.0 - phi : eps_of_disc_fraction(phi);
@@ -529,9 +529,10 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
   fl_ustar = fl_bed = fl_depth = 0.0;
   fl_seed = 0;
   fl_time = fl_decay = 1.0;
+  drag_factor = 1.0;
   const char *use = "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] "
                     "[reaction drag|all] [hindrance none|difelice] [lift C_L] [layer DZ] [axis x|y|z] "
-                    "[fluctuations U YB H SEED] [time_factor F] [decay_factor F]";
+                    "[fluctuations U YB H SEED] [time_factor F] [decay_factor F] [drag_factor F]";
   for (int a = 0; a < narg; a += 2) {
     if (strcmp(arg[a], "fluctuations") == 0) {
       if (a + 4 >= narg) error->all(FLERR, use);
@@ -574,6 +575,10 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
       fl_decay = utils::numeric(FLERR, arg[a + 1], false, lmp);
       if (fl_decay <= 0.0 || fl_decay > 100.0)
         error->all(FLERR, "Pair sph/dem/drag: decay_factor = {} must be in (0, 100]", fl_decay);
+    } else if (strcmp(arg[a], "drag_factor") == 0) {
+      drag_factor = utils::numeric(FLERR, arg[a + 1], false, lmp);
+      if (drag_factor <= 0.0 || drag_factor > 10.0)
+        error->all(FLERR, "Pair sph/dem/drag: drag_factor = {} must be in (0, 10]", drag_factor);
     } else
       error->all(FLERR, use);
   }

@@ -79,6 +79,7 @@ class PairSPHDEMDrag : public Pair {
   double fl_bed, fl_depth;    // seed of the random modes
   long long fl_seed;
   double fl_time, fl_decay;   // keywords time_factor, decay_factor: the time scale / kappa d / u*, the decay length
+  double drag_factor;  // keyword drag_factor: the drag (not the lift, not the pressure gradient) times F
                               // into the bed / d (1 by default)
   std::vector<double> profile;     // per bin: sum V_j, sum V_j v_j (x, y, z) of the fluid atoms (all ranks)
   std::vector<char> fluid_type;    // per type: 1 if it is in a pair of this style (a fluid atom when radius 0)

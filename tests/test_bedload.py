@@ -438,6 +438,29 @@ def test_fixed_base_in_the_drag(held):
     assert load_case(CASES / "3d_unresolved_theta0.17.toml").coupling.fixed_grains_drag   # the 3D sweep's choice
 
 
+def test_drag_factor_in_the_deck(tmp_path):
+    # coupling.drag_factor != 1 adds "drag_factor F" to pair sph/dem/drag (1: nothing, as before; a system saved
+    # before the field builds without it); outside (0, 10] refused, the field named
+    import json
+
+    from lmpsed.builder import load_system
+    from lmpsed.deck.coupling import coupling_part
+
+    case = load_case(CASES / "2d_unresolved_theta0.12.toml", ["coupling.drag_factor=0.5"])
+    system = build_system(case)
+    assert " drag_factor 0.5 " in [s for _, s in coupling_part(system).pair_styles][0]
+    system.save(tmp_path)
+    saved = json.loads((tmp_path / "system.json").read_text())
+    del saved["coupling"]["drag_factor"]
+    (tmp_path / "system.json").write_text(json.dumps(saved))
+    assert "drag_factor" not in [s for _, s in coupling_part(load_system(tmp_path)).pair_styles][0]
+    assert "drag_factor" not in [s for _, s in coupling_part(build_system(
+        load_case(CASES / "2d_unresolved_theta0.12.toml"))).pair_styles][0]
+    for bad in ("0", "11"):
+        with pytest.raises(Exception, match="drag_factor"):
+            load_case(CASES / "2d_unresolved_theta0.12.toml", [f"coupling.drag_factor={bad}"])
+
+
 def test_lift_in_the_deck(tmp_path):
     # coupling.lift_coefficient > 0 adds "lift C_L" to pair sph/dem/drag (0: none, as before; a system saved before
     # the field builds without it); a negative value is refused, the field named

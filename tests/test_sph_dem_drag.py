@@ -38,7 +38,7 @@ def dallavalle_cd(re):
 # system builder: fluid type 1 (radius 0, per-type mass), grains type 2 (radius, rmass)
 # ---------------------------------------------------------------------------------------------------------
 def build(e, sysd, newton="on", pair=None, processors=None, swap=False, gradient="plain", reaction="all",
-          hindrance="none", lift=0.0, support=H, layer=0.0, fluctuations=""):
+          hindrance="none", lift=0.0, support=H, layer=0.0, fluctuations="", extra=""):
     """The system `sysd` in a LAMMPS instance, `pair` the pair commands (default: the style alone, its kernel
     support `support`), run 0. swap: the fluid is type 2 and the grains type 1."""
     dim = sysd["dim"]
@@ -75,7 +75,7 @@ neighbor 0.002 bin
         e.lmp.scatter_atoms(name, 1, 1, (ctypes.c_double * n)(*vals.tolist()))
     e.commands(pair or f"""
 pair_style hybrid/overlay sph/dem/drag gradient {gradient} reaction {reaction} hindrance {hindrance} lift {lift} \
-{f'layer {layer}' if layer else ''} {f'fluctuations {fluctuations}' if fluctuations else ''}
+{f'layer {layer}' if layer else ''} {f'fluctuations {fluctuations}' if fluctuations else ''} {extra}
 pair_coeff * * none
 pair_coeff {'2 1' if swap else '1 2'} sph/dem/drag {support} {RHO0} {C0} {NU}
 """)
@@ -149,7 +149,7 @@ def layer_velocity(sysd, z, dz):
     return (w0 * Vu[:, b0] / (V[b0] or 1) + w1 * Vu[:, b1] / (V[b1] or 1)) / (w0 + w1)
 
 
-def reference(sysd, gradient="plain", hindrance=False, lift=0.0, layer=0.0):
+def reference(sysd, gradient="plain", hindrance=False, lift=0.0, layer=0.0, drag_factor=1.0):
     """The force of every atom from the formulas of pair_sph_dem_drag.md, written out in numpy."""
     dim = sysd["dim"]
     xf, xg, vf, vg, rg = sysd["xf"], sysd["xg"], sysd["vf"], sysd["vg"], sysd["rg"]
@@ -186,6 +186,7 @@ def reference(sysd, gradient="plain", hindrance=False, lift=0.0, layer=0.0):
         vi = 4 / 3 * np.pi * rg[g] ** 3 if dim == 3 else np.pi * rg[g] ** 2
         ai = np.pi * rg[g] ** 2 if dim == 3 else 2 * rg[g]
         drag = 0.5 * RHO0 * dallavalle_cd(2 * rg[g] * speed / NU) * ai * speed * ur if speed > 0 else 0 * ur
+        drag = drag_factor * drag                  # keyword drag_factor: the drag alone, not the lift
         if hindrance:
             phi = (w * phif).sum() / s
             drag = drag * difelice(fluid_fraction(phi, dim), 2 * rg[g] * speed / NU)
@@ -469,6 +470,29 @@ def test_lift_and_layer_reference_and_momentum(dim, option):
     np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
     assert np.abs(f_on.sum(0)).max() < 1e-12 * np.abs(f_on).sum(0).max()
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_drag_factor_scales_the_drag_alone(dim):
+    """pair_style ... drag_factor F: the drag (hindered) times F, the pressure-gradient force and the lift as they
+    were; the per-atom forces against numpy with F = 0.4 on the random system at a uniform density (no pressure
+    gradient: the force is the drag and the lift, which F must leave alone), momentum conserved; F outside (0, 10]
+    is refused by LAMMPS."""
+    sysd = random_system(dim)
+    sysd["rhof"] = np.full(len(sysd["xf"]), 1.002 * RHO0)
+    kw = dict(gradient="corrected", hindrance="difelice", lift=0.2)
+    f = run_forces(sysd, extra="drag_factor 0.4", **kw)
+    ff_ref, fg_ref, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2, drag_factor=0.4)
+    _, fg_one, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2)
+    ng = len(sysd["xg"])
+    assert (np.linalg.norm(fg_ref - fg_one, axis=1) / np.linalg.norm(fg_one, axis=1)).max() > 0.3
+    scale = np.abs(fg_ref).max()
+    np.testing.assert_allclose(f[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(f[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
+    assert np.abs(f.sum(0)).max() < 1e-12 * np.abs(f).sum(0).max()
+    for bad in ("0", "11"):
+        with pytest.raises(Exception, match="drag_factor"):
+            run_forces(sysd, extra=f"drag_factor {bad}", **kw)
 
 
 @pytest.mark.parametrize("dim", [3, 2])

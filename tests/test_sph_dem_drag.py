@@ -330,6 +330,17 @@ def test_drag_stokes_limit_at_rest_and_closed_form():
 # ---------------------------------------------------------------------------------------------------------
 # (c) random system: per-atom forces against numpy, momentum conservation, newton on = off
 # ---------------------------------------------------------------------------------------------------------
+def assert_forces_match(f, ff_ref, fg_ref, dim):
+    """The per-atom forces f (fluid atoms first, then the grains) against numpy's ff_ref / fg_ref to 1e-10 of the
+    largest grain force, and momentum: the forces of all atoms sum to zero (to 1e-12 of sum |f|)."""
+    ng = len(fg_ref)
+    scale = np.abs(fg_ref).max()
+    np.testing.assert_allclose(f[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
+    np.testing.assert_allclose(f[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
+    tot = f.sum(0)
+    assert np.abs(tot).max() < 1e-12 * np.abs(f).sum(0).max(), tot
+
+
 def random_system(dim, seed=5, nf=None):
     rng = np.random.default_rng(seed)
     L = np.array([0.12, 0.1, 0.08][:dim])
@@ -359,15 +370,10 @@ def test_random_system_reference_and_momentum(dim, gradient):
     f_on = run_forces(sysd, newton="on", gradient=gradient)
     f_off = run_forces(sysd, newton="off", gradient=gradient)
     ff_ref, fg_ref, shep = reference(sysd, gradient)
-    ng = len(sysd["xg"])
     # the system covers all cases: grains with S < 1 (surface), S ~ 1
     assert shep.min() < 0.9 and shep.max() > 0.95, shep
     scale = np.abs(fg_ref).max()
-    np.testing.assert_allclose(f_on[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
-    # momentum: the forces of all atoms sum to zero
-    tot = f_on.sum(0)
-    assert np.abs(tot).max() < 1e-12 * np.abs(f_on).sum(0).max(), tot
+    assert_forces_match(f_on, ff_ref, fg_ref, dim)
     assert np.abs(f_off.sum(0)).max() < 1e-12 * np.abs(f_off).sum(0).max()
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-13 * scale)
 
@@ -390,13 +396,10 @@ def test_hindrance_reference_and_momentum(dim):
     f_off = run_forces(sysd, newton="off", hindrance="difelice")
     ff_ref, fg_ref, _ = reference(sysd, hindrance=True)
     _, fg_single, _ = reference(sysd)
-    ng = len(sysd["xg"])
     ratio = np.linalg.norm(fg_ref - fg_single, axis=1) / np.linalg.norm(fg_single, axis=1)
     assert ratio.max() > 0.5, ratio                      # the cluster's drag: up to 1.9 (3D), 2.0 (2D) times
     scale = np.abs(fg_ref).max()
-    np.testing.assert_allclose(f_on[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
-    assert np.abs(f_on.sum(0)).max() < 1e-12 * np.abs(f_on).sum(0).max()
+    assert_forces_match(f_on, ff_ref, fg_ref, dim)
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
 
 
@@ -463,12 +466,9 @@ def test_lift_and_layer_reference_and_momentum(dim, option):
     f_on, f_off = run_forces(sysd, newton="on", **kw), run_forces(sysd, newton="off", **kw)
     ff_ref, fg_ref, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2, layer=layer)
     _, fg_without, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2 if layer else 0.0)
-    ng = len(sysd["xg"])
     assert (np.linalg.norm(fg_ref - fg_without, axis=1) / np.linalg.norm(fg_without, axis=1)).max() > 0.05
     scale = np.abs(fg_ref).max()
-    np.testing.assert_allclose(f_on[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(f_on[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
-    assert np.abs(f_on.sum(0)).max() < 1e-12 * np.abs(f_on).sum(0).max()
+    assert_forces_match(f_on, ff_ref, fg_ref, dim)
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
 
 
@@ -484,12 +484,8 @@ def test_drag_factor_scales_the_drag_alone(dim):
     f = run_forces(sysd, extra="drag_factor 0.4", **kw)
     ff_ref, fg_ref, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2, drag_factor=0.4)
     _, fg_one, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2)
-    ng = len(sysd["xg"])
     assert (np.linalg.norm(fg_ref - fg_one, axis=1) / np.linalg.norm(fg_one, axis=1)).max() > 0.3
-    scale = np.abs(fg_ref).max()
-    np.testing.assert_allclose(f[-ng:, :dim], fg_ref, rtol=0, atol=1e-10 * scale)
-    np.testing.assert_allclose(f[:-ng, :dim], ff_ref, rtol=0, atol=1e-10 * scale)
-    assert np.abs(f.sum(0)).max() < 1e-12 * np.abs(f).sum(0).max()
+    assert_forces_match(f, ff_ref, fg_ref, dim)
     for bad in ("0", "11"):
         with pytest.raises(Exception, match="drag_factor"):
             run_forces(sysd, extra=f"drag_factor {bad}", **kw)

@@ -180,3 +180,89 @@ def truncate_dump(path, step: int) -> None:
 
 def due(last_wall: float, now: float, interval: float) -> bool:
     return math.isfinite(interval) and now - last_wall >= interval
+
+
+def extend(out, until: float | None = None, window: list[float] | None = None) -> dict:
+    """Prepare the resume of the run in ``out`` to a later end (``lmpsed resume DIR --until T``) and/or with
+    another averaging window: ``run.time`` (results.json's parameters and system.json) and ``analysis.window``
+    are set, after the checks that make the extended run the one a case with that ``run.time`` would have run:
+    ``T`` lies beyond the checkpoint, the case is valid with it, and the deck differs only in its last stage's
+    length (nothing else, e.g. a grain held past the old end and released before ``T``, depends on run.time).
+    Raises ValueError naming the option and the allowed range; on success returns the record appended to
+    results.json's ``extended``. One process (run it before ``mpirun``)."""
+    from .builder import load_system
+    from .deck import make_deck
+    from .scenario import case_from_dict
+
+    out = Path(out)
+    state = read_state(latest(out))
+    results = json.loads((out / "results.json").read_text())
+    params = json.loads(json.dumps(results["parameters"]))
+    old = float(params["run"]["time"])
+    if until is not None:
+        if not math.isfinite(until) or until <= state["time"]:
+            raise ValueError(f"--until {until:g} s: must lie beyond the checkpoint, at t = {state['time']:.6g} s "
+                             f"(allowed: T > {state['time']:.6g})")
+        params["run"]["time"] = float(until)
+    if window is not None:
+        params["analysis"]["window"] = checked_window(window, params["run"]["time"], "run.time")
+    case_from_dict(params, source=str(out / "results.json"))       # the case's own checks, with the new values
+    if until is not None:
+        system = load_system(out)
+        before = make_deck(system, None, data=False)
+        system.run.time = float(until)
+        after = make_deck(system, None, data=False)
+        _same_but_the_last_stage(before, after, until)
+        state = _drop_an_off_grid_end_sample(latest(out), state, after)
+        sj = json.loads((out / "system.json").read_text())
+        sj["run"]["time"] = float(until)
+        _write_atomic(out / "system.json", sj)
+    record = {"from_step": state["step"], "samples_kept": state["samples"], "run_time_before": old, "run_time": params["run"]["time"],
+              "window": params["analysis"].get("window")}
+    results["parameters"] = params
+    results.setdefault("extended", []).append(record)
+    _write_atomic(out / "results.json", results)
+    return record
+
+
+def _write_atomic(path: Path, obj) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(obj, indent=2) + "\n")
+    tmp.replace(path)
+
+
+def _same_but_the_last_stage(before, after, until: float) -> None:
+    """The extended deck (``after``) is the run's own with a longer last stage, or ValueError."""
+    a, b = before.stages, after.stages
+    same = (before.setup == after.setup and len(a) == len(b)
+            and all((s.name, s.steps, s.commands) == (t.name, t.steps, t.commands) for s, t in zip(a[:-1], b[:-1]))
+            and (a[-1].name, a[-1].commands) == (b[-1].name, b[-1].commands))
+    if not same:
+        names = [s.name for s in b]
+        raise ValueError(f"--until {until:g} s: the deck would change beyond its last stage's length (stages then: "
+                         f"{', '.join(names)}); a run can be extended only where nothing but the end depends on "
+                         "run.time (e.g. no grain held past the old end)")
+
+
+def checked_window(window, end: float, what: str) -> list[float]:
+    """``--window T0 T1`` as analysis.window, or ValueError unless 0 <= T0 < T1 <= end (``what``: end's name)."""
+    t0, t1 = (float(w) for w in window)
+    if not (0.0 <= t0 < t1 <= end + 1e-9):
+        raise ValueError(f"--window {t0:g} {t1:g}: must satisfy 0 <= T0 < T1 <= {what} = {end:.6g} s")
+    return [t0, t1]
+
+
+def _drop_an_off_grid_end_sample(ckpt, state: dict, deck) -> dict:
+    """A checkpoint at the old end, whose last chunk was cut short to land on run.time: its last sample is off the
+    extended run's grid of output intervals (the chunks continue on the stage's grid, lmpsed.runner.run_chunks),
+    so it is left out (the checkpoint's sample count one less) and the series is the uninterrupted run's."""
+    chunk = max(1, int(round(deck.output_interval / deck.dt)))
+    start = 0
+    for stage in deck.stages:
+        if start <= state["step"] < start + stage.steps:
+            break
+        start += stage.steps
+    if (state["step"] - start) % chunk:
+        state = {**state, "samples": state["samples"] - 1}
+        _write_atomic(Path(ckpt) / STATE, state)
+    return state

@@ -132,7 +132,7 @@ def _outcome(call, out: Path) -> int:
 
 def _cmd_run(args) -> int:
     if args.resume:
-        return _cmd_resume(argparse.Namespace(dir=args.resume, np=args.np, quiet=args.quiet))
+        return _cmd_resume(argparse.Namespace(dir=args.resume, np=args.np, quiet=args.quiet, until=None, window=None))
     if not args.case:
         print("lmpsed: run needs a CASE file (or --resume DIR)", file=sys.stderr)
         return 2
@@ -163,6 +163,14 @@ def _cmd_resume(args) -> int:
         print(f"lmpsed: {out}: no run with a checkpoint to resume (needs results.json and checkpoint/)",
               file=sys.stderr)
         return 2
+    if (args.until is not None or args.window is not None) and os.environ.get("LMPSED_INNER") != "1":
+        try:        # one process, before mpirun: the run's files get the new end / window
+            rec = checkpoint.extend(out, args.until, args.window)
+        except ValueError as exc:
+            print(f"lmpsed: {out}: {exc}", file=sys.stderr)
+            return 2
+        print(f"lmpsed: {out}: run.time {rec['run_time_before']:g} -> {rec['run_time']:g} s, "
+              f"analysis.window {rec['window']}")
     if args.np and args.np > 1 and os.environ.get("LMPSED_INNER") != "1":
         return _under_mpirun(args.np, ["resume", str(out)] + (["--quiet"] if args.quiet else []))
     from .engine import root_print
@@ -225,7 +233,11 @@ def _cmd_analyse(args) -> int:
     from .runner import reanalyse
 
     for run in args.runs:
-        r = reanalyse(run)
+        try:
+            r = reanalyse(run, window=args.window)
+        except ValueError as exc:
+            print(f"lmpsed: {run}: {exc}", file=sys.stderr)
+            return 2
         print(f"{run}: {r['status']}" + (f" ({r['analysis_error']})" if r.get("analysis_error") else ""))
     return 0
 
@@ -371,6 +383,9 @@ def main(argv=None) -> int:
     s.add_argument("dir", help="the run folder (with results.json and checkpoint/)")
     s.add_argument("--np", type=int, default=1, help="MPI ranks (runs under mpirun -np N)")
     s.add_argument("--quiet", action="store_true", help="no progress lines")
+    s.add_argument("--until", type=float, metavar="T",
+                   help="go on to run.time = T s (a finished run too: from its last checkpoint)")
+    s.add_argument("--window", type=float, nargs=2, metavar=("T0", "T1"), help="analysis.window for the end")
     s.set_defaults(func=_cmd_resume)
     s = sub.add_parser("check", help="pre-flight: time step and its limits, particle counts, memory, wall time, "
                                      "warnings for settings measured to be unstable")
@@ -402,6 +417,8 @@ def main(argv=None) -> int:
     s.set_defaults(func=_cmd_calibrate)
     s = sub.add_parser("analyse", help="compute a finished run's metrics again from its files (no rerun)")
     s.add_argument("runs", nargs="+", help="run folders")
+    s.add_argument("--window", type=float, nargs=2, metavar=("T0", "T1"),
+                   help="set analysis.window first (saved in results.json)")
     s.set_defaults(func=_cmd_analyse)
     s = sub.add_parser("report", help="build an experiment's report (Markdown table and PNG) from its runs")
     from . import experiments

@@ -155,17 +155,21 @@ def resume_case(out: str | Path, progress: bool = True) -> dict:
     return _execute(case, system, deck, out, results, series, h5, t_wall0, progress, dict(state, path=str(ckpt)))
 
 
-def reanalyse(out: str | Path) -> dict:
+def reanalyse(out: str | Path, window: list[float] | None = None) -> dict:
     """The analysis of a finished run again, from its own files (results.json's parameters, system.json/.npz,
     timeseries.h5), with the installed lmpsed's instruments (the experiment's ``build`` hook on the saved
     particles) and metrics: results.json's ``metrics`` and ``reference`` and the
     experiment's arrays in timeseries.h5 are replaced, everything else is kept (``reanalysed`` records when and
-    with which version). Nothing is rebuilt or rerun."""
+    with which version). Nothing is rebuilt or rerun. ``window``: analysis.window set to it first (within the
+    simulated time; recorded in ``reanalysed``)."""
     from .builder import load_system
     from .scenario import case_from_dict
 
     out = Path(out)
     results = json.loads((out / "results.json").read_text())
+    if window is not None:
+        end = float(results.get("simulated_time") or 0.0)
+        results["parameters"]["analysis"]["window"] = checkpoint.checked_window(window, end, "the simulated time")
     case = case_from_dict(results["parameters"], source=str(out / "results.json"))
     system = load_system(out)
     from . import experiments
@@ -177,7 +181,8 @@ def reanalyse(out: str | Path) -> dict:
     write_arrays(out / "timeseries.h5", arrays)      # (not through SeriesFile: opening one drops final/)
     if status == "failed":          # the run's own outcome stays what it was
         results["status"], results["error"] = status, error
-    results.setdefault("reanalysed", []).append({"version": __version__, "time": time.strftime("%Y-%m-%dT%H:%M:%S")})
+    results.setdefault("reanalysed", []).append({"version": __version__, "time": time.strftime("%Y-%m-%dT%H:%M:%S"),
+                                                 "window": results["parameters"]["analysis"].get("window")})
     _write_json(out, results)
     return results
 
@@ -308,7 +313,7 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
             eng.command("run 0 post no")
             pending = False
         while step < end:
-            n = min(chunk, end - step)
+            n = min(chunk - (step - start) % chunk, end - step)    # on the stage's grid (a resume at an old end)
             eng.command(f"run {n} pre no post no")
             step += n
             yield step, step == end

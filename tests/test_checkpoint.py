@@ -225,3 +225,57 @@ def test_latest_checkpoint_survives_a_crash_between_the_renames(tmp_path):
 def test_resume_without_a_checkpoint_is_refused(tmp_path):
     p = subprocess.run(lmpsed_cmd("resume", tmp_path), capture_output=True, text=True)
     assert p.returncode == 2 and "no run with a checkpoint to resume" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_finished_run_extended_to_a_later_end(tmp_path):
+    """``lmpsed resume DIR --until T`` on a finished run: it goes on from its last checkpoint (one inside its last
+    stage, after the grain's release at 0.2 s) to T, and is then the run of the case with run.time = T: the same
+    steps and samples, the same series before the checkpoint, the exact continuation after it; the extension is
+    recorded and run.time is T in both results.json and system.json. (A checkpoint at a stage's end continues
+    without the set-up that the uninterrupted run does when the next stage begins: 2e-4 in the fluid's kinetic
+    energy at the next sample, so the killed-run tests, too, take one inside a stage.)"""
+    full, cut = tmp_path / "full", tmp_path / "cut"
+    _run(DEMO, full, DEMO_SETS)                                            # run.time 0.45 s
+    _run(DEMO, cut, ["run.time=0.3", "grains.0.hold_until=0.2", "run.checkpoint_interval=0.05"])
+    state = checkpoint.read_state(checkpoint.latest(cut))
+    assert 0.201 < state["time"] < 0.301, state           # past the release, at most the end
+    at_end = state["step"] == json.loads((cut / "results.json").read_text())["steps"]
+    p = subprocess.run(lmpsed_cmd("resume", cut, "--quiet", "--until", 0.45), capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    rc = json.loads((cut / "results.json").read_text())
+    # a checkpoint at the old end: its sample, off the grid of output intervals (the last chunk was cut short to
+    # land on 0.3 s), is left out
+    kept = state["samples"] - 1 if at_end else state["samples"]
+    assert rc["extended"][0]["samples_kept"] == kept
+    _compare(full, full, cut, dict(state, samples=kept), [])
+    assert rc["parameters"]["run"]["time"] == 0.45 and rc["extended"][0]["run_time_before"] == 0.3
+    assert json.loads((cut / "system.json").read_text())["run"]["time"] == 0.45
+
+
+def test_extension_refused_before_it_runs(tmp_path):
+    """An end before the checkpoint, a window outside the run, and an end past a grain's release that the run
+    never reached (the deck would gain a stage) are refused with the option's name, nothing changed."""
+    out = tmp_path / "held"
+    _run(DEMO, out, ["run.time=0.15", "grains.0.hold_until=0.2", "run.checkpoint_interval=0.1"])
+    before = (out / "results.json").read_text(), (out / "system.json").read_text()
+    t_ck = checkpoint.read_state(checkpoint.latest(out))["time"]
+    for args, words in ((["--until", 0.5 * t_ck], "must lie beyond the checkpoint"),
+                        (["--window", 0.1, 0.2], "T1 <= run.time"),
+                        (["--until", 0.45], "the deck would change beyond its last stage")):
+        p = subprocess.run(lmpsed_cmd("resume", out, "--quiet", *args), capture_output=True, text=True, timeout=120)
+        assert p.returncode == 2 and words in p.stderr and "Traceback" not in p.stderr, p.stderr
+        assert ((out / "results.json").read_text(), (out / "system.json").read_text()) == before
+
+
+def test_analyse_with_another_window(tmp_path):
+    """``lmpsed analyse DIR --window T0 T1``: the metrics over that window (recorded in results.json); a window
+    past the simulated time is refused."""
+    out = tmp_path / "bed"
+    _run(BED, out, BED_SETS)
+    p = subprocess.run(lmpsed_cmd("analyse", out, "--window", 0.06, 0.08), capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    r = json.loads((out / "results.json").read_text())
+    assert r["metrics"]["window"] == [0.06, 0.08] and r["reanalysed"][-1]["window"] == [0.06, 0.08]
+    p = subprocess.run(lmpsed_cmd("analyse", out, "--window", 0.06, 0.5), capture_output=True, text=True)
+    assert p.returncode == 2 and "the simulated time" in p.stderr

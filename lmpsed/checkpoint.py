@@ -217,8 +217,8 @@ def extend(out, until: float | None = None, window: list[float] | None = None) -
         sj = json.loads((out / "system.json").read_text())
         sj["run"]["time"] = float(until)
         _write_atomic(out / "system.json", sj)
-    record = {"from_step": state["step"], "samples_kept": state["samples"], "run_time_before": old, "run_time": params["run"]["time"],
-              "window": params["analysis"].get("window")}
+    record = {"from_step": state["step"], "samples_kept": state["samples"], "run_time_before": old,
+              "run_time": params["run"]["time"], "window": params["analysis"].get("window")}
     results["parameters"] = params
     results.setdefault("extended", []).append(record)
     _write_atomic(out / "results.json", results)
@@ -262,7 +262,7 @@ def _drop_an_off_grid_end_sample(ckpt, state: dict, deck) -> dict:
         if start <= state["step"] < start + stage.steps:
             break
         start += stage.steps
-    if (state["step"] - start) % chunk:
-        state = {**state, "samples": state["samples"] - 1}
+    if (state["step"] - start) % chunk and not state.get("end_sample_dropped"):    # (once: a second --until)
+        state = {**state, "samples": state["samples"] - 1, "end_sample_dropped": True}
         _write_atomic(Path(ckpt) / STATE, state)
     return state

@@ -279,3 +279,18 @@ def test_analyse_with_another_window(tmp_path):
     assert r["metrics"]["window"] == [0.06, 0.08] and r["reanalysed"][-1]["window"] == [0.06, 0.08]
     p = subprocess.run(lmpsed_cmd("analyse", out, "--window", 0.06, 0.5), capture_output=True, text=True)
     assert p.returncode == 2 and "the simulated time" in p.stderr
+
+
+def test_off_grid_end_sample_dropped_once(tmp_path):
+    """A checkpoint at an old end whose last chunk was cut short (step 2865 = 1910 + 19 chunks of 48 + 43): its
+    sample is left out once (a second --until before the resumed run's own checkpoint drops no other), and a
+    checkpoint on the grid of output intervals keeps every sample."""
+    from types import SimpleNamespace
+
+    deck = SimpleNamespace(output_interval=48e-4, dt=1e-4,
+                           stages=[SimpleNamespace(steps=1910), SimpleNamespace(steps=3000)])
+    state = checkpoint._drop_an_off_grid_end_sample(tmp_path, {"step": 2865, "samples": 61}, deck)
+    assert state["samples"] == 60
+    again = checkpoint._drop_an_off_grid_end_sample(tmp_path, checkpoint.read_state(tmp_path), deck)
+    assert again["samples"] == 60
+    assert checkpoint._drop_an_off_grid_end_sample(tmp_path, {"step": 1910 + 96, "samples": 50}, deck)["samples"] == 50

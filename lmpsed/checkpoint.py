@@ -216,16 +216,17 @@ def extend(out, until: float | None = None, window: list[float] | None = None) -
         state = _drop_an_off_grid_end_sample(latest(out), state, after)
         sj = json.loads((out / "system.json").read_text())
         sj["run"]["time"] = float(until)
-        _write_atomic(out / "system.json", sj)
+        write_json_atomic(out / "system.json", sj)
     record = {"from_step": state["step"], "samples_kept": state["samples"], "run_time_before": old,
               "run_time": params["run"]["time"], "window": params["analysis"].get("window")}
     results["parameters"] = params
     results.setdefault("extended", []).append(record)
-    _write_atomic(out / "results.json", results)
+    write_json_atomic(out / "results.json", results)
     return record
 
 
-def _write_atomic(path: Path, obj) -> None:
+def write_json_atomic(path: Path, obj) -> None:
+    """``obj`` as JSON in ``path``, atomically (a reader never sees half a file)."""
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(obj, indent=2) + "\n")
     tmp.replace(path)
@@ -256,7 +257,7 @@ def _drop_an_off_grid_end_sample(ckpt, state: dict, deck) -> dict:
     """A checkpoint at the old end, whose last chunk was cut short to land on run.time: its last sample is off the
     extended run's grid of output intervals (the chunks continue on the stage's grid, lmpsed.runner.run_chunks),
     so it is left out (the checkpoint's sample count one less) and the series is the uninterrupted run's."""
-    chunk = max(1, int(round(deck.output_interval / deck.dt)))
+    chunk = deck.chunk_steps
     start = 0
     for stage in deck.stages:
         if start <= state["step"] < start + stage.steps:
@@ -264,5 +265,5 @@ def _drop_an_off_grid_end_sample(ckpt, state: dict, deck) -> dict:
         start += stage.steps
     if (state["step"] - start) % chunk and not state.get("end_sample_dropped"):    # (once: a second --until)
         state = {**state, "samples": state["samples"] - 1, "end_sample_dropped": True}
-        _write_atomic(Path(ckpt) / STATE, state)
+        write_json_atomic(Path(ckpt) / STATE, state)
     return state

@@ -289,7 +289,7 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
     begun before it are set up again (:func:`lmpsed.checkpoint.resumed_commands`) and the run goes on from its step
     with the same chunks as an uninterrupted run."""
     out = Path(out)
-    chunk = max(1, int(round(deck.output_interval / deck.dt)))
+    chunk = deck.chunk_steps
     step, pending, later = 0, False, []
     if resume is None:
         eng.commands(deck.setup_in(out))
@@ -453,9 +453,7 @@ def _write_json(out: Path, results: dict) -> None:
     """results.json, atomically (a reader never sees half a file)."""
     if not is_root():
         return
-    tmp = out / "results.json.tmp"
-    tmp.write_text(json.dumps(_jsonable(results), indent=2) + "\n")
-    tmp.replace(out / "results.json")
+    checkpoint.write_json_atomic(out / "results.json", _jsonable(results))
 
 
 def _bor():

@@ -287,7 +287,7 @@ def test_off_grid_end_sample_dropped_once(tmp_path):
     checkpoint on the grid of output intervals keeps every sample."""
     from types import SimpleNamespace
 
-    deck = SimpleNamespace(output_interval=48e-4, dt=1e-4,
+    deck = SimpleNamespace(chunk_steps=48,
                            stages=[SimpleNamespace(steps=1910), SimpleNamespace(steps=3000)])
     state = checkpoint._drop_an_off_grid_end_sample(tmp_path, {"step": 2865, "samples": 61}, deck)
     assert state["samples"] == 60

@@ -53,6 +53,11 @@ class Deck:
     arrays: dict[str, str] = field(default_factory=dict)  # array series name -> compute ID (a global array)
     output_interval: float = 0.01   # s between time-series samples (the runner's chunk)
 
+    @property
+    def chunk_steps(self) -> int:
+        """Steps per output interval: the runner's chunk, on each stage's grid (lmpsed.runner.run_chunks)."""
+        return max(1, int(round(self.output_interval / self.dt)))
+
     def text(self) -> str:
         out = [self.setup]
         for st in self.stages:

@@ -20,7 +20,9 @@ without their ``velocity`` lines (the atoms have their velocities), each rigid b
 state at the checkpoint, and the ``balance`` after all of them (its init drops the restart data of fixes defined
 later). The restart file is written with ``noinit``, and the deck's ``fix restart/forces`` carries the last
 step's forces and density rates through it (src_plugins/fix_restart_forces.md; fix sph/xsph and sph/shift carry
-their own step-to-step state): the resumed run continues the uninterrupted one to round-off. LAMMPS reads a
+their own step-to-step state): the resumed run continues the uninterrupted one to round-off. A checkpoint at a
+stage's end is followed in the uninterrupted run by the next stage's set-up, which evaluates the forces afresh:
+there the carried state is dropped (:func:`fresh_setup`) and the resume sets up the same way. LAMMPS reads a
 restart file on any number of ranks.
 """
 from __future__ import annotations
@@ -35,6 +37,9 @@ import numpy as np
 from .engine import is_root, world
 
 NAME, NEW, OLD = "checkpoint", "checkpoint.new", "checkpoint.old"
+# the deck's fixes that carry a step's state through the restart file (lmpsed.deck: restart/forces; fluid: sph/xsph,
+# sph/shift; grains: grain/substep)
+CARRIED_STATE_FIXES = ("restart_forces", "xsph", "shift", "integrate_grains")
 RESTART, STATE = "restart.lmp", "state.json"
 BOX_LINES = ("units", "dimension", "boundary", "atom_style", "atom_modify", "read_data")
 
@@ -150,6 +155,13 @@ def resumed_commands(commands: list[str], state: dict, out) -> list[str]:
             c = c.split(" infile ")[0] + f" infile {path}"
         cmds.append(c)
     return cmds
+
+
+def fresh_setup(eng) -> list[str]:
+    """For a checkpoint at a stage's end, where the uninterrupted run sets up afresh as the next stage begins (a
+    grain released, a force removed): the carried state is dropped (``fix_modify ID restore no``,
+    src_plugins/fix_restart_forces.md), so that the resume's set-up evaluates the forces as that set-up does."""
+    return [f"fix_modify      {fid} restore no" for fid in CARRIED_STATE_FIXES if eng.lmp.has_id("fix", fid)]
 
 
 def _rigid_infile(b: dict) -> str:

@@ -103,8 +103,9 @@ class RunInterrupted(RuntimeError):
 
 def run_case(case: Case, out: str | Path, source: str = "<case>", progress: bool = True) -> dict:
     """Run ``case`` with output in ``out``; return the results dictionary (also written to results.json, with
-    ``"status": "running"`` from the start and brought up to date after the chunks, at most once a second). Checkpoints every
-    ``run.checkpoint_interval`` s of wall time and at the end of each stage (:mod:`lmpsed.checkpoint`)."""
+    ``"status": "running"`` from the start and brought up to date after the chunks, at most once a second).
+    Checkpoints every ``run.checkpoint_interval`` s of wall time and at the end of each stage
+    (:mod:`lmpsed.checkpoint`)."""
     out = Path(out)
     if is_root():
         out.mkdir(parents=True, exist_ok=True)
@@ -308,6 +309,8 @@ def run_chunks(eng, deck, out: Path, resume: dict | None = None):
         eng.commands(cmds)
         pending = pending or bool(cmds)
         if end > step and pending:
+            if resume is not None and start == step == resume["step"] and cmds:
+                eng.commands(checkpoint.fresh_setup(eng))     # the stage begins at the checkpoint
             eng.commands(later)        # a resume's balance, after every fix (checkpoint.resume_setup)
             later = []
             eng.command("run 0 post no")

@@ -25,10 +25,12 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "error.h"
 #include "fix.h"
 #include "memory.h"
 
 #include <cstdio>
+#include <cstring>
 
 namespace LAMMPS_NS {
 namespace restart_common {
@@ -115,6 +117,17 @@ class FixCarriedState : public Fix {
   }
   int pack_exchange(int i, double *buf) override { return restore ? saved.pack(i, buf) : 0; }
   int unpack_exchange(int nlocal, double *buf) override { return restore ? saved.unpack(nlocal, buf) : 0; }
+  // fix_modify ID restore no: the values read back are dropped and the first set-up evaluates as any set-up does
+  // (a resume from a checkpoint at a stage's end, where the uninterrupted run sets up afresh)
+  int modify_param(int narg, char **arg) override
+  {
+    if (strcmp(arg[0], "restore") != 0) return 0;
+    if (narg < 2 || strcmp(arg[1], "no") != 0)
+      error->all(FLERR, "Illegal fix_modify {} restore: the only value is 'no'", id);
+    restore = 0;
+    saved.destroy(memory);
+    return 2;
+  }
 
  protected:
   int restore = 0;    // 1: values read from a restart file wait for the first set-up

@@ -227,15 +227,20 @@ def test_resume_without_a_checkpoint_is_refused(tmp_path):
     assert p.returncode == 2 and "no run with a checkpoint to resume" in p.stderr and "Traceback" not in p.stderr
 
 
-def test_finished_run_extended_to_a_later_end(tmp_path):
+@pytest.fixture(scope="module")
+def demo_full(tmp_path_factory):
+    """The demo's grain held to 0.2 s, then released, to 0.45 s: the uninterrupted run."""
+    full = tmp_path_factory.mktemp("demo") / "full"
+    _run(DEMO, full, DEMO_SETS)
+    return full
+
+
+def test_finished_run_extended_to_a_later_end(tmp_path, demo_full):
     """``lmpsed resume DIR --until T`` on a finished run: it goes on from its last checkpoint (one inside its last
     stage, after the grain's release at 0.2 s) to T, and is then the run of the case with run.time = T: the same
     steps and samples, the same series before the checkpoint, the exact continuation after it; the extension is
-    recorded and run.time is T in both results.json and system.json. (A checkpoint at a stage's end continues
-    without the set-up that the uninterrupted run does when the next stage begins: 2e-4 in the fluid's kinetic
-    energy at the next sample, so the killed-run tests, too, take one inside a stage.)"""
-    full, cut = tmp_path / "full", tmp_path / "cut"
-    _run(DEMO, full, DEMO_SETS)                                            # run.time 0.45 s
+    recorded and run.time is T in both results.json and system.json."""
+    full, cut = demo_full, tmp_path / "cut"
     _run(DEMO, cut, ["run.time=0.3", "grains.0.hold_until=0.2", "run.checkpoint_interval=0.05"])
     state = checkpoint.read_state(checkpoint.latest(cut))
     assert 0.201 < state["time"] < 0.301, state           # past the release, at most the end
@@ -251,6 +256,21 @@ def test_finished_run_extended_to_a_later_end(tmp_path):
     _compare(full, full, cut, dict(state, samples=kept), [])
     assert rc["parameters"]["run"]["time"] == 0.45 and rc["extended"][0]["run_time_before"] == 0.3
     assert json.loads((cut / "system.json").read_text())["run"]["time"] == 0.45
+
+
+def test_checkpoint_at_a_stage_end_resumes_exactly(tmp_path, demo_full):
+    """The checkpoint that a run writes when a stage ends (here the grain's release at 0.2 s, the only one with the
+    default wall-time interval): the uninterrupted run sets up afresh as the next stage begins, and so does the
+    resume (the carried forces dropped, lmpsed.checkpoint.fresh_setup). The first sample after it agrees to
+    1e-9 of each series' scale; before the fix, the fluid's kinetic energy there differed by 2e-4."""
+    cut = tmp_path / "cut"
+    _run(DEMO, cut, ["run.time=0.3", "grains.0.hold_until=0.2"])
+    state = checkpoint.read_state(checkpoint.latest(cut))
+    assert abs(state["time"] - 0.2) < 1e-3, state         # the stage's end, not a wall-time checkpoint
+    p = subprocess.run(lmpsed_cmd("resume", cut, "--quiet", "--until", 0.45), capture_output=True, text=True,
+                       timeout=600)
+    assert p.returncode == 0, p.stdout + p.stderr
+    _compare(demo_full, demo_full, cut, state, [])
 
 
 def test_extension_refused_before_it_runs(tmp_path):

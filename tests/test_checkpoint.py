@@ -258,17 +258,19 @@ def test_finished_run_extended_to_a_later_end(tmp_path, demo_full):
     assert json.loads((cut / "system.json").read_text())["run"]["time"] == 0.45
 
 
+@pytest.mark.mpi
 def test_checkpoint_at_a_stage_end_resumes_exactly(tmp_path, demo_full):
     """The checkpoint that a run writes when a stage ends (here the grain's release at 0.2 s, the only one with the
     default wall-time interval): the uninterrupted run sets up afresh as the next stage begins, and so does the
-    resume (the carried forces dropped, lmpsed.checkpoint.fresh_setup). The first sample after it agrees to
-    1e-9 of each series' scale; before the fix, the fluid's kinetic energy there differed by 2e-4."""
+    resume (the carried forces dropped, lmpsed.checkpoint.fresh_setup), here on 2 ranks. The first sample after
+    it agrees to 1e-9 of each series' scale (measured: 3e-15); before the fix, the fluid's kinetic energy there
+    differed by 2e-4."""
     cut = tmp_path / "cut"
     _run(DEMO, cut, ["run.time=0.3", "grains.0.hold_until=0.2"])
     state = checkpoint.read_state(checkpoint.latest(cut))
     assert abs(state["time"] - 0.2) < 1e-3, state         # the stage's end, not a wall-time checkpoint
-    p = subprocess.run(lmpsed_cmd("resume", cut, "--quiet", "--until", 0.45), capture_output=True, text=True,
-                       timeout=600)
+    p = subprocess.run(lmpsed_cmd("resume", cut, "--quiet", "--until", 0.45, "--np", 2), capture_output=True,
+                       text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
     _compare(demo_full, demo_full, cut, state, [])
 

@@ -34,12 +34,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .deck.parts import CARRIED_STATE_FIXES
 from .engine import is_root, world
 
 NAME, NEW, OLD = "checkpoint", "checkpoint.new", "checkpoint.old"
-# the deck's fixes that carry a step's state through the restart file (lmpsed.deck: restart/forces; fluid: sph/xsph,
-# sph/shift; grains: grain/substep)
-CARRIED_STATE_FIXES = ("restart_forces", "xsph", "shift", "integrate_grains")
 RESTART, STATE = "restart.lmp", "state.json"
 BOX_LINES = ("units", "dimension", "boundary", "atom_style", "atom_modify", "read_data")
 

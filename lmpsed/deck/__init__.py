@@ -27,7 +27,7 @@ from .fluid import fluid_part
 from .grains import contacts_between_grains, grains_part
 from .openbc import openbc_part
 from .outputs import outputs_part
-from .parts import Part, combine, pair_style_lines
+from .parts import RESTART_FORCES, Part, combine, pair_style_lines
 from .walls import walls_part
 
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "lammps_inputs"
@@ -194,7 +194,7 @@ def _base_part(system: System) -> Part:
     # the last step's forces and density rates into restart files, back at a resume's set-up (after every force
     # fix, before fix rigid of a stage): a resumed run continues the uninterrupted one to round-off
     # (src_plugins/fix_restart_forces.md; nothing during a run, bitwise)
-    part.fixes.append((85, "fix             restart_forces all restart/forces"))
+    part.fixes.append((85, f"fix             {RESTART_FORCES} all restart/forces"))
     if system.dimension == 2:
         part.fixes.append((90, "fix             plane all enforce2d"))
     return part

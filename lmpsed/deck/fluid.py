@@ -4,7 +4,7 @@ shifting, Shepard)."""
 from __future__ import annotations
 
 from ..builder import BOUNDARY, FLUID, System
-from .parts import Part
+from .parts import SHIFT, XSPH, Part
 
 
 def diffusion_variant(system: System) -> str:
@@ -160,13 +160,13 @@ def _fixes(system: System, part: Part) -> None:
         if system.grains:
             part.fixes.append((25, f"fix             hydrostatic_grains grains sph/hydrostatic {split} grain"))
     if f.xsph_epsilon > 0:
-        part.fixes.append((30, f"fix             xsph fluid sph/xsph {f.xsph_epsilon:.10g} {support}"))
+        part.fixes.append((30, f"fix             {XSPH} fluid sph/xsph {f.xsph_epsilon:.10g} {support}"))
     if f.shifting > 0:   # particle shifting (Lind et al. 2012), fix_sph_shift.md
         part.groups.append((45, "group sph_support union fluid boundary" + (" grain_surface" if system.surface_type
                                                                              else "")))
         # with the fused loop its first pass's sums come from that loop (sums pair; checked at each set-up)
         sums = " sums pair" if fused_fluid_loop(system) else ""
-        part.fixes.append((30, f"fix             shift fluid sph/shift {f.shifting:.10g} {support} "
+        part.fixes.append((30, f"fix             {SHIFT} fluid sph/shift {f.shifting:.10g} {support} "
                                f"{f.spacing:.10g} sph_support{sums}"))
     if f.shepard_every > 0:
         part.fixes.append((30, f"fix             shepard fluid sph/shepard {f.shepard_every} {support}"))

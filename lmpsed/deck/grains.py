@@ -4,7 +4,7 @@ grain's time series (``grain<i>/position_<axis>``, ``velocity_``, ``force_total_
 from __future__ import annotations
 
 from ..builder import FIRST_GRAIN, System
-from .parts import Part
+from .parts import GRAIN_SUBSTEP, Part
 
 
 def grain_material(system: System, density: float):
@@ -73,7 +73,7 @@ def _integration(system: System, dt: float, part: Part) -> None:
         part.groups.append((30, "group substep_grains union " + " ".join(f"grain{g.index}" for g in free)))
         walls = [f"grainwall{w.index}" for w in system.walls if w.grains]
         cmds = part.stages.setdefault(round(free[0].hold_until / dt) * dt, [])
-        cmds.append(f"fix             integrate_grains substep_grains grain/substep {nsub}{disc}"
+        cmds.append(f"fix             {GRAIN_SUBSTEP} substep_grains grain/substep {nsub}{disc}"
                     + (f" walls {' '.join(walls)}" if walls else ""))
     for g in free:
         cmds = part.stages.setdefault(round(g.hold_until / dt) * dt, [])

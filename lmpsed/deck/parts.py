@@ -18,6 +18,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+# the IDs of the fixes that carry a step's state through a restart file (src_plugins/restart_common.h): the deck
+# writes them, a resume at a stage's start drops their state by ID (lmpsed.checkpoint.fresh_setup)
+RESTART_FORCES, XSPH, SHIFT, GRAIN_SUBSTEP = "restart_forces", "xsph", "shift", "integrate_grains"
+CARRIED_STATE_FIXES = (RESTART_FORCES, XSPH, SHIFT, GRAIN_SUBSTEP)
+
 
 @dataclass
 class Part:

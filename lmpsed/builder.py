@@ -140,7 +140,8 @@ class System:
 
 # system.coupling's fields added since systems were first saved
 SAVED_COUPLING_DEFAULTS = {"hindrance": "none", "fixed_grains_drag": False, "lift_coefficient": 0.0,
-                           "velocity_averaging": "kernel", "fluctuations": None, "drag_factor": 1.0}
+                           "velocity_averaging": "kernel", "fluctuations": None, "drag_factor": 1.0,
+                           "exposure_plane": None}
 
 
 def load_system(folder) -> System:
@@ -270,6 +271,7 @@ def build_system(case: Case) -> System:
     elif case.fluid is not None:
         diameter = 2.0 * max((g.radius for g in system.grains), default=0.0)
         derived["coupling_support"] = _coupling_support(case, derived["kernel_support"], diameter)
+        system.coupling.exposure_plane = derived["exposure_plane"] = _exposure_plane(case, system)
     if case.coupling.method == "boundary_particles" and system.grains:
         _add_grain_surfaces(case, system)
     if system.grains:
@@ -306,7 +308,7 @@ def _settings(case: Case, system: System) -> None:
                                       hindrance=c.hindrance, fixed_grains_drag=c.fixed_grains_drag,
                                       lift_coefficient=c.lift_coefficient, drag_factor=c.drag_factor,
                                       velocity_averaging=c.velocity_averaging,
-                                      fluctuations=_fluctuations(case))
+                                      fluctuations=_fluctuations(case), exposure_plane=None)
     m = case.material
     system.material = {"poisson": m.poisson, "friction": m.friction, "rolling_friction": m.rolling_friction,
                        "restitution": m.restitution, "impact_velocity": m.impact_velocity}
@@ -335,6 +337,26 @@ def _fluctuations(case: Case) -> dict | None:
     return {"friction_velocity": ustar, "bed": f.turbulence_bed, "depth": f.turbulence_depth,
             "seed": c.fluctuation_seed, "time_factor": c.fluctuation_time_factor,
             "decay_factor": c.fluctuation_decay_factor}
+
+
+def _exposure_plane(case: Case, system: System) -> float | None:
+    """``coupling.sheltering = "exposure"``: the zero plane's height, ``coupling.zero_plane_depth`` diameters of the
+    largest mobile grain below ``fluid.turbulence_bed`` (the bed's mean crest); None without sheltering."""
+    c, f = case.coupling, case.fluid
+    if c.sheltering == "none":
+        return None
+    periodic = case.domain.periodic or [False] * case.dimension
+    if not all(periodic[:case.dimension - 1]):
+        raise ValueError(f"coupling.sheltering = {c.sheltering!r} needs a domain periodic along the bed (one zero "
+                         f"plane for the whole bed): domain.periodic = {periodic}, allowed "
+                         f"{[True] * (case.dimension - 1) + [False]}")
+    if f.turbulence != "mixing_length":
+        raise ValueError(f"coupling.sheltering = {c.sheltering!r} needs fluid.turbulence = 'mixing_length' (its "
+                         f"turbulence_bed, the bed's mean crest, places the zero plane; here {f.turbulence!r})")
+    mobile = [g.radius for g in system.grains if not g.fixed]
+    if not mobile:
+        raise ValueError(f"coupling.sheltering = {c.sheltering!r}: the case has no mobile grains")
+    return f.turbulence_bed - c.zero_plane_depth * 2.0 * max(mobile)
 
 
 def _coupling_support(case: Case, kernel_support: float, diameter: float) -> float:

@@ -407,6 +407,14 @@ class Coupling(Strict):
     # (a bed's exposed grains are sheltered by their neighbours, which a single grain's drag lacks); 1 = the closure
     # as written, (0, 10]
     drag_factor: Annotated[float, Field(gt=0, le=10)] = 1.0
+    # unresolved: "exposure" = a bed's grains sheltered below the zero plane (pair sph/dem/drag exposure): the
+    # part of a grain's frontal area above the plane takes the single grain's drag in the water above it, the
+    # rest the (hindered) drag of the water below (Wiberg & Smith 1987's exposed area); the plane lies
+    # zero_plane_depth grain diameters below fluid.turbulence_bed (the bed's mean crest; Jackson 1981, J. Fluid
+    # Mech. 111: the zero-plane displacement of a rough bed 0.2-0.3 d below the crests). A flume periodic along
+    # the bed with fluid.turbulence = "mixing_length"; "none" = every grain's drag as written
+    sheltering: Literal["none", "exposure"] = "none"
+    zero_plane_depth: Annotated[float, Field(ge=0, le=2)] = 0.25
     # unresolved: support radius [m] of the kernel over which a grain takes the water's velocity, pressure gradient
     # and solid fraction (the averaging volume of CFD-DEM's locally averaged equations, Anderson & Jackson 1967);
     # None = the larger of the water's kernel support 2h and 1.5 grain diameters. Fixed, it makes the coupling the
@@ -461,6 +469,10 @@ class Coupling(Strict):
         if self.velocity_averaging != "kernel" and self.method != "unresolved":
             raise ValueError(f"coupling.velocity_averaging = {self.velocity_averaging!r}: only with "
                              f"coupling.method = 'unresolved' (here {self.method!r}); allowed: 'kernel', 'layer'")
+        if self.sheltering != "none" and (self.method != "unresolved" or self.velocity_averaging != "kernel"):
+            raise ValueError(f"coupling.sheltering = {self.sheltering!r}: only with coupling.method = 'unresolved' "
+                             f"and velocity_averaging = 'kernel' (here {self.method!r}, "
+                             f"{self.velocity_averaging!r}); allowed: 'none', 'exposure'")
         if self.turbulent_fluctuations and self.method != "unresolved":
             raise ValueError(f"coupling.turbulent_fluctuations = true: only with coupling.method = 'unresolved' "
                              f"(here {self.method!r})")

@@ -107,7 +107,9 @@ PairSPHDEMDrag::PairSPHDEMDrag(LAMMPS *lmp) : Pair(lmp)
   cut = rho0 = csound = visc = bcoef = nullptr;
   nmax = 0;
   sums = react = fwater = fluct = nullptr;
-  comm_forward = 3;
+  exposure = 0;
+  exposure_plane = 0.0;
+  comm_forward = 6;
   comm_reverse = NSUM;
 }
 
@@ -140,7 +142,7 @@ void PairSPHDEMDrag::grow_work()
     memory->destroy(sums);
     memory->destroy(react);
     memory->create(sums, nmax, NSUM, "pair:sph/dem/drag:sums");
-    memory->create(react, nmax, 3, "pair:sph/dem/drag:react");
+    memory->create(react, nmax, 6, "pair:sph/dem/drag:react");
     memory->destroy(phif);
     memory->create(phif, nmax, "pair:sph/dem/drag:phif");
     memory->destroy(fwater);
@@ -166,6 +168,19 @@ double PairSPHDEMDrag::difelice_factor(double eps, double speed, double radius, 
   const double lg = (re > 1.0e-12) ? log10(re) : -12.0;
   const double chi = 3.7 - 0.65 * exp(-0.5 * (1.5 - lg) * (1.5 - lg));
   return pow(eps, -chi);
+}
+
+/* ----------------------------------------------------------------------
+   keyword exposure: the fraction of a grain's frontal area (3D: its
+   cross-section disc; 2D: its diameter) above the zero plane, for a centre
+   y above the plane (y < -r: buried, 0; y > r: 1)
+------------------------------------------------------------------------- */
+
+double PairSPHDEMDrag::exposed_fraction(double y, double r, int dim)
+{
+  const double c = (y >= r) ? 1.0 : ((y <= -r) ? -1.0 : y / r);
+  if (dim == 2) return 0.5 * (1.0 + c);
+  return 0.5 + (c * sqrt(1.0 - c * c) + asin(c)) / M_PI;
 }
 
 double PairSPHDEMDrag::eps_of_disc_fraction(double phi)
@@ -327,7 +342,7 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
 
   for (int i = 0; i < nall; i++) {
     for (int k = 0; k < NSUM; k++) sums[i][k] = 0.0;
-    react[i][0] = react[i][1] = react[i][2] = 0.0;
+    for (int k = 0; k < 6; k++) react[i][k] = 0.0;
   }
   for (int i = 0; i < nlocal; i++) {
     fwater[i][0] = fwater[i][1] = fwater[i][2] = 0.0;
@@ -379,6 +394,12 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     s[SRHO] += w * r0;
     s[SNU] += w * visc[itype][jtype];
     if (hindrance) s[SPHI] += w * phif[fl];
+    if (exposure && atom->x[fl][axis] > exposure_plane) {
+      s[SA] += w;
+      s[SAVX] += w * v[fl][0];
+      s[SAVY] += w * v[fl][1];
+      s[SAVZ] += w * v[fl][2];
+    }
     if (lift > 0.0) {
       for (int a = 0; a < 3; a++) {
         const double va = v[fl][a] * vwfd;
@@ -461,6 +482,11 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
       fly = cl * (t[1] - te * ury);
       flz = (dim == 3) ? cl * (t[2] - te * urz) : 0.0;
     }
+    if (exposure) {
+      const double fl3[3] = {flx, fly, flz}, gp3[3] = {gpx, gpy, gpz};
+      exposure_force(i, s, frac, vi, ai, rho0e, nue, fl3, gp3, dim, axis);
+      continue;
+    }
     const double fx = frac * (-vi * gpx + cdrag * urx + flx);
     const double fy = frac * (-vi * gpy + cdrag * ury + fly);
     const double fz = frac * (-vi * gpz + cdrag * urz + flz);
@@ -481,8 +507,9 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
 
   // pass 2: the reaction -F_g w_j / S_g on the fluid atoms
 
+  double **x = atom->x;
   each_pair(FLUID_OWNS, [&](int g, int fl, int itype, int jtype, double rsq, const double *) {
-    const double *rg = react[g];
+    const double *rg = (exposure && x[fl][axis] <= exposure_plane) ? react[g] + 3 : react[g];
     if (rg[0] == 0.0 && rg[1] == 0.0 && rg[2] == 0.0) return;
     const double w = mass[type[fl]] / rho[fl] * lucy_w_r(sqrt(rsq), cut[itype][jtype], dim);
     f[fl][0] -= rg[0] * w;
@@ -491,6 +518,59 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
   });
 
   if (vflag_fdotr) virial_fdotr_compute();
+}
+
+/* ----------------------------------------------------------------------
+   keyword exposure: grain i's drag in two parts at the zero plane. The
+   exposed fraction e of its frontal area takes the single grain's drag in
+   the water above the plane (the kernel's fluid atoms above it), the rest
+   the (hindered) drag in the water below; each part's reaction goes to the
+   fluid atoms whose velocity it used (a side without water: the other's)
+------------------------------------------------------------------------- */
+
+void PairSPHDEMDrag::exposure_force(int i, const double *s, double frac, double vi, double ai, double rho0e,
+                                    double nue, const double *flift, const double *gp, int dim, int axis)
+{
+  double **v = atom->v, **f = atom->f;
+  const double ri = atom->radius[i];
+  const double e = exposed_fraction(atom->x[i][axis] - exposure_plane, ri, dim);
+  const double sa = s[SA], sb = s[S] - s[SA];
+  const int has_a = sa > SMIN, has_b = sb > SMIN;
+  double ua[3], ub[3];
+  for (int a = 0; a < 3; a++) {
+    const double above = has_a ? s[SAVX + a] / sa : 0.0;
+    const double below = has_b ? (s[SVX + a] - s[SAVX + a]) / sb : 0.0;
+    ua[a] = (has_a ? above : below) + fluct[i][a];
+    ub[a] = (has_b ? below : above) + fluct[i][a];
+  }
+  double ura[3], urb[3];
+  for (int a = 0; a < 3; a++) {
+    ura[a] = ua[a] - v[i][a];
+    urb[a] = ub[a] - v[i][a];
+  }
+  const double speed_a = sqrt(ura[0] * ura[0] + ura[1] * ura[1] + ura[2] * ura[2]);
+  const double speed_b = sqrt(urb[0] * urb[0] + urb[1] * urb[1] + urb[2] * urb[2]);
+  const double ca = e * drag_factor * 0.5 * rho0e * ai * cd_times_speed(speed_a, ri, nue);
+  double cb = (1.0 - e) * drag_factor * 0.5 * rho0e * ai * cd_times_speed(speed_b, ri, nue);
+  if (hindrance) {
+    const double phi = s[SPHI] / s[S];
+    const double eps = (dim == 3) ? 1.0 - phi : eps_of_disc_fraction(phi);
+    cb *= difelice_factor(eps, speed_b, ri, nue);
+  }
+  // the shares per unit weight: the lift (and with reaction all the pressure-gradient force) over all fluid
+  // atoms, each drag part over its side's
+  const double keep = react_all ? 0.0 : 1.0;
+  const double to_above_a = has_a ? 1.0 / sa : 0.0, to_below_a = has_a ? 0.0 : 1.0 / sb;
+  const double to_below_b = has_b ? 1.0 / sb : 0.0, to_above_b = has_b ? 0.0 : 1.0 / sa;
+  for (int a = 0; a < 3; a++) {
+    const double da = ca * ura[a], db = cb * urb[a];
+    const double fa = frac * (-vi * gp[a] + da + db + flift[a]);
+    f[i][a] += fa;
+    fwater[i][a] = fa;
+    const double common = frac * (flift[a] - (1.0 - keep) * vi * gp[a]) / s[S];
+    react[i][a] = common + frac * (da * to_above_a + db * to_above_b);
+    react[i][3 + a] = common + frac * (da * to_below_a + db * to_below_b);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -530,9 +610,11 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
   fl_seed = 0;
   fl_time = fl_decay = 1.0;
   drag_factor = 1.0;
+  exposure = 0;
+  exposure_plane = 0.0;
   const char *use = "Illegal pair_style sph/dem/drag command: pair_style sph/dem/drag [gradient plain|corrected] "
                     "[reaction drag|all] [hindrance none|difelice] [lift C_L] [layer DZ] [axis x|y|z] "
-                    "[fluctuations U YB H SEED] [time_factor F] [decay_factor F] [drag_factor F]";
+                    "[fluctuations U YB H SEED] [time_factor F] [decay_factor F] [drag_factor F] [exposure ZP]";
   for (int a = 0; a < narg; a += 2) {
     if (strcmp(arg[a], "fluctuations") == 0) {
       if (a + 4 >= narg) error->all(FLERR, use);
@@ -579,9 +661,14 @@ void PairSPHDEMDrag::settings(int narg, char **arg)
       drag_factor = utils::numeric(FLERR, arg[a + 1], false, lmp);
       if (drag_factor <= 0.0 || drag_factor > 10.0)
         error->all(FLERR, "Pair sph/dem/drag: drag_factor = {} must be in (0, 10]", drag_factor);
+    } else if (strcmp(arg[a], "exposure") == 0) {
+      exposure = 1;
+      exposure_plane = utils::numeric(FLERR, arg[a + 1], false, lmp);
     } else
       error->all(FLERR, use);
   }
+  if (exposure && layer > 0.0)
+    error->all(FLERR, "Pair sph/dem/drag: exposure and layer both set the drag's water velocity: give one of them");
 }
 
 /* ----------------------------------------------------------------------
@@ -629,6 +716,8 @@ void PairSPHDEMDrag::init_style()
     error->all(FLERR, "Pair sph/dem/drag requires ghost velocities: comm_modify vel yes");
   if (domain->dimension == 2 && layer_axis == 2)
     error->all(FLERR, "Pair sph/dem/drag: layer axis z in 2D (the bed-normal axis is x or y)");
+  if (exposure && layer_axis == 0)
+    error->all(FLERR, "Pair sph/dem/drag: exposure needs the bed-normal axis y or z (the zero plane's normal)");
   if (fl_ustar > 0.0 && layer_axis == 0)
     error->all(FLERR, "Pair sph/dem/drag: fluctuations need the flow along x and the bed-normal axis y or z");
   const int n = atom->ntypes;
@@ -680,9 +769,8 @@ int PairSPHDEMDrag::pack_forward_comm(int n, int *list, double *buf, int /*pbc_f
     if (comm_what == COMM_PHI) {
       buf[m++] = phif[j];
     } else {
-      buf[m++] = react[j][0];
-      buf[m++] = react[j][1];
-      buf[m++] = react[j][2];
+      const int nc = exposure ? 6 : 3;
+      for (int k = 0; k < nc; k++) buf[m++] = react[j][k];
     }
   }
   return m;
@@ -696,9 +784,8 @@ void PairSPHDEMDrag::unpack_forward_comm(int n, int first, double *buf)
     if (comm_what == COMM_PHI) {
       phif[i] = buf[m++];
     } else {
-      react[i][0] = buf[m++];
-      react[i][1] = buf[m++];
-      react[i][2] = buf[m++];
+      const int nc = exposure ? 6 : 3;
+      for (int k = 0; k < nc; k++) react[i][k] = buf[m++];
     }
   }
 }
@@ -752,7 +839,7 @@ void *PairSPHDEMDrag::extract_peratom(const char *str, int &ncol)
 
 double PairSPHDEMDrag::memory_usage()
 {
-  return Pair::memory_usage() + (double) (NSUM + 10) * nmax * sizeof(double);
+  return Pair::memory_usage() + (double) (NSUM + 13) * nmax * sizeof(double);
 }
 
 /* ----------------------------------------------------------------------

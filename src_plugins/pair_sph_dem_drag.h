@@ -24,7 +24,8 @@ class PairSPHDEMDrag : public Pair {
  public:
   // per-grain sums of pass 1 (reverse-communicated with newton on)
   enum { S = 0, SVX, SVY, SVZ, SP, GPX, GPY, GPZ, G0X, G0Y, G0Z, SRHO, SNU, MXX, MYY, MZZ, MXY, MXZ, MYZ, SPHI,
-         GVXX, GVXY, GVXZ, GVYX, GVYY, GVYZ, GVZX, GVZY, GVZZ, NSUM };   // GV_ab: sum V_j v_j,a grad_b W
+         GVXX, GVXY, GVXZ, GVYX, GVYY, GVYZ, GVZX, GVZY, GVZZ,   // GV_ab: sum V_j v_j,a grad_b W
+         SA, SAVX, SAVY, SAVZ, NSUM };   // exposure: sum w_j, sum w_j v_j over the fluid atoms above the plane
   static constexpr double SMIN = 1.0e-6;   // no force on a grain with a smaller Shepard sum
 
   PairSPHDEMDrag(class LAMMPS *);
@@ -50,6 +51,7 @@ class PairSPHDEMDrag : public Pair {
   static double difelice_factor(double eps, double speed, double radius, double nu);
   // the 3D-equivalent fluid fraction of a 2D packing of discs at area fraction phi: 1 - 2 / sqrt(pi sqrt 3) phi^1.5
   static double eps_of_disc_fraction(double phi);
+  static double exposed_fraction(double y, double r, int dim);
   static constexpr double EPS_MIN = 0.2;
   // keyword fluctuations: a zero-mean, unit-variance random process of time tau = t / T for one grain (tag) and
   // one component, the sum of NMODES cosines sqrt(2 / NMODES) cos(w_k tau + phi_k) whose phases are uniform and
@@ -80,6 +82,8 @@ class PairSPHDEMDrag : public Pair {
   long long fl_seed;
   double fl_time, fl_decay;   // keywords time_factor, decay_factor: the time scale / kappa d / u*, the decay length
   double drag_factor;  // keyword drag_factor: the drag (not the lift, not the pressure gradient) times F
+  int exposure;        // keyword exposure: 1 = the drag split at the zero plane (sheltering)
+  double exposure_plane;    // the zero plane's height along the bed-normal axis [m]
                               // into the bed / d (1 by default)
   std::vector<double> profile;     // per bin: sum V_j, sum V_j v_j (x, y, z) of the fluid atoms (all ranks)
   std::vector<char> fluid_type;    // per type: 1 if it is in a pair of this style (a fluid atom when radius 0)
@@ -95,7 +99,8 @@ class PairSPHDEMDrag : public Pair {
 
   int nmax;           // size of the per-atom work arrays
   double **sums;      // per atom (grains): the NSUM sums of pass 1
-  double **react;     // per atom (grains): F_i / S_i, the reaction per unit weight (forward-communicated)
+  double **react;     // per atom (grains): F_i / S_i, the reaction per unit weight (forward-communicated);
+                      // with exposure columns 0-2 for the fluid atoms above the plane, 3-5 for those below
   double **fwater;    // per atom (owned grains): the water's force F_i of the last step (fix pair "force")
   double **fluct;     // per atom (owned grains): the fluctuation added to the water's velocity (fix pair
                       // "fluctuation"; 0 without the keyword)
@@ -111,6 +116,8 @@ class PairSPHDEMDrag : public Pair {
   int layer_velocity(double z, int axis, double *u) const;
   enum { GRAIN_OWNS, FLUID_OWNS };
   template <class F> void each_pair(int owner, F &&fn);
+  void exposure_force(int i, const double *s, double frac, double vi, double ai, double rho0e, double nue,
+                      const double *flift, const double *gp, int dim, int axis);
 };
 
 }    // namespace LAMMPS_NS

@@ -461,6 +461,44 @@ def test_drag_factor_in_the_deck(tmp_path):
             load_case(CASES / "2d_unresolved_theta0.12.toml", [f"coupling.drag_factor={bad}"])
 
 
+def test_sheltering_exposure_in_the_deck(tmp_path):
+    # coupling.sheltering = "exposure": pair sph/dem/drag's "exposure ZP" with the zero plane zero_plane_depth
+    # diameters below fluid.turbulence_bed (the 2D file: 0.056 - 0.25 x 0.01 = 0.0535 m; depth 0.5: 0.051 m); off
+    # by default and in a system saved before the field; refused with another coupling method, with the layer
+    # velocity, without the mixing length's bed, in a domain not periodic along the bed, the field named
+    import json
+
+    from lmpsed.builder import load_system
+    from lmpsed.deck.coupling import coupling_part
+
+    def style(case):
+        return next(s for _, s in coupling_part(case).pair_styles if s.startswith("sph/dem/drag"))
+
+    base = CASES / "2d_unresolved_theta0.12.toml"
+    assert "exposure" not in style(build_system(load_case(base)))
+    system = build_system(load_case(base, ["coupling.sheltering=exposure"]))
+    assert " exposure 0.0535 " in style(system)
+    assert " exposure 0.051 " in style(build_system(load_case(base, ["coupling.sheltering=exposure",
+                                                                    "coupling.zero_plane_depth=0.5"])))
+    system.save(tmp_path)
+    saved = json.loads((tmp_path / "system.json").read_text())
+    del saved["coupling"]["exposure_plane"]
+    (tmp_path / "system.json").write_text(json.dumps(saved))
+    assert "exposure" not in style(load_system(tmp_path))
+    with pytest.raises(Exception, match="sheltering = 'exposure': only with coupling.method = 'unresolved'"):
+        load_case(CASES / "2d_theta0.12.toml", ["coupling.sheltering=exposure"])
+    with pytest.raises(Exception, match="sheltering = 'exposure': only with .* velocity_averaging = 'kernel'"):
+        load_case(base, ["coupling.sheltering=exposure", "coupling.velocity_averaging=layer"])
+    with pytest.raises(Exception, match="zero_plane_depth"):
+        load_case(base, ["coupling.sheltering=exposure", "coupling.zero_plane_depth=3"])
+    with pytest.raises(ValueError, match="sheltering = 'exposure' needs fluid.turbulence = 'mixing_length'"):
+        build_system(load_case(base, ["coupling.sheltering=exposure", "fluid.turbulence=none",
+                                      "coupling.turbulent_fluctuations=false"]))
+    with pytest.raises(ValueError, match=r"sheltering = 'exposure' needs a domain periodic along the bed"):
+        build_system(load_case(CASES.parent / "settling" / "A.toml",
+                               ["coupling.method=unresolved", "coupling.sheltering=exposure"]))
+
+
 def test_lift_in_the_deck(tmp_path):
     # coupling.lift_coefficient > 0 adds "lift C_L" to pair sph/dem/drag (0: none, as before; a system saved before
     # the field builds without it); a negative value is refused, the field named

@@ -149,8 +149,16 @@ def layer_velocity(sysd, z, dz):
     return (w0 * Vu[:, b0] / (V[b0] or 1) + w1 * Vu[:, b1] / (V[b1] or 1)) / (w0 + w1)
 
 
-def reference(sysd, gradient="plain", hindrance=False, lift=0.0, layer=0.0, drag_factor=1.0):
-    """The force of every atom from the formulas of pair_sph_dem_drag.md, written out in numpy."""
+def exposed_fraction(y, r, dim):
+    """keyword exposure: the part of a grain's frontal area (3D: its cross-section disc, 2D: its diameter) above
+    the zero plane, for a centre y above it."""
+    c = min(max(y / r, -1.0), 1.0)
+    return 0.5 * (1 + c) if dim == 2 else 0.5 + (c * math.sqrt(1 - c * c) + math.asin(c)) / math.pi
+
+
+def reference(sysd, gradient="plain", hindrance=False, lift=0.0, layer=0.0, drag_factor=1.0, exposure=None):
+    """The force of every atom from the formulas of pair_sph_dem_drag.md, written out in numpy. exposure: the
+    zero plane's height (keyword exposure)."""
     dim = sysd["dim"]
     xf, xg, vf, vg, rg = sysd["xf"], sysd["xg"], sysd["vf"], sysd["vg"], sysd["rg"]
     vol = sysd["mf"] / sysd["rhof"]
@@ -190,11 +198,31 @@ def reference(sysd, gradient="plain", hindrance=False, lift=0.0, layer=0.0, drag
         if hindrance:
             phi = (w * phif).sum() / s
             drag = drag * difelice(fluid_fraction(phi, dim), 2 * rg[g] * speed / NU)
+        if exposure is not None:
+            # the exposed part's single-grain drag in the water above the plane, the rest's (hindered) drag in the
+            # water below; each part's reaction on the water it used (an empty side: the other's)
+            above = xf[:, dim - 1] > exposure
+            sides = [above if w[above].sum() > 1e-6 else ~above, ~above if w[~above].sum() > 1e-6 else above]
+            ex = exposed_fraction(xg[g][dim - 1] - exposure, rg[g], dim)
+            parts = []
+            for side, share, hind in ((sides[0], ex, False), (sides[1], 1 - ex, hindrance)):
+                u_r = (w[side, None] * vf[side]).sum(0) / w[side].sum() - vg[g]
+                sp = np.linalg.norm(u_r)
+                d_part = share * drag_factor * 0.5 * RHO0 * dallavalle_cd(2 * rg[g] * sp / NU) * ai * sp * u_r
+                if hind:
+                    d_part = d_part * difelice(fluid_fraction((w * phif).sum() / s, dim), 2 * rg[g] * sp / NU)
+                parts.append((side, d_part))
+            drag = parts[0][1] + parts[1][1]
         if lift > 0 and speed > 0:   # 2 rho C_L A r (t - (t.e) e), t = G^T u_r: Wiberg & Smith's over the normals
             t, e = gradv.T @ ur, ur / speed
             drag = drag + 2 * RHO0 * lift * ai * rg[g] * (t - (t @ e) * e)
         fg[g] = min(s, 1.0) * (-vi * gradp + drag)
-        ff -= fg[g] * (w / s)[:, None]
+        if exposure is None:
+            ff -= fg[g] * (w / s)[:, None]
+        else:
+            ff -= (fg[g] - min(s, 1.0) * (parts[0][1] + parts[1][1])) * (w / s)[:, None]
+            for side, d_part in parts:
+                ff[side] -= min(s, 1.0) * d_part * (w[side] / w[side].sum())[:, None]
     return ff, fg, shep
 
 
@@ -489,6 +517,41 @@ def test_drag_factor_scales_the_drag_alone(dim):
     for bad in ("0", "11"):
         with pytest.raises(Exception, match="drag_factor"):
             run_forces(sysd, extra=f"drag_factor {bad}", **kw)
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_exposure_splits_the_drag_at_the_zero_plane(dim):
+    """pair_style ... exposure ZP (sheltering): the random system and a packed cluster (hindrance), the zero plane
+    through the cluster, with lift, at a uniform density: per-atom forces against numpy (each drag part on the
+    water it used), momentum conserved, newton on = off. The limits: a plane below every atom gives the single
+    grain's drag without hindrance; one above every atom the hindered drag as without the keyword."""
+    sysd = random_system(dim)
+    k = np.arange(3) * 0.009
+    cluster = np.stack(np.meshgrid(*([k] * dim), indexing="ij"), -1).reshape(-1, dim) + [0.05, 0.03, 0.03][:dim]
+    rng = np.random.default_rng(3)
+    sysd.update(xg=np.vstack([sysd["xg"], cluster]), vg=np.vstack([sysd["vg"], rng.normal(0, 0.1, cluster.shape)]),
+                rg=np.concatenate([sysd["rg"], np.full(len(cluster), 0.004)]),
+                rhof=np.full(len(sysd["xf"]), 1.002 * RHO0))
+    plane = 0.041                                        # through the cluster's middle layer (z 0.03-0.048)
+    kw = dict(gradient="corrected", hindrance="difelice", lift=0.2)
+    f_on = run_forces(sysd, newton="on", extra=f"exposure {plane}", **kw)
+    f_off = run_forces(sysd, newton="off", extra=f"exposure {plane}", **kw)
+    ff_ref, fg_ref, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2, exposure=plane)
+    _, fg_hind, _ = reference(sysd, gradient="corrected", hindrance=True, lift=0.2)
+    exposed = [exposed_fraction(z - plane, r, dim) for z, r in zip(sysd["xg"][:, dim - 1], sysd["rg"])]
+    assert 0 < min(e for e in exposed if e > 0) and any(0.05 < e < 0.95 for e in exposed), exposed
+    assert (np.linalg.norm(fg_ref - fg_hind, axis=1) / np.linalg.norm(fg_hind, axis=1)).max() > 0.3
+    scale = np.abs(fg_ref).max()
+    assert_forces_match(f_on, ff_ref, fg_ref, dim)
+    np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-12 * scale)
+    # the limits against the forces without the keyword
+    low = run_forces(sysd, extra="exposure -1", **kw)
+    single = run_forces(sysd, gradient="corrected", hindrance="none", lift=0.2)
+    np.testing.assert_allclose(low, single, rtol=0, atol=1e-12 * scale)
+    high = run_forces(sysd, extra="exposure 1", **kw)
+    np.testing.assert_allclose(high, run_forces(sysd, **kw), rtol=0, atol=1e-12 * scale)
+    with pytest.raises(Exception, match="exposure and layer"):
+        run_forces(sysd, layer=0.01, extra=f"exposure {plane}", **kw)
 
 
 @pytest.mark.parametrize("dim", [3, 2])

@@ -31,14 +31,16 @@ def _unresolved(system: System, part: Part) -> None:
     domain's profile across the bed in bins of the water's spacing (``layer ds``); ``coupling.turbulent_fluctuations``:
     the near-bed turbulent fluctuations of the water's velocity (``fluctuations u* bed H seed``, with
     ``time_factor`` / ``decay_factor`` where the case's factors differ from 1); ``coupling.drag_factor`` != 1: the
-    drag times that factor (``drag_factor F``)."""
+    drag times that factor (``drag_factor F``); ``coupling.sheltering = "exposure"``: the drag split at the zero
+    plane (``exposure ZP``, the builder's ``exposure_plane``)."""
     f, der = system.fluid, system.derived
     nu = f.dynamic_viscosity / f.rest_density if f.viscosity == "morris" else 1.0e-6
     c = system.coupling
     options = (" hindrance difelice" if c.hindrance == "di_felice" else "") + \
         (f" lift {c.lift_coefficient:.10g}" if c.lift_coefficient > 0 else "") + \
         (f" layer {f.spacing:.10g}" if c.velocity_averaging == "layer" else "") + \
-        (f" drag_factor {c.drag_factor:.10g}" if c.drag_factor != 1.0 else "")
+        (f" drag_factor {c.drag_factor:.10g}" if c.drag_factor != 1.0 else "") + \
+        (f" exposure {c.exposure_plane:.10g}" if getattr(c, "exposure_plane", None) is not None else "")
     fl = c.fluctuations
     if fl:
         options += f" fluctuations {fl['friction_velocity']:.10g} {fl['bed']:.10g} {fl['depth']:.10g} {fl['seed']}"

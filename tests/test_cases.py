@@ -22,6 +22,8 @@ def test_case_file_builds_a_deck(path: Path):
     system = build_system(case)
     deck = make_deck(system, None).text()
     assert "run" in deck and "pair_style" in deck
+    # one re-balancer at most: two fix balance would re-cut the same domains by different weights
+    assert sum(line.split()[3:4] == ["balance"] for line in deck.splitlines() if line.startswith("fix ")) <= 1
     assert len(system.x) > 0 and len(system.type) == len(system.x)
 
 

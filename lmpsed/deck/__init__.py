@@ -27,7 +27,7 @@ from .fluid import fluid_part
 from .grains import contacts_between_grains, grains_part
 from .openbc import openbc_part
 from .outputs import outputs_part
-from .parts import RESTART_FORCES, Part, combine, pair_style_lines
+from .parts import RESTART_FORCES, Part, combine, pair_style_lines, rebalanced_by_neighbours
 from .walls import walls_part
 
 TEMPLATES = Path(__file__).resolve().parent.parent.parent / "lammps_inputs"
@@ -237,8 +237,7 @@ def neighbor_lines(system: System, part: Part) -> list[str]:
     dims = "xyz" if system.dimension == 3 else "xy"
     lines = ([f"neighbor        {skin:.6g} {style}", "neigh_modify    every 1 delay 0 check yes"] + part.neighbor
              + [f"balance         1.0 shift {dims} 20 1.01"])
-    rigid = bool(system.surface_type) and any(not g.fixed for g in grains)
-    if system.fluid is not None and not rigid:
+    if rebalanced_by_neighbours(system):
         lines.append(f"fix             balance all balance {BALANCE_EVERY} {BALANCE_THRESHOLD} shift {dims} 20 1.01 "
                      f"weight neigh {BALANCE_NEIGH_FACTOR}")
     return lines

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ..builder import FLUID, System
 from ..scenario import Region
-from .parts import Part
+from .parts import Part, rebalanced_by_neighbours
 from .walls import region_command
 
 
@@ -56,9 +56,10 @@ def openbc_part(system: System) -> Part:
                          (36, f"variable        outflow{i}_m equal f_outflow{i}[2]")]
         part.variables += [(36, f"outflow/outflow{i}/deleted", f"outflow{i}_n"),
                            (36, f"outflow/outflow{i}/deleted_mass", f"outflow{i}_m")]
-    if system.inflows or system.outflows:
+    if (system.inflows or system.outflows) and not rebalanced_by_neighbours(system):
         # the water enters and leaves: re-balance the ranks along the flow as the water fills the flume (a no-op on one
-        # rank); every 1000 steps when the largest rank holds 10 % more than the mean
+        # rank); every 1000 steps when the largest rank holds 10 % more than the mean. Only where the deck's own
+        # re-balancing by neighbour weight is off: two fix balance re-cut the same domains by different weights
         part.fixes.append((80, "fix             balance_flow all balance 1000 1.1 shift x 10 1.05"))
     if system.drive is not None:
         dr = system.drive

@@ -24,6 +24,14 @@ RESTART_FORCES, XSPH, SHIFT, GRAIN_SUBSTEP = "restart_forces", "xsph", "shift", 
 CARRIED_STATE_FIXES = (RESTART_FORCES, XSPH, SHIFT, GRAIN_SUBSTEP)
 
 
+def rebalanced_by_neighbours(system) -> bool:
+    """Whether the deck re-cuts the ranks' domains by neighbour weight as it runs (``fix balance ... weight neigh``,
+    :func:`lmpsed.deck.neighbor_lines`): wherever there is water and no moving rigid grain (``fix rigid`` must come
+    before a box-changing fix and is defined at its release)."""
+    rigid = bool(system.surface_type) and any(not g.fixed for g in system.grains)
+    return system.fluid is not None and not rigid
+
+
 @dataclass
 class Part:
     groups: list[tuple[int, str]] = field(default_factory=list)

@@ -535,7 +535,8 @@ void PairSPHDEMDrag::exposure_force(int i, const double *s, double frac, double 
   const double ri = atom->radius[i];
   const double e = exposed_fraction(atom->x[i][axis] - exposure_plane, ri, dim);
   const double sa = s[SA], sb = s[S] - s[SA];
-  const int has_a = sa > SMIN, has_b = sb > SMIN;
+  // a side counts with more than SMIN of the kernel sum; the larger side always (S >= SMIN: its sum is > 0)
+  const int has_a = sa > SMIN || sa >= sb, has_b = sb > SMIN || sb > sa;
   double ua[3], ub[3];
   for (int a = 0; a < 3; a++) {
     const double above = has_a ? s[SAVX + a] / sa : 0.0;

@@ -406,6 +406,19 @@ def test_random_system_reference_and_momentum(dim, gradient):
     np.testing.assert_allclose(f_off, f_on, rtol=0, atol=1e-13 * scale)
 
 
+def system_with_cluster(dim, seed):
+    """The random system with a packed cluster of 3^dim grains added (spacing 9 mm, r = 4 mm, random velocities
+    from `seed`) at a uniform density: no pressure gradient, the force is the drag (and the lift)."""
+    sysd = random_system(dim)
+    k = np.arange(3) * 0.009
+    cluster = np.stack(np.meshgrid(*([k] * dim), indexing="ij"), -1).reshape(-1, dim) + [0.05, 0.03, 0.03][:dim]
+    rng = np.random.default_rng(seed)
+    sysd.update(xg=np.vstack([sysd["xg"], cluster]), vg=np.vstack([sysd["vg"], rng.normal(0, 0.1, cluster.shape)]),
+                rg=np.concatenate([sysd["rg"], np.full(len(cluster), 0.004)]),
+                rhof=np.full(len(sysd["xf"]), 1.002 * RHO0))
+    return sysd
+
+
 @pytest.mark.parametrize("dim", [3, 2])
 def test_hindrance_reference_and_momentum(dim):
     """Di Felice's hindrance (pair_style ... hindrance difelice): the per-atom forces against numpy (the solid
@@ -413,13 +426,7 @@ def test_hindrance_reference_and_momentum(dim):
     Besides the random system's six grains, a packed cluster (spacing 9 mm, r = 4 mm: solid fraction 0.37 in 3D,
     0.62 in 2D, smoothed over the 3 cm kernel) where the drag is up to 1.9 (3D), 2.0 (2D) times; a uniform
     density, so that the force is the drag alone."""
-    sysd = random_system(dim)
-    k = np.arange(3) * 0.009
-    cluster = np.stack(np.meshgrid(*([k] * dim), indexing="ij"), -1).reshape(-1, dim) + [0.05, 0.03, 0.03][:dim]
-    rng = np.random.default_rng(2)
-    sysd.update(xg=np.vstack([sysd["xg"], cluster]), vg=np.vstack([sysd["vg"], rng.normal(0, 0.1, cluster.shape)]),
-                rg=np.concatenate([sysd["rg"], np.full(len(cluster), 0.004)]),
-                rhof=np.full(len(sysd["xf"]), 1.002 * RHO0))   # uniform: no pressure gradient, the force is drag
+    sysd = system_with_cluster(dim, seed=2)
     f_on = run_forces(sysd, newton="on", hindrance="difelice")
     f_off = run_forces(sysd, newton="off", hindrance="difelice")
     ff_ref, fg_ref, _ = reference(sysd, hindrance=True)
@@ -525,13 +532,7 @@ def test_exposure_splits_the_drag_at_the_zero_plane(dim):
     through the cluster, with lift, at a uniform density: per-atom forces against numpy (each drag part on the
     water it used), momentum conserved, newton on = off. The limits: a plane below every atom gives the single
     grain's drag without hindrance; one above every atom the hindered drag as without the keyword."""
-    sysd = random_system(dim)
-    k = np.arange(3) * 0.009
-    cluster = np.stack(np.meshgrid(*([k] * dim), indexing="ij"), -1).reshape(-1, dim) + [0.05, 0.03, 0.03][:dim]
-    rng = np.random.default_rng(3)
-    sysd.update(xg=np.vstack([sysd["xg"], cluster]), vg=np.vstack([sysd["vg"], rng.normal(0, 0.1, cluster.shape)]),
-                rg=np.concatenate([sysd["rg"], np.full(len(cluster), 0.004)]),
-                rhof=np.full(len(sysd["xf"]), 1.002 * RHO0))
+    sysd = system_with_cluster(dim, seed=3)
     plane = 0.041                                        # through the cluster's middle layer (z 0.03-0.048)
     kw = dict(gradient="corrected", hindrance="difelice", lift=0.2)
     f_on = run_forces(sysd, newton="on", extra=f"exposure {plane}", **kw)

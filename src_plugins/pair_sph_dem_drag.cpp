@@ -452,8 +452,9 @@ void PairSPHDEMDrag::compute(int eflag, int vflag)
     const double speed = sqrt(urx * urx + ury * ury + urz * urz);
     const double vi = (dim == 3) ? 4.0 / 3.0 * M_PI * ri * ri * ri : M_PI * ri * ri;
     const double ai = (dim == 3) ? M_PI * ri * ri : 2.0 * ri;
-    double cdrag = drag_factor * 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
-    if (hindrance) {
+    // the drag coefficient of the kernel's water (with exposure the drag is split instead: exposure_force)
+    double cdrag = exposure ? 0.0 : drag_factor * 0.5 * rho0e * ai * cd_times_speed(speed, ri, nue);
+    if (hindrance && !exposure) {
       const double phi = s[SPHI] * sinv;
       const double eps = (dim == 3) ? 1.0 - phi : eps_of_disc_fraction(phi);
       cdrag *= difelice_factor(eps, speed, ri, nue);

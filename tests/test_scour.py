@@ -383,16 +383,30 @@ def test_pier_references_and_bad_pier_input(tmp_path):
 
 
 def test_jet_case_conserves_particles_and_grains(tmp_path):
-    # 0.3 s of the jet case (the sheet falls into the pool; the bed is released at 0.1 s): every fluid particle
-    # that entered is in the box or in the sink's count (exact), no grain is created or lost, the bed sits where
-    # it was poured before the jet arrives, and the water fills the pores
+    # 0.5 s of the jet case (the sheet falls into the empty pool onto the dry bed, released at 0.1 s): every fluid
+    # particle that entered is in the box or in the sink's count (exact), no grain is created or lost, the bed sits
+    # where it was poured before the jet arrives, and the water of the impact enters the dry pores (the MLJ law
+    # with d_w0 = h - r_s lets it pass between the grains: the thesis' Fig. 6-2)
     from lmpsed.runner import run_case
 
-    case = load_case(CASES / "jet_2d.toml", ["run.time=0.3", "run.dump_interval=0", "analysis.window=[0.2,0.3]"])
+    case = load_case(CASES / "jet_2d.toml", ["run.time=0.5", "run.dump_interval=0", "analysis.window=[0.4,0.5]"])
     res = run_case(case, tmp_path, progress=False)
     m = res["metrics"]
     assert res["status"] == "ok"
     assert m["mass_balance_error"] == 0 and m["particles_in"] > 0
     assert m["grain_count_change"] == 0 and m["grains_past_weir"] == 0
     assert abs(m["original_bed_level"] - cases.bed_top(CASES / cases.BED_FILE)) < 0.5 * cases.DIAMETER
-    assert m["fluid_in_bed_initial"] > 1000
+    assert m["fluid_in_bed_initial"] == 0 and m["fluid_in_bed_final"] > 50
+
+
+def test_jet_counter_example_keeps_the_water_out_of_the_bed(tmp_path):
+    # the thesis' counter-example (d_w0 = h + r_s: the law repels water from 0.0175 m of a grain's centre, more than
+    # a pore's size): the same 0.5 s of impact on the dry bed leaves the pores dry (Fig. 6-2, right), where the
+    # thesis' law lets 50 and more particles in (about 200 measured; this law about 5, in the surface's hollows)
+    from lmpsed.runner import run_case
+
+    case = load_case(CASES / "jet_2d_dw0_h_plus_rs.toml",
+                     ["run.time=0.5", "run.dump_interval=0", "analysis.window=[0.4,0.5]"])
+    m = run_case(case, tmp_path, progress=False)["metrics"]
+    assert m["mass_balance_error"] == 0 and m["grain_count_change"] == 0
+    assert m["fluid_in_bed_initial"] == 0 and m["fluid_in_bed_final"] < 20

@@ -27,18 +27,23 @@ flow, y up, 2D):
   the formulas take the measured level;
 - the sink: every fluid particle past x = 0.84 m is deleted (fix sph/outflow); a grain carried over the weir
   falls onto the floor behind it (counted as transported out of the pool, never lost);
-- the water: the pool filled to the design tail level at t = 0 (the pores too: the thesis' fluid enters the bed,
-  Fig. 6-2), hydrostatic; the nozzle sheet already at u_0; artificial viscosity alpha = 0.01 (the thesis'
-  a-priori value of its channel, 5.4), delta-SPH density diffusion 0.1; c_s = 14 m/s (Mach 0.14 at the ~2 m/s of
-  the jet's impact);
-- the bed held for the first HOLD = 0.1 s (the pore water settles) while the jet falls towards the pool;
+- the water: the pool empty and the bed dry at t = 0, the thesis' start ("at the beginning of the simulation, the
+  sediment erosion advances quickly due to the unimpeded impact of the water jet on the sediment surface ... the
+  water depth at the impact location increases", section 6.2): the jet fills the pool and the pores (Fig. 6-2)
+  in about 3 s. Only the nozzle sheet exists at t = 0, already at u_0. A pool filled to the design tail level at
+  t = 0 (``case_dict(..., pool="full")``, the files before 2026-12-25) cushions the first impact and leaves a
+  hole 0.03 m shallower (docs/scour.md): the equilibrium depends on the start, so the start is the thesis';
+- artificial viscosity alpha = 0.01 (the thesis' a-priori value of its channel, 5.4), delta-SPH density diffusion
+  0.1; c_s = 14 m/s (Mach 0.14 at the ~2 m/s of the jet's impact);
+- the bed held for the first HOLD = 0.1 s while the jet falls towards it;
 - outputs: the bed profile and the seepage in the run (the experiment ``scour``), a vertical probe line in the
   tail water at x = 0.7 m (upstream of the weir's drawdown) for its level, particle dumps every 0.5 s (ParaView /
   OVITO: ``lmpsed export``).
 
 The thesis' counter-example (``jet_2d_dw0_h_plus_rs.toml``): d_w0 = h + r_s with the same k and rho_s = 1800
-kg/m^3; its law repels the water from 0.0175 m of a grain's centre, so the pores cannot hold water and are laid
-out dry (``coupling.fluid_clearance = "equilibrium"``: no water within d_weq of a grain).
+kg/m^3; its law repels the water from 0.0175 m of a grain's centre, so the pores cannot hold water (with a full
+pool at the start they are laid out dry: ``coupling.fluid_clearance = "equilibrium"``, no water within d_weq of a
+grain).
 """
 from __future__ import annotations
 
@@ -94,9 +99,12 @@ def geometry(bed: float) -> dict:
     return {"bed": bed, "tail": tail, "nozzle": nozzle, "crest": round(crest, 4)}
 
 
-def case_dict(bed: float, variant: str = "thesis") -> dict:
+def case_dict(bed: float, variant: str = "thesis", pool: str = "empty") -> dict:
     """The jet-scour case on a bed whose mean top is ``bed`` [m]; ``variant`` "thesis" (d_w0 = h - r_s) or
-    "dw0_h_plus_rs" (the counter-example)."""
+    "dw0_h_plus_rs" (the counter-example); ``pool`` "empty" (the thesis' start, the case files) or "full" (the
+    pool and the pores filled to the design tail level at t = 0)."""
+    if pool not in ("empty", "full"):
+        raise ValueError(f"pool = {pool!r}: allowed 'empty' (the thesis' start) or 'full'")
     geo = geometry(bed)
     h = 1.5 * DS
     r = 0.5 * DIAMETER
@@ -110,6 +118,8 @@ def case_dict(bed: float, variant: str = "thesis") -> dict:
     density = 1800.0 if counter else DENSITY
     law = {"kind": "mlj", "psi_eq": 0.5, "water_column": geo["tail"]}
     name = "scour_jet_2d" + ("_dw0_h_plus_rs" if counter else "")
+    pool_water = ([{"lo": [0.0, 0.0], "hi": [POOL_LENGTH, geo["tail"]], "surface": geo["tail"]}]
+                  if pool == "full" else [])
     return {
         "case": {"name": name, "dimension": 2,
                  "description": ("jet scour, thesis 6.2" + (": counter-example d_w0 = h + r_s, rho_s = 1800"
@@ -120,9 +130,9 @@ def case_dict(bed: float, variant: str = "thesis") -> dict:
         "gravity": {"magnitude": 9.81},
         "fluid": {"rest_density": 1000.0, "sound_speed": SOUND_SPEED, "spacing": DS, "smoothing_ratio": 1.5,
                   "alpha": 0.01, "density_diffusion": 0.1, "density_diffusion_variant": "fourtakas",
-                  "blocks": [{"lo": [0.0, 0.0], "hi": [POOL_LENGTH, geo["tail"]], "surface": geo["tail"]},
-                             {"lo": [x_in + columns * DS, geo["nozzle"]], "hi": [0.0, geo["nozzle"] + NOZZLE_DEPTH],
-                              "surface": geo["nozzle"] + NOZZLE_DEPTH, "velocity": [u0, 0.0]}]},
+                  "blocks": pool_water + [{"lo": [x_in + columns * DS, geo["nozzle"]],
+                                           "hi": [0.0, geo["nozzle"] + NOZZLE_DEPTH],
+                                           "surface": geo["nozzle"] + NOZZLE_DEPTH, "velocity": [u0, 0.0]}]},
         "inflow": [{"lo": [x_in, geo["nozzle"]], "hi": [x_in + columns * DS, geo["nozzle"] + NOZZLE_DEPTH],
                     "velocity": u0, "surface": geo["nozzle"] + NOZZLE_DEPTH}],
         "outflow": [{"region": {"style": "block", "lo": [x_sink, -0.02], "hi": [x_hi, round(top, 4)]}}],
@@ -137,7 +147,7 @@ def case_dict(bed: float, variant: str = "thesis") -> dict:
         "material": MATERIAL,
         "coupling": {"method": "mlj", "d_w0_over_h": ((h + r) if counter else (h - r)) / h, "psi_eq": 0.5,
                      "stiffness": STIFFNESS, "friction": 0.1, "friction_slope": 0.1,
-                     **({"fluid_clearance": "equilibrium"} if counter else {})},
+                     **({"fluid_clearance": "equilibrium"} if counter and pool == "full" else {})},
         "run": {"time": TIME, "cfl": 0.0625, "output_interval": 0.05, "thermo_interval": 0.5, "dump_interval": 0.5},
         "output": {"profiles": [{"name": "tailwater", "start": [POOL_LENGTH - 0.1, bed],
                                  "end": [POOL_LENGTH - 0.1, round(geo["tail"] + 0.1, 4)],
@@ -261,7 +271,8 @@ def pier_case_dict(bed: float) -> dict:
 HEADER = """Generated by lmpsed.experiments.scour.cases.write_case_files() (edit there, not here).
 {description}; {reference}.
 The geometry and its reasons: the module's docstring (drop structure with a 0.04 m nozzle sheet at 1 m/s, head drop
-0.16 m between the water levels, a 0.8 m pool of 20 poured layers of discs, a weir for 0.1 m of tail water, a sink)."""
+0.16 m between the water levels, a 0.8 m pool of 20 poured layers of discs, a weir for 0.1 m of tail water, a sink;
+the pool empty at the start, as the thesis')."""
 
 
 def write_case_files(folder: str | Path) -> list[Path]:

@@ -410,3 +410,18 @@ def test_jet_counter_example_keeps_the_water_out_of_the_bed(tmp_path):
     m = run_case(case, tmp_path, progress=False)["metrics"]
     assert m["mass_balance_error"] == 0 and m["grain_count_change"] == 0
     assert m["fluid_in_bed_initial"] == 0 and m["fluid_in_bed_final"] < 20
+
+
+def test_jet_pool_start():
+    # the case files start with the pool empty (only the nozzle's sheet: the thesis' start); pool="full" adds the
+    # pool's water up to the design tail level (and lays the counter-example's pores out dry); other values refused
+    top = cases.bed_top(CASES / cases.BED_FILE)
+    tail = cases.geometry(top)["tail"]
+    empty, full = cases.case_dict(top), cases.case_dict(top, pool="full")
+    assert len(empty["fluid"]["blocks"]) == 1 and empty["fluid"]["blocks"][0] == full["fluid"]["blocks"][1]
+    assert empty["fluid"]["blocks"][0]["hi"][0] == 0.0          # the sheet ends at the brink: no water in the pool
+    assert full["fluid"]["blocks"][0] == {"lo": [0.0, 0.0], "hi": [cases.POOL_LENGTH, tail], "surface": tail}
+    assert "fluid_clearance" not in cases.case_dict(top, "dw0_h_plus_rs")["coupling"]
+    assert cases.case_dict(top, "dw0_h_plus_rs", pool="full")["coupling"]["fluid_clearance"] == "equilibrium"
+    with pytest.raises(ValueError, match="pool = 'half'"):
+        cases.case_dict(top, pool="half")
